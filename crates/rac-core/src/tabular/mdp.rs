@@ -1,0 +1,166 @@
+//! The tabular MDP `(P[S][A][S'], r[S][A], gamma)` and its JSON form.
+
+use serde::{Deserialize, Serialize};
+
+/// A finite MDP with transition probabilities `P[s][a][s']`, rewards `r[s][a]` and discount
+/// `gamma` in `[0, 1)`.
+///
+/// JSON form: `{"gamma": g, "transitions": [S][A][S'], "rewards": [S][A]}`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TabularMdp {
+    n_states: usize,
+    n_actions: usize,
+    gamma: f64,
+    /// Row-major `[s][a][s']`.
+    transitions: Vec<f64>,
+    /// Row-major `[s][a]`.
+    rewards: Vec<f64>,
+}
+
+/// Why an MDP (or its JSON) was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MdpError {
+    #[error("the MDP file is not valid JSON of the form {{\"gamma\": g, \"transitions\": [S][A][S'], \"rewards\": [S][A]}}: {0}")]
+    Json(String),
+    #[error("the MDP has no states or no actions")]
+    Empty,
+    #[error("gamma must be in [0, 1), got {0}")]
+    Gamma(f64),
+    #[error("ragged shape: {what} has length {got}, expected {expected} (shapes are transitions [S][A][S'] and rewards [S][A])")]
+    Ragged {
+        what: String,
+        expected: usize,
+        got: usize,
+    },
+    #[error("transitions[{s}][{a}][{next}] = {value} is negative or not finite")]
+    BadProbability {
+        s: usize,
+        a: usize,
+        next: usize,
+        value: f64,
+    },
+    #[error("transitions[{s}][{a}] sums to {sum}, not 1 (within 1e-9)")]
+    RowSum { s: usize, a: usize, sum: f64 },
+    #[error("rewards[{s}][{a}] = {value} is not finite")]
+    BadReward { s: usize, a: usize, value: f64 },
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MdpJson {
+    gamma: f64,
+    transitions: Vec<Vec<Vec<f64>>>,
+    rewards: Vec<Vec<f64>>,
+}
+
+impl TabularMdp {
+    /// Builds and checks an MDP: non-empty, `gamma` in `[0, 1)`, consistent shapes, finite
+    /// non-negative probabilities whose rows sum to 1 within 1e-9, finite rewards.
+    pub fn new(
+        gamma: f64,
+        transitions: Vec<Vec<Vec<f64>>>,
+        rewards: Vec<Vec<f64>>,
+    ) -> Result<Self, MdpError> {
+        let n_states = transitions.len();
+        let n_actions = transitions.first().map_or(0, Vec::len);
+        if n_states == 0 || n_actions == 0 {
+            return Err(MdpError::Empty);
+        }
+        if !(0.0..1.0).contains(&gamma) {
+            return Err(MdpError::Gamma(gamma));
+        }
+        let ragged = |what: String, expected: usize, got: usize| {
+            if expected == got {
+                Ok(())
+            } else {
+                Err(MdpError::Ragged {
+                    what,
+                    expected,
+                    got,
+                })
+            }
+        };
+        ragged("rewards".into(), n_states, rewards.len())?;
+        let mut flat_p = Vec::with_capacity(n_states * n_actions * n_states);
+        let mut flat_r = Vec::with_capacity(n_states * n_actions);
+        for (s, (row, rew)) in transitions.iter().zip(&rewards).enumerate() {
+            ragged(format!("transitions[{s}]"), n_actions, row.len())?;
+            ragged(format!("rewards[{s}]"), n_actions, rew.len())?;
+            for (a, probs) in row.iter().enumerate() {
+                ragged(format!("transitions[{s}][{a}]"), n_states, probs.len())?;
+                if let Some((next, &value)) = probs
+                    .iter()
+                    .enumerate()
+                    .find(|(_, p)| !(p.is_finite() && **p >= 0.0))
+                {
+                    return Err(MdpError::BadProbability { s, a, next, value });
+                }
+                let sum: f64 = probs.iter().sum();
+                if (sum - 1.0).abs() > 1e-9 {
+                    return Err(MdpError::RowSum { s, a, sum });
+                }
+                flat_p.extend_from_slice(probs);
+                if !rew[a].is_finite() {
+                    return Err(MdpError::BadReward {
+                        s,
+                        a,
+                        value: rew[a],
+                    });
+                }
+                flat_r.push(rew[a]);
+            }
+        }
+        Ok(Self {
+            n_states,
+            n_actions,
+            gamma,
+            transitions: flat_p,
+            rewards: flat_r,
+        })
+    }
+
+    /// Parses and checks the JSON form.
+    pub fn from_json(text: &str) -> Result<Self, MdpError> {
+        let raw: MdpJson = serde_json::from_str(text).map_err(|e| MdpError::Json(e.to_string()))?;
+        Self::new(raw.gamma, raw.transitions, raw.rewards)
+    }
+
+    /// The JSON form (round-trips through [`from_json`](Self::from_json) exactly).
+    pub fn to_json(&self) -> String {
+        let raw = MdpJson {
+            gamma: self.gamma,
+            transitions: (0..self.n_states)
+                .map(|s| (0..self.n_actions).map(|a| self.p(s, a).to_vec()).collect())
+                .collect(),
+            rewards: self
+                .rewards
+                .chunks(self.n_actions)
+                .map(<[f64]>::to_vec)
+                .collect(),
+        };
+        serde_json::to_string(&raw).expect("an MDP always serializes")
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.n_states
+    }
+    pub fn n_actions(&self) -> usize {
+        self.n_actions
+    }
+    pub fn gamma(&self) -> f64 {
+        self.gamma
+    }
+    /// `P(. | s, a)`.
+    pub fn p(&self, s: usize, a: usize) -> &[f64] {
+        let start = (s * self.n_actions + a) * self.n_states;
+        &self.transitions[start..start + self.n_states]
+    }
+    /// `r(s, a)`.
+    pub fn r(&self, s: usize, a: usize) -> f64 {
+        self.rewards[s * self.n_actions + a]
+    }
+    /// All rewards, row-major `[s][a]`.
+    pub fn rewards(&self) -> &[f64] {
+        &self.rewards
+    }
+}

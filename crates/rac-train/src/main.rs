@@ -1,0 +1,25 @@
+//! `rac-train`: the rac command line.
+//!
+//! Today it holds the tabular tools (`rac-train tabular greedy|solve|figures`); training of the
+//! deep agents (`--env Hopper --reg tsallis --lambda 0.1`) arrives with the agent issue.
+
+mod cli;
+mod tabular;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match cli::run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err}");
+            for cause in err.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            ExitCode::from(2)
+        }
+    }
+}
