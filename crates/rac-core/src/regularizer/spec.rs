@@ -312,6 +312,7 @@ impl<'a> Parser<'a> {
             } else {
                 format!("a parameter of {name} ({}) as key=value", keys.join(", "))
             };
+            self.skip_ws();
             let at = self.pos;
             let key = match self.ident() {
                 Some((_, k)) if keys.contains(&k) => k.to_string(),

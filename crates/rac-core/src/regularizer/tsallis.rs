@@ -81,6 +81,9 @@ impl Regularizer for Tsallis {
         if y >= self.f_prime_at_zero() {
             return 0.0;
         }
+        if y <= -self.k {
+            return 1.0; // f'(1) = -k
+        }
         let base = (1.0 - y / self.c()) / self.q;
         if base <= 0.0 {
             return 0.0;

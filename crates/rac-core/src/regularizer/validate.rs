@@ -99,7 +99,7 @@ const GRID: usize = 2000;
 ///
 /// Tolerances: `|phi(1)| <= 1e-9`; an increase of phi above `1e-10 (1 + |phi|)` between grid
 /// points; a second difference of `f` above `1e-12 (1 + max|f|)` (convexity), or
-/// `f''(x) >= 0` at a grid point (not strict); Assumption 2 needs `|f(1e-12)| <= 1e-3` or
+/// `f''(x) >= 0` at 3 consecutive grid points (not strict); Assumption 2 needs `|f(1e-12)| <= 1e-3` or
 /// `|f|` strictly decreasing towards 0 with `|f(1e-12)| <= |f(1e-4)| / 2`.
 pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError> {
     let mut violations = Vec::new();
@@ -155,18 +155,21 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
             break;
         }
     }
-    // Strictness: f'' < 0 at every grid point (a linear piece has f'' = 0).
-    let flat: Vec<f64> = uniform
-        .iter()
-        .copied()
-        .filter(|&x| !(reg.f_second(x) < 0.0))
-        .collect();
-    if let (Some(&x0), Some(&x1)) = (flat.first(), flat.last()) {
-        if !violations
-            .iter()
-            .any(|v| matches!(v, Violation::NotConcave { .. }))
-        {
-            violations.push(Violation::NotStrictlyConcave { x0, x1 });
+    // Strictness: f'' < 0 on the grid, except at isolated points (f'' may vanish at a point,
+    // e.g. at x = 1, and f stays strictly concave); 3 consecutive points with f'' >= 0 count.
+    let mut run: Vec<f64> = Vec::new();
+    for &x in &uniform {
+        if reg.f_second(x) < 0.0 {
+            run.clear();
+            continue;
+        }
+        run.push(x);
+        if run.len() >= 3 {
+            if !violations.iter().any(|v| matches!(v, Violation::NotConcave { .. })) {
+                let x1 = uniform.iter().copied().skip_while(|u| *u < x).take_while(|u| !(reg.f_second(*u) < 0.0)).last().unwrap_or(x);
+                violations.push(Violation::NotStrictlyConcave { x0: run[0], x1 });
+            }
+            break;
         }
     }
 

@@ -80,11 +80,13 @@ impl TabularMdp {
                 })
             }
         };
+        for (s, row) in transitions.iter().enumerate() {
+            ragged(format!("transitions[{s}]"), n_actions, row.len())?;
+        }
         ragged("rewards".into(), n_states, rewards.len())?;
         let mut flat_p = Vec::with_capacity(n_states * n_actions * n_states);
         let mut flat_r = Vec::with_capacity(n_states * n_actions);
         for (s, (row, rew)) in transitions.iter().zip(&rewards).enumerate() {
-            ragged(format!("transitions[{s}]"), n_actions, row.len())?;
             ragged(format!("rewards[{s}]"), n_actions, rew.len())?;
             for (a, probs) in row.iter().enumerate() {
                 ragged(format!("transitions[{s}][{a}]"), n_states, probs.len())?;
