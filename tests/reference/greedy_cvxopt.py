@@ -47,7 +47,7 @@ solvers.options["feastol"] = 1e-12
 solvers.options["maxiters"] = 100
 
 SUPPORT_TOL = 1e-7
-POLISH_MAX_MOVE = 1e-5
+POLISH_MAX_MOVE = 1e-2
 
 
 # ---------------------------------------------------------------- families
@@ -133,7 +133,7 @@ def normalise(spec):
 # is exact on [0, 1]); otherwise (Shannon, Tsallis q < 2, exp with 0 < k < 1)
 # delta = DELTA_SINGULAR, which only affects actions whose exact probability
 # is below ~delta; the polish step uses the exact f.
-DELTA_SINGULAR = 1e-13
+DELTA_SINGULAR = 1e-6
 
 
 class Piece:
@@ -142,6 +142,7 @@ class Piece:
         self.d0 = sum(w * b[1] for w, b in self.terms) if self.terms else 0.0
         self.delta = DELTA_SINGULAR if any(b[2] for _, b in self.terms) else 0.0
         self._t = None
+        self._t1 = None
 
     def __call__(self, x):
         f = np.zeros_like(x); d1 = np.zeros_like(x); d2 = np.zeros_like(x)
@@ -161,9 +162,20 @@ class Piece:
             else:
                 t = self(d)
                 self._t = tuple(float(v[0]) for v in t)
+        if self._t1 is None:
+            self._t1 = tuple(float(v[0]) for v in self(np.array([1.0])))
         lo = x < max(self.delta, 1e-300)
-        xs = np.where(lo, 1.0, x)
+        hi = x > 1.0
+        xs = np.where(lo | hi, 0.5, x)
         f, d1, d2 = self(xs)
+        if hi.any():
+            # above 1 (outside the simplex): Taylor at 1, since some families
+            # (cos, sin) are concave on [0, 1] only
+            f1, g1, h1 = self._t1
+            dx = x - 1.0
+            f = np.where(hi, f1 + g1 * dx + 0.5 * h1 * dx * dx, f)
+            d1 = np.where(hi, g1 + h1 * dx, d1)
+            d2 = np.where(hi, h1, d2)
         if lo.any():
             f0, g0, h0 = self._t
             dx = x - self.delta
@@ -302,6 +314,50 @@ def crossing(Pj, Pk, x):
     return x
 
 
+def _newton_log(cf, pieces, x0, target):
+    """Damped Newton on  c_a + f'(x_a) - mu = 0 (a in S),  sum x_a = target,
+    in log-coordinates u_a = ln x_a (keeps x > 0; exact-zero limits of
+    Shannon-like entries simply underflow).  Merit: max-norm of residual."""
+    u = np.log(np.maximum(x0, 1e-10))
+
+    def resid(u, mu):
+        x = np.exp(u)
+        _, d1, d2, _, _, _ = min_eval(pieces, np.maximum(x, 1e-300))
+        g = cf + d1 - mu
+        # entries whose probability underflows (x < e^-690, only possible
+        # when f'(0+) = +inf) are exactly 0 in double precision: freeze them
+        # if their residual says "smaller still" (g < 0 at x = 1e-300)
+        g = np.where((u < -690) & (g < 0), 0.0, g)
+        return x, g, target - x.sum(), d2
+
+    x = np.exp(u)
+    _, d1, _, _, _, _ = min_eval(pieces, np.maximum(x, 1e-320))
+    w = x / x.sum()
+    mu = float(np.sum(w * (cf + d1)))
+    x, g, r, d2 = resid(u, mu)
+    merit = max(np.max(np.abs(g)), abs(r) * 1e6)
+    for _ in range(200):
+        D = np.minimum(x * d2, -1e-300)          # d g_a / d u_a  (< 0)
+        xD = x / D
+        dmu = (r + np.sum(g * xD)) / np.sum(xD)
+        du = (dmu - g) / D
+        du = np.where((u < -690) & (g == 0), 0.0, du)
+        step = 1.0
+        for _ in range(40):
+            un, mun = u + step * du, mu + step * dmu
+            xn, gn, rn, d2n = resid(un, mun)
+            mn = max(np.max(np.abs(gn)), abs(rn) * 1e6)
+            if np.all(np.isfinite(gn)) and mn < merit * (1 - 1e-4 * step) or mn <= 1e-13:
+                break
+            step *= 0.5
+        else:
+            break
+        u, mu, x, g, r, d2, merit = un, mun, xn, gn, rn, d2n, mn
+        if merit <= 1e-13 and np.max(np.abs(step * du)) < 1e-15:
+            break
+    return x, mu
+
+
 def polish(c, pieces, p0):
     n = len(c)
     d0 = min(P.d0 for P in pieces)
@@ -310,49 +366,40 @@ def polish(c, pieces, p0):
     else:
         S = p0 > SUPPORT_TOL
     p = np.where(S, np.maximum(p0, 1e-300), 0.0)
-    # kink detection for min regularizers
-    kink = {}
-    if len(pieces) > 1:
-        for a in np.where(S)[0]:
-            x = np.array([p[a]])
-            fv = np.array([P(x)[0][0] for P in pieces])
-            order = np.argsort(fv)
-            j, k = order[0], order[1]
-            if fv[k] - fv[j] < 1e-6:
-                xc = crossing(pieces[j], pieces[k], p[a])
-                if abs(xc - p[a]) < 1e-5:
-                    kink[a] = (xc, j, k)
-    for a, (xc, _, _) in kink.items():
-        p[a] = xc
-    free = S.copy()
-    for a in kink:
-        free[a] = False
-    target = 1.0 - sum(xc for xc, _, _ in kink.values())
-    idx = np.where(free)[0]
-    if len(idx) == 0:
-        return p
-    cf = c[idx]
-    x = p[idx].copy()
-    f, d1, d2, _, _, _ = min_eval(pieces, x)
-    mu = float(np.mean(cf + d1))
-    for it in range(100):
-        f, d1, d2, _, _, _ = min_eval(pieces, x)
-        g = cf + d1 - mu
-        r = target - x.sum()
-        D = d2
-        if np.any(D >= 0):
-            D = np.minimum(D, -1e-300)
-        invD = 1.0 / D
-        dmu = (r + np.sum(g * invD)) / np.sum(invD)
-        dx = (dmu - g) * invD
-        step = 1.0
-        while np.any(x + step * dx <= 0) and step > 1e-12:
-            step *= 0.5
-        x = x + step * dx
-        mu = mu + step * dmu
-        if np.max(np.abs(step * dx)) < 1e-17 and abs(r) < 1e-16:
-            break
-    p[idx] = x
+    for _round in range(n + 1):
+        # kink detection for min regularizers
+        kink = {}
+        if len(pieces) > 1:
+            for a in np.where(S)[0]:
+                x = np.array([p[a]])
+                fv = np.array([P(x)[0][0] for P in pieces])
+                order = np.argsort(fv)
+                j, k = order[0], order[1]
+                if fv[k] - fv[j] < 1e-4:
+                    xc = crossing(pieces[j], pieces[k], p[a])
+                    if abs(xc - p[a]) < 1e-3:
+                        kink[a] = xc
+        for a, xc in kink.items():
+            p[a] = xc
+        free = S.copy()
+        for a in kink:
+            free[a] = False
+        target = 1.0 - sum(kink.values())
+        idx = np.where(free)[0]
+        mu = None
+        if len(idx):
+            x, mu = _newton_log(c[idx], pieces, p[idx], target)
+            p[idx] = x
+        if mu is None or not math.isfinite(d0):
+            return p
+        # active-set correction: add violated off-support actions
+        off = np.where(~S)[0]
+        viol = off[c[off] + d0 > mu + 1e-12]
+        if len(viol) == 0:
+            return p
+        a = viol[np.argmax(c[viol])]
+        S[a] = True
+        p[a] = 1e-12
     return p
 
 

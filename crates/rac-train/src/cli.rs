@@ -36,7 +36,7 @@ pub enum TabularCommand {
         #[arg(
             long,
             value_delimiter = ',',
-            allow_negative_numbers = true,
+            allow_hyphen_values = true,
             required = true
         )]
         q: Vec<f64>,
