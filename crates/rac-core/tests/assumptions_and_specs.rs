@@ -3,7 +3,9 @@
 mod common;
 
 use burn::tensor::Tensor;
-use rac_core::regularizer::{parse_spec, Exponential, Regularizer, RegularizerExt, Sine, Tsallis, Violation};
+use rac_core::regularizer::{
+    parse_spec, Exponential, Regularizer, RegularizerExt, Sine, Tsallis, Violation,
+};
 
 /// A user regularizer that only gives phi.
 #[derive(Debug)]
@@ -32,30 +34,75 @@ fn builtins_satisfy_the_assumptions() {
 fn x_squared_is_rejected_for_the_right_reasons() {
     let err = User(|x| x * x).validate().unwrap_err();
     let kinds: Vec<&Violation> = err.violations.iter().collect();
-    assert!(kinds.iter().any(|v| matches!(v, Violation::PhiAtOneNotZero { .. })), "{err}");
-    assert!(kinds.iter().any(|v| matches!(v, Violation::NotNonIncreasing { .. })), "{err}");
-    assert!(kinds.iter().any(|v| matches!(v, Violation::NotConcave { .. })), "{err}");
+    assert!(
+        kinds
+            .iter()
+            .any(|v| matches!(v, Violation::PhiAtOneNotZero { .. })),
+        "{err}"
+    );
+    assert!(
+        kinds
+            .iter()
+            .any(|v| matches!(v, Violation::NotNonIncreasing { .. })),
+        "{err}"
+    );
+    assert!(
+        kinds
+            .iter()
+            .any(|v| matches!(v, Violation::NotConcave { .. })),
+        "{err}"
+    );
     let text = err.to_string();
-    assert!(text.contains("phi(1) must be 0") && text.contains("non-increasing") && text.contains("concave"), "{text}");
+    assert!(
+        text.contains("phi(1) must be 0")
+            && text.contains("non-increasing")
+            && text.contains("concave"),
+        "{text}"
+    );
 }
 
 #[test]
 fn log_x_is_rejected_for_the_right_reasons() {
     let err = User(f64::ln).validate().unwrap_err();
-    assert!(err.violations.iter().any(|v| matches!(v, Violation::NotNonIncreasing { .. })), "{err}");
-    assert!(err.violations.iter().any(|v| matches!(v, Violation::NotConcave { .. })), "{err}");
+    assert!(
+        err.violations
+            .iter()
+            .any(|v| matches!(v, Violation::NotNonIncreasing { .. })),
+        "{err}"
+    );
+    assert!(
+        err.violations
+            .iter()
+            .any(|v| matches!(v, Violation::NotConcave { .. })),
+        "{err}"
+    );
     // phi(1) = ln 1 = 0 is fine.
-    assert!(!err.violations.iter().any(|v| matches!(v, Violation::PhiAtOneNotZero { .. })), "{err}");
+    assert!(
+        !err.violations
+            .iter()
+            .any(|v| matches!(v, Violation::PhiAtOneNotZero { .. })),
+        "{err}"
+    );
 }
 
 #[test]
 fn other_violations_are_named() {
     // Linear f: phi = 0 is not strictly concave.
     let err = User(|_| 0.0).validate().unwrap_err();
-    assert!(err.violations.iter().any(|v| matches!(v, Violation::NotStrictlyConcave { .. })), "{err}");
+    assert!(
+        err.violations
+            .iter()
+            .any(|v| matches!(v, Violation::NotStrictlyConcave { .. })),
+        "{err}"
+    );
     // phi = 1/x - 1: x phi(x) = 1 - x does not go to 0 (Assumption 2), and is linear.
     let err = User(|x| 1.0 / x - 1.0).validate().unwrap_err();
-    assert!(err.violations.iter().any(|v| matches!(v, Violation::FAtZeroNotZero { .. })), "{err}");
+    assert!(
+        err.violations
+            .iter()
+            .any(|v| matches!(v, Violation::FAtZeroNotZero { .. })),
+        "{err}"
+    );
     // A user phi given only as a scalar gets numerical derivatives, and passes when valid.
     User(|x| 1.0 - x.sqrt()).validate().unwrap();
     let user = User(|x| (1.0 - x) * (2.0 - x));
@@ -67,14 +114,29 @@ fn other_violations_are_named() {
 
 #[test]
 fn parameters_are_checked() {
-    assert!(Tsallis::new(0.0, 2.0).unwrap_err().to_string().contains("k must be > 0"));
-    assert!(Tsallis::new(1.0, 1.0).unwrap_err().to_string().contains("q must be > 0 and != 1"));
+    assert!(Tsallis::new(0.0, 2.0)
+        .unwrap_err()
+        .to_string()
+        .contains("k must be > 0"));
+    assert!(Tsallis::new(1.0, 1.0)
+        .unwrap_err()
+        .to_string()
+        .contains("q must be > 0 and != 1"));
     assert!(Tsallis::new(1.0, -1.0).is_err());
     assert!(Exponential::new(-1.0, 2.0).is_err());
     assert!(Exponential::new(0.0, 0.5).is_err());
-    assert!(Exponential::new(0.0, 1.0).unwrap_err().to_string().contains("phi = 0"));
+    assert!(Exponential::new(0.0, 1.0)
+        .unwrap_err()
+        .to_string()
+        .contains("phi = 0"));
     assert!(Sine::new(1.5).unwrap_err().to_string().contains("concave"));
-    for bad in ["cos(theta=0)", "cos(theta=2)", "tsallis(k=-1)", "exp(q=0.5)", "0.5*tsallis + -1*shannon"] {
+    for bad in [
+        "cos(theta=0)",
+        "cos(theta=2)",
+        "tsallis(k=-1)",
+        "exp(q=0.5)",
+        "0.5*tsallis + -1*shannon",
+    ] {
         assert!(parse_spec(bad).is_err(), "{bad} should be rejected");
     }
 }
@@ -84,7 +146,12 @@ fn specs_build_what_they_say() {
     let close = |spec: &str, want: &dyn Fn(f64) -> f64| {
         let reg = parse_spec(spec).unwrap_or_else(|e| panic!("{spec}: {e}"));
         for x in [0.1, 0.3, 0.7, 1.0] {
-            assert!((reg.phi(x) - want(x)).abs() < 1e-12, "{spec} at {x}: {} vs {}", reg.phi(x), want(x));
+            assert!(
+                (reg.phi(x) - want(x)).abs() < 1e-12,
+                "{spec} at {x}: {} vs {}",
+                reg.phi(x),
+                want(x)
+            );
         }
     };
     close("shannon", &|x| -x.ln());
@@ -92,17 +159,23 @@ fn specs_build_what_they_say() {
     close("tsallis(q=3, k=2)", &|x| 1.0 - x * x);
     close("cos", &|x| (std::f64::consts::FRAC_PI_2 * x).cos());
     close("cos(theta=1.2)", &|x| (1.2 * x).cos() - 1.2f64.cos());
-    close("cos(theta=pi/4)", &|x| (std::f64::consts::FRAC_PI_4 * x).cos() - std::f64::consts::FRAC_PI_4.cos());
+    close("cos(theta=pi/4)", &|x| {
+        (std::f64::consts::FRAC_PI_4 * x).cos() - std::f64::consts::FRAC_PI_4.cos()
+    });
     close("exp", &|x| std::f64::consts::E - x.exp());
     close("exp(k=1, q=2)", &|x| 2.0 - x * 2f64.powf(x));
     close("sin(theta=1)", &|x| 1f64.sin() - x.sin());
     close("0.5*tsallis + shannon", &|x| 0.25 * (1.0 - x) - x.ln());
     close("tsallis*0.5", &|x| 0.25 * (1.0 - x));
-    close("min(shannon, tsallis(k=2))", &|x| (-x.ln()).min(2.0 * (1.0 - x)));
+    close("min(shannon, tsallis(k=2))", &|x| {
+        (-x.ln()).min(2.0 * (1.0 - x))
+    });
     close("min", &|x| (-x.ln()).min(2.0 * (1.0 - x)));
     close("poly", &|x| 0.5 * (1.0 - x) + (1.0 - x * x));
     close("mix", &|x| -x.ln() + 0.5 * (1.0 - x));
-    close(" 2 * ( shannon + tsallis ) ", &|x| 2.0 * (-x.ln() + 0.5 * (1.0 - x)));
+    close(" 2 * ( shannon + tsallis ) ", &|x| {
+        2.0 * (-x.ln() + 0.5 * (1.0 - x))
+    });
     close("1e-1*shannon", &|x| -0.1 * x.ln());
 }
 

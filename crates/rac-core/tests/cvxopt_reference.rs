@@ -36,18 +36,33 @@ fn families() -> Vec<(&'static str, Value)> {
         ("tsallis(k=0.7, q=0.5)", tsallis(0.7, 0.5)),
         ("cos", json!({"family": "cos", "theta": pi2})),
         ("cos(theta=1.2)", json!({"family": "cos", "theta": 1.2})),
-        ("exp", json!({"family": "exp", "k": 0.0, "q": std::f64::consts::E})),
-        ("exp(k=1, q=2)", json!({"family": "exp", "k": 1.0, "q": 2.0})),
+        (
+            "exp",
+            json!({"family": "exp", "k": 0.0, "q": std::f64::consts::E}),
+        ),
+        (
+            "exp(k=1, q=2)",
+            json!({"family": "exp", "k": 1.0, "q": 2.0}),
+        ),
         ("sin(theta=1)", json!({"family": "sin", "theta": 1.0})),
-        ("poly", json!({"family": "sum", "terms": [[1.0, tsallis(0.5, 2.0)], [1.0, tsallis(2.0, 3.0)]]})),
-        ("mix", json!({"family": "sum", "terms": [[1.0, shannon], [1.0, tsallis(0.5, 2.0)]]})),
+        (
+            "poly",
+            json!({"family": "sum", "terms": [[1.0, tsallis(0.5, 2.0)], [1.0, tsallis(2.0, 3.0)]]}),
+        ),
+        (
+            "mix",
+            json!({"family": "sum", "terms": [[1.0, shannon], [1.0, tsallis(0.5, 2.0)]]}),
+        ),
     ]
 }
 
 #[test]
 fn greedy_step_matches_cvxopt() {
     let Some(python) = python() else {
-        assert!(std::env::var_os("CI").is_none(), "CI needs the CVXOPT reference: run `bash scripts/setup.sh`");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI needs the CVXOPT reference: run `bash scripts/setup.sh`"
+        );
         eprintln!("SKIPPED: no .venv with cvxopt (run `bash scripts/setup.sh`)");
         return;
     };
@@ -55,7 +70,9 @@ fn greedy_step_matches_cvxopt() {
     let mut specs = Vec::new();
     let mut seed = 12345u64;
     let mut uniform = move || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
     for (spec, phi) in families() {
@@ -68,7 +85,8 @@ fn greedy_step_matches_cvxopt() {
             }
         }
     }
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/greedy_cvxopt.py");
+    let script =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/greedy_cvxopt.py");
     let mut child = Command::new(&python)
         .arg(&script)
         .stdin(Stdio::piped())
@@ -76,7 +94,12 @@ fn greedy_step_matches_cvxopt() {
         .spawn()
         .expect("the reference solver starts");
     let input = json!({"cases": cases}).to_string();
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success(), "the reference solver failed");
     let reference: Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -87,9 +110,20 @@ fn greedy_step_matches_cvxopt() {
         let reg = common::reg(spec);
         let got = rac_core::greedy_step(reg.as_ref(), q, *lambda).unwrap();
         let want: Vec<f64> = serde_json::from_value(want.clone()).unwrap();
-        let d = got.policy.iter().zip(&want).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        let d = got
+            .policy
+            .iter()
+            .zip(&want)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
         worst = worst.max(d);
-        assert!(d <= 1e-9, "{spec}, lambda {lambda}, q {q:?}: rac {:?} vs cvxopt {want:?} (L-inf {d:e})", got.policy);
+        assert!(
+            d <= 1e-9,
+            "{spec}, lambda {lambda}, q {q:?}: rac {:?} vs cvxopt {want:?} (L-inf {d:e})",
+            got.policy
+        );
     }
-    eprintln!("{} cases, worst L-inf difference to CVXOPT: {worst:e}", specs.len());
+    eprintln!(
+        "{} cases, worst L-inf difference to CVXOPT: {worst:e}",
+        specs.len()
+    );
 }

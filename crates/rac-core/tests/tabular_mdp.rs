@@ -1,10 +1,19 @@
 //! The tabular MDP's JSON form, its validation, and the generators of Appendix H.1.
 
-use rac_core::tabular::{gridworld, gridworld_state, random_mdp, MdpError, RandomMdpConfig, TabularMdp};
+use rac_core::tabular::{
+    gridworld, gridworld_state, random_mdp, MdpError, RandomMdpConfig, TabularMdp,
+};
 
 #[test]
 fn json_round_trips_exactly() {
-    let mdp = random_mdp(RandomMdpConfig { n_states: 7, n_actions: 3, ..Default::default() }, 5);
+    let mdp = random_mdp(
+        RandomMdpConfig {
+            n_states: 7,
+            n_actions: 3,
+            ..Default::default()
+        },
+        5,
+    );
     let back = TabularMdp::from_json(&mdp.to_json()).unwrap();
     assert_eq!(mdp, back);
 }
@@ -13,21 +22,93 @@ fn json_round_trips_exactly() {
 fn bad_files_give_the_documented_errors() {
     let ok_p = "[[[1.0, 0.0], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]";
     let ok_r = "[[0.0, 1.0], [1.0, 0.0]]";
-    let file = |g: &str, p: &str, r: &str| format!(r#"{{"gamma": {g}, "transitions": {p}, "rewards": {r}}}"#);
+    let file = |g: &str, p: &str, r: &str| {
+        format!(r#"{{"gamma": {g}, "transitions": {p}, "rewards": {r}}}"#)
+    };
     assert!(TabularMdp::from_json(&file("0.9", ok_p, ok_r)).is_ok());
     let cases: Vec<(String, fn(&MdpError) -> bool, &str)> = vec![
-        (file("1.0", ok_p, ok_r), |e| matches!(e, MdpError::Gamma(_)), "gamma must be in [0, 1)"),
-        (file("-0.1", ok_p, ok_r), |e| matches!(e, MdpError::Gamma(_)), "gamma"),
-        (file("0.9", "[[[0.9, 0.0], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]", ok_r), |e| matches!(e, MdpError::RowSum { s: 0, a: 0, .. }), "sums to 0.9"),
-        (file("0.9", "[[[1.5, -0.5], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]", ok_r), |e| matches!(e, MdpError::BadProbability { s: 0, a: 0, next: 1, .. }), "negative"),
-        (file("0.9", "[[[1.0, 0.0, 0.0], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]", ok_r), |e| matches!(e, MdpError::Ragged { .. }), "transitions[0][0]"),
-        (file("0.9", "[[[1.0, 0.0]], [[0.0, 1.0], [1.0, 0.0]]]", ok_r), |e| matches!(e, MdpError::Ragged { .. }), "transitions[1] has length 2"),
-        (file("0.9", ok_p, "[[0.0, 1.0]]"), |e| matches!(e, MdpError::Ragged { .. }), "rewards"),
-        (file("0.9", ok_p, "[[0.0, 1.0], [1.0]]"), |e| matches!(e, MdpError::Ragged { .. }), "rewards[1]"),
-        (file("0.9", "[]", "[]"), |e| matches!(e, MdpError::Empty), "no states"),
-        ("{\"gamma\": 0.9}".into(), |e| matches!(e, MdpError::Json(_)), "missing field"),
-        ("not json".into(), |e| matches!(e, MdpError::Json(_)), "not valid JSON"),
-        (format!(r#"{{"gamma": 0.9, "transitions": {ok_p}, "rewards": {ok_r}, "extra": 1}}"#), |e| matches!(e, MdpError::Json(_)), "unknown field"),
+        (
+            file("1.0", ok_p, ok_r),
+            |e| matches!(e, MdpError::Gamma(_)),
+            "gamma must be in [0, 1)",
+        ),
+        (
+            file("-0.1", ok_p, ok_r),
+            |e| matches!(e, MdpError::Gamma(_)),
+            "gamma",
+        ),
+        (
+            file(
+                "0.9",
+                "[[[0.9, 0.0], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]",
+                ok_r,
+            ),
+            |e| matches!(e, MdpError::RowSum { s: 0, a: 0, .. }),
+            "sums to 0.9",
+        ),
+        (
+            file(
+                "0.9",
+                "[[[1.5, -0.5], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]",
+                ok_r,
+            ),
+            |e| {
+                matches!(
+                    e,
+                    MdpError::BadProbability {
+                        s: 0,
+                        a: 0,
+                        next: 1,
+                        ..
+                    }
+                )
+            },
+            "negative",
+        ),
+        (
+            file(
+                "0.9",
+                "[[[1.0, 0.0, 0.0], [0.5, 0.5]], [[0.0, 1.0], [1.0, 0.0]]]",
+                ok_r,
+            ),
+            |e| matches!(e, MdpError::Ragged { .. }),
+            "transitions[0][0]",
+        ),
+        (
+            file("0.9", "[[[1.0, 0.0]], [[0.0, 1.0], [1.0, 0.0]]]", ok_r),
+            |e| matches!(e, MdpError::Ragged { .. }),
+            "transitions[1] has length 2",
+        ),
+        (
+            file("0.9", ok_p, "[[0.0, 1.0]]"),
+            |e| matches!(e, MdpError::Ragged { .. }),
+            "rewards",
+        ),
+        (
+            file("0.9", ok_p, "[[0.0, 1.0], [1.0]]"),
+            |e| matches!(e, MdpError::Ragged { .. }),
+            "rewards[1]",
+        ),
+        (
+            file("0.9", "[]", "[]"),
+            |e| matches!(e, MdpError::Empty),
+            "no states",
+        ),
+        (
+            "{\"gamma\": 0.9}".into(),
+            |e| matches!(e, MdpError::Json(_)),
+            "missing field",
+        ),
+        (
+            "not json".into(),
+            |e| matches!(e, MdpError::Json(_)),
+            "not valid JSON",
+        ),
+        (
+            format!(r#"{{"gamma": 0.9, "transitions": {ok_p}, "rewards": {ok_r}, "extra": 1}}"#),
+            |e| matches!(e, MdpError::Json(_)),
+            "unknown field",
+        ),
     ];
     for (text, is_kind, needle) in cases {
         let err = TabularMdp::from_json(&text).unwrap_err();
@@ -39,7 +120,10 @@ fn bad_files_give_the_documented_errors() {
 #[test]
 fn random_mdp_follows_appendix_h1() {
     let mdp = random_mdp(RandomMdpConfig::default(), 0);
-    assert_eq!((mdp.n_states(), mdp.n_actions(), mdp.gamma()), (50, 10, 0.99));
+    assert_eq!(
+        (mdp.n_states(), mdp.n_actions(), mdp.gamma()),
+        (50, 10, 0.99)
+    );
     let mut nonzero = 0;
     for s in 0..50 {
         for a in 0..10 {
@@ -80,6 +164,8 @@ fn gridworld_walls_and_corners() {
         assert_eq!(next(at(4, 4), a), at(0, 0));
         assert_eq!(mdp.r(at(-4, 4), a), 0.0);
     }
-    let paying: usize = (0..81).map(|s| (0..4).filter(|a| mdp.r(s, *a) == 1.0).count()).sum();
+    let paying: usize = (0..81)
+        .map(|s| (0..4).filter(|a| mdp.r(s, *a) == 1.0).count())
+        .sum();
     assert_eq!(paying, 8, "two moves enter each of the four corners");
 }

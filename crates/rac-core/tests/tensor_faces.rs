@@ -23,21 +23,49 @@ fn tensor(xs: &[f64], dev: &Device) -> Tensor<1> {
 fn assert_close(name: &str, what: &str, xs: &[f64], got: &[f64], want: impl Fn(f64) -> f64) {
     for (x, g) in xs.iter().zip(got) {
         let w = want(*x);
-        assert!((g - w).abs() <= 2e-5 * (1.0 + w.abs()), "{name} {what}({x}): tensor {g} vs scalar {w}");
+        assert!(
+            (g - w).abs() <= 2e-5 * (1.0 + w.abs()),
+            "{name} {what}({x}): tensor {g} vs scalar {w}"
+        );
     }
 }
 
 #[test]
 fn tensor_face_equals_scalar_face() {
     let dev = device();
-    let xs: Vec<f64> = (1..=50).map(|i| i as f64 / 50.0).chain([1e-3, 1e-2, 0.05]).collect();
+    let xs: Vec<f64> = (1..=50)
+        .map(|i| i as f64 / 50.0)
+        .chain([1e-3, 1e-2, 0.05])
+        .collect();
     let log_ps: Vec<f64> = (-20..=2).map(|i| i as f64 * 0.5).collect();
     for (name, reg) in common::all() {
-        assert_close(&name, "phi", &xs, &values(reg.phi_tensor(tensor(&xs, &dev))), |x| reg.phi(x));
-        assert_close(&name, "f", &xs, &values(reg.f_tensor(tensor(&xs, &dev))), |x| reg.f(x));
-        assert_close(&name, "phi_from_log_prob", &log_ps, &values(reg.phi_from_log_prob(tensor(&log_ps, &dev))), |lp| reg.phi(lp.exp()));
+        assert_close(
+            &name,
+            "phi",
+            &xs,
+            &values(reg.phi_tensor(tensor(&xs, &dev))),
+            |x| reg.phi(x),
+        );
+        assert_close(
+            &name,
+            "f",
+            &xs,
+            &values(reg.f_tensor(tensor(&xs, &dev))),
+            |x| reg.f(x),
+        );
+        assert_close(
+            &name,
+            "phi_from_log_prob",
+            &log_ps,
+            &values(reg.phi_from_log_prob(tensor(&log_ps, &dev))),
+            |lp| reg.phi(lp.exp()),
+        );
         // f(0) = 0 exactly (Assumption 2), also on tensors.
-        assert_eq!(values(reg.f_tensor(tensor(&[0.0], &dev))), vec![0.0], "{name}");
+        assert_eq!(
+            values(reg.f_tensor(tensor(&[0.0], &dev))),
+            vec![0.0],
+            "{name}"
+        );
     }
 }
 
@@ -49,7 +77,10 @@ fn rank_generic_helpers_keep_shapes() {
     let f = reg.f_t(p.clone());
     assert_eq!(f.dims(), [3, 2]);
     let got = values(f.reshape([-1]));
-    let want: Vec<f64> = [0.2, 0.8, 0.5, 0.5, 1.0, 0.0].iter().map(|x| reg.f(*x)).collect();
+    let want: Vec<f64> = [0.2, 0.8, 0.5, 0.5, 1.0, 0.0]
+        .iter()
+        .map(|x| reg.f(*x))
+        .collect();
     for (g, w) in got.iter().zip(&want) {
         assert!((g - w).abs() < 1e-6);
     }
@@ -72,10 +103,16 @@ fn finite_values_and_gradients_at_the_edges() {
                 _ => reg.phi_from_log_prob(x.clone()),
             };
             let vals = values(out.clone().inner());
-            assert!(vals.iter().all(|v| v.is_finite()), "{name} {what}: values {vals:?}");
+            assert!(
+                vals.iter().all(|v| v.is_finite()),
+                "{name} {what}: values {vals:?}"
+            );
             let grads = out.sum().backward();
             let g = values(x.grad(&grads).expect("input has a gradient"));
-            assert!(g.iter().all(|v| v.is_finite()), "{name} {what}: gradients {g:?}");
+            assert!(
+                g.iter().all(|v| v.is_finite()),
+                "{name} {what}: gradients {g:?}"
+            );
         }
     }
 }
@@ -97,7 +134,9 @@ fn autodiff_gradients_match_finite_differences() {
             let h = 1e-6;
             let fd_f = (reg.f(xv + h) - reg.f(xv - h)) / (2.0 * h);
             let fd_phi = (reg.phi(xv + h) - reg.phi(xv - h)) / (2.0 * h);
-            if name.starts_with("min") && (reg.f_prime(xv - 1e-3) - reg.f_prime(xv + 1e-3)).abs() > 0.05 {
+            if name.starts_with("min")
+                && (reg.f_prime(xv - 1e-3) - reg.f_prime(xv + 1e-3)).abs() > 0.05
+            {
                 continue; // at the kink of a min the derivative is one-sided
             }
             for (what, ad, fd, exact) in [
@@ -105,8 +144,14 @@ fn autodiff_gradients_match_finite_differences() {
                 ("phi'", dphi[i], fd_phi, reg.phi_prime(xv)),
             ] {
                 let tol = 1e-3 * (1.0 + fd.abs());
-                assert!((ad - fd).abs() <= tol, "{name} {what}({xv}): autodiff {ad} vs finite difference {fd}");
-                assert!((exact - fd).abs() <= 1e-5 * (1.0 + fd.abs()), "{name} {what}({xv}): scalar {exact} vs finite difference {fd}");
+                assert!(
+                    (ad - fd).abs() <= tol,
+                    "{name} {what}({xv}): autodiff {ad} vs finite difference {fd}"
+                );
+                assert!(
+                    (exact - fd).abs() <= 1e-5 * (1.0 + fd.abs()),
+                    "{name} {what}({xv}): scalar {exact} vs finite difference {fd}"
+                );
             }
         }
     }
@@ -119,17 +164,30 @@ fn second_derivative_and_inverse() {
         for i in 1..20 {
             let x = i as f64 / 20.0;
             let h = 1e-5;
-            if name.starts_with("min") && (reg.f_prime(x - 1e-3) - reg.f_prime(x + 1e-3)).abs() > 0.05 {
+            if name.starts_with("min")
+                && (reg.f_prime(x - 1e-3) - reg.f_prime(x + 1e-3)).abs() > 0.05
+            {
                 continue;
             }
             let fd = (reg.f_prime(x + h) - reg.f_prime(x - h)) / (2.0 * h);
-            assert!((reg.f_second(x) - fd).abs() <= 1e-4 * (1.0 + fd.abs()), "{name} f''({x})");
+            assert!(
+                (reg.f_second(x) - fd).abs() <= 1e-4 * (1.0 + fd.abs()),
+                "{name} f''({x})"
+            );
             let y = reg.f_prime(x);
-            assert!((reg.g(y) - x).abs() <= 1e-9, "{name}: g(f'({x})) = {}", reg.g(y));
+            assert!(
+                (reg.g(y) - x).abs() <= 1e-9,
+                "{name}: g(f'({x})) = {}",
+                reg.g(y)
+            );
         }
         assert_eq!(reg.g(reg.f_prime(1.0) - 1.0), 1.0, "{name}: g clamps to 1");
         if reg.can_be_sparse() {
-            assert_eq!(reg.g(reg.f_prime_at_zero() + 1e-9), 0.0, "{name}: g cuts off at f'(0)");
+            assert_eq!(
+                reg.g(reg.f_prime_at_zero() + 1e-9),
+                0.0,
+                "{name}: g cuts off at f'(0)"
+            );
         }
     }
 }

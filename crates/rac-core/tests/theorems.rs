@@ -11,10 +11,14 @@ use rac_core::tabular::{
 
 fn random_q(seed: u64, n: usize) -> Vec<f64> {
     // A small LCG: the values only need to be spread out and reproducible.
-    let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     (0..n)
         .map(|_| {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
         })
         .collect()
@@ -30,7 +34,11 @@ fn theorem2_shannon_and_mix_are_never_sparse() {
         for seed in 0..50 {
             for lambda in [1e-3, 1e-2, 0.1, 1.0, 10.0] {
                 let step = greedy_step(reg.as_ref(), &random_q(seed, 10), lambda).unwrap();
-                assert!(step.policy.iter().all(|p| *p > 0.0), "{name}, lambda {lambda}: {:?}", step.policy);
+                assert!(
+                    step.policy.iter().all(|p| *p > 0.0),
+                    "{name}, lambda {lambda}: {:?}",
+                    step.policy
+                );
             }
         }
     }
@@ -38,7 +46,10 @@ fn theorem2_shannon_and_mix_are_never_sparse() {
         let reg = preset(name).unwrap();
         assert!(reg.can_be_sparse(), "{name}");
         let step = greedy_step(reg.as_ref(), &random_q(7, 10), 0.05).unwrap();
-        assert!(step.policy.iter().any(|p| *p == 0.0), "{name} should be sparse at lambda 0.05");
+        assert!(
+            step.policy.iter().any(|p| *p == 0.0),
+            "{name} should be sparse at lambda 0.05"
+        );
     }
 }
 
@@ -49,10 +60,19 @@ fn theorem3_limits_in_lambda() {
     for (name, reg) in common::all() {
         for seed in 0..20 {
             let q = random_q(seed, 8);
-            let best = q.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+            let best = q
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .unwrap()
+                .0;
             if reg.can_be_sparse() {
                 let step = greedy_step(reg.as_ref(), &q, 1e-6).unwrap();
-                assert_eq!(step.policy[best], 1.0, "{name}: argmax mass {}", step.policy[best]);
+                assert_eq!(
+                    step.policy[best], 1.0,
+                    "{name}: argmax mass {}",
+                    step.policy[best]
+                );
             }
             let step = greedy_step(reg.as_ref(), &q, 1e4).unwrap();
             for p in &step.policy {
@@ -75,7 +95,12 @@ fn theorem4_smoothed_max_bounds() {
                 let tol = 1e-12 * (1.0 + step.value.abs());
                 assert!(step.value >= max - tol, "{name}: T_lambda below T");
                 let bound = max + lambda * reg.phi_uniform(6);
-                assert!(step.value <= bound + tol, "{name}: {} > {}", step.value, bound);
+                assert!(
+                    step.value <= bound + tol,
+                    "{name}: {} > {}",
+                    step.value,
+                    bound
+                );
             }
         }
     }
@@ -90,13 +115,23 @@ fn theorem5_performance_error_on_random_mdp() {
     for name in PRESET_NAMES {
         let reg = preset(name).unwrap();
         for lambda in [1e-3, 1e-2, 0.1, 1.0, 10.0] {
-            let sol = regularized_policy_iteration(&mdp, reg.as_ref(), lambda, RpiOptions::default()).unwrap();
+            let sol =
+                regularized_policy_iteration(&mdp, reg.as_ref(), lambda, RpiOptions::default())
+                    .unwrap();
             let bound = lambda * reg.phi_uniform(mdp.n_actions()) / (1.0 - mdp.gamma());
             for (vl, vs) in sol.v.iter().zip(&v_star) {
                 assert!(vl - vs >= -1e-8, "{name}, lambda {lambda}: V*_lambda < V*");
-                assert!(vl - vs <= bound + 1e-8, "{name}, lambda {lambda}: {} > bound {bound}", vl - vs);
+                assert!(
+                    vl - vs <= bound + 1e-8,
+                    "{name}, lambda {lambda}: {} > bound {bound}",
+                    vl - vs
+                );
             }
-            assert!(sol.bellman_residual <= 1e-8, "{name}: residual {}", sol.bellman_residual);
+            assert!(
+                sol.bellman_residual <= 1e-8,
+                "{name}: residual {}",
+                sol.bellman_residual
+            );
         }
     }
 }
@@ -105,17 +140,33 @@ fn theorem5_performance_error_on_random_mdp() {
 /// the RPI iterates (tolerance 1e-9), on both environments.
 #[test]
 fn lemma3_rpi_improves_monotonically() {
-    let envs = [random_mdp(RandomMdpConfig::default(), 0), gridworld(5, 0.99)];
+    let envs = [
+        random_mdp(RandomMdpConfig::default(), 0),
+        gridworld(5, 0.99),
+    ];
     for mdp in &envs {
         for name in PRESET_NAMES {
             let reg = preset(name).unwrap();
             for lambda in [0.01, 0.3, 3.0] {
-                let sol = regularized_policy_iteration(mdp, reg.as_ref(), lambda, RpiOptions::default()).unwrap();
-                assert!(sol.iterations < 100, "{name}: {} iterations", sol.iterations);
-                let values: Vec<Vec<f64>> = sol.iterates.iter().map(|pi| evaluate_policy(mdp, reg.as_ref(), lambda, pi)).collect();
+                let sol =
+                    regularized_policy_iteration(mdp, reg.as_ref(), lambda, RpiOptions::default())
+                        .unwrap();
+                assert!(
+                    sol.iterations < 100,
+                    "{name}: {} iterations",
+                    sol.iterations
+                );
+                let values: Vec<Vec<f64>> = sol
+                    .iterates
+                    .iter()
+                    .map(|pi| evaluate_policy(mdp, reg.as_ref(), lambda, pi))
+                    .collect();
                 for w in values.windows(2) {
                     for (a, b) in w[0].iter().zip(&w[1]) {
-                        assert!(b >= &(a - 1e-9), "{name}, lambda {lambda}: value decreased {a} -> {b}");
+                        assert!(
+                            b >= &(a - 1e-9),
+                            "{name}, lambda {lambda}: value decreased {a} -> {b}"
+                        );
                     }
                 }
             }
@@ -126,10 +177,19 @@ fn lemma3_rpi_improves_monotonically() {
 /// RPI and regularized value iteration reach the same fixed point (1e-6 on V, 1e-6 on pi).
 #[test]
 fn rpi_agrees_with_value_iteration() {
-    let mdp = random_mdp(RandomMdpConfig { n_states: 15, n_actions: 4, gamma: 0.9, zero_probability: 0.5 }, 11);
+    let mdp = random_mdp(
+        RandomMdpConfig {
+            n_states: 15,
+            n_actions: 4,
+            gamma: 0.9,
+            zero_probability: 0.5,
+        },
+        11,
+    );
     for name in PRESET_NAMES {
         let reg = preset(name).unwrap();
-        let rpi = regularized_policy_iteration(&mdp, reg.as_ref(), 0.2, RpiOptions::default()).unwrap();
+        let rpi =
+            regularized_policy_iteration(&mdp, reg.as_ref(), 0.2, RpiOptions::default()).unwrap();
         let vi = regularized_value_iteration(&mdp, reg.as_ref(), 0.2, 1e-11, 100_000).unwrap();
         for (a, b) in rpi.v.iter().zip(&vi.v) {
             assert!((a - b).abs() < 1e-6, "{name}: {a} vs {b}");

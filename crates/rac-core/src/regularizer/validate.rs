@@ -165,8 +165,17 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
         }
         run.push(x);
         if run.len() >= 3 {
-            if !violations.iter().any(|v| matches!(v, Violation::NotConcave { .. })) {
-                let x1 = uniform.iter().copied().skip_while(|u| *u < x).take_while(|u| !(reg.f_second(*u) < 0.0)).last().unwrap_or(x);
+            if !violations
+                .iter()
+                .any(|v| matches!(v, Violation::NotConcave { .. }))
+            {
+                let x1 = uniform
+                    .iter()
+                    .copied()
+                    .skip_while(|u| *u < x)
+                    .take_while(|u| !(reg.f_second(*u) < 0.0))
+                    .last()
+                    .unwrap_or(x);
                 violations.push(Violation::NotStrictlyConcave { x0: run[0], x1 });
             }
             break;

@@ -13,9 +13,11 @@ use crate::regularizer::{Regularizer, Shannon};
 pub struct RpiOptions {
     /// At most this many improvement steps (the paper runs 500).
     pub max_iterations: usize,
-    /// Stop once an improvement step changes the policy by at most `tol` (max norm). Policy
-    /// iteration converges quadratically, so the returned policy is then at the floating-point
-    /// floor (about 1e-10 for gamma = 0.99, set by the conditioning of `I - gamma P`).
+    /// Stop once an improvement step changes the policy by at most `tol` (max norm), or the
+    /// values by at most `1e-12 (1 + ||V||_inf)`, or the policy change is below 1e-6 and has
+    /// not halved for 3 steps (the floating-point floor: it grows like `1/lambda`, e.g. ~5e-8
+    /// for sparsemax on the gridworld at lambda = 1e-3, gamma = 0.99). Policy iteration
+    /// converges quadratically, so each test means the iterate is at that floor.
     pub tol: f64,
 }
 
@@ -58,16 +60,24 @@ pub fn regularized_policy_iteration(
     let mut v = evaluate_policy(mdp, reg, lambda, &policy);
     let mut iterates = vec![policy.clone()];
     let mut iterations = 0;
+    let (mut best_dpi, mut stalled) = (f64::INFINITY, 0);
     while iterations < options.max_iterations {
         let q = q_from_v(mdp, &v);
         let next = improve(reg, &q, na, lambda)?;
         let v_next = evaluate_policy(mdp, reg, lambda, &next);
         iterations += 1;
         let dpi = max_abs_diff(&next, &policy);
+        let dv = max_abs_diff(&v_next, &v);
+        let scale = 1.0 + v_next.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         policy = next;
         v = v_next;
         iterates.push(policy.clone());
-        if dpi <= options.tol {
+        if dpi < 0.5 * best_dpi {
+            (best_dpi, stalled) = (dpi, 0);
+        } else {
+            stalled += 1;
+        }
+        if dpi <= options.tol || dv <= 1e-12 * scale || (dpi <= 1e-6 && stalled >= 3) {
             break;
         }
     }
