@@ -201,3 +201,18 @@ fn bad_specs_name_the_position_and_what_was_expected() {
         assert!(err.to_string().contains("position"), "{spec}: {err}");
     }
 }
+
+#[test]
+fn names_are_specs_that_round_trip() {
+    for (spec, reg) in common::all() {
+        let again =
+            parse_spec(&reg.name()).unwrap_or_else(|e| panic!("{spec} -> {}: {e}", reg.name()));
+        for x in [0.05, 0.3, 0.9] {
+            assert!(
+                (again.phi(x) - reg.phi(x)).abs() < 1e-12,
+                "{spec} -> {}",
+                reg.name()
+            );
+        }
+    }
+}

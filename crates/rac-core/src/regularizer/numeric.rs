@@ -17,12 +17,18 @@ pub fn derivative(h: impl Fn(f64) -> f64, x: f64) -> f64 {
     (4.0 * d2 - d1) / 3.0
 }
 
+/// Roots below this are reported as this value by [`invert_decreasing`].
+pub const TINY: f64 = 1e-300;
+
 /// Solves `f_prime(x) = y` for `x` in `[0, 1]` where `f_prime` is strictly decreasing, by
 /// Newton's method safeguarded by bisection (`f_second` is the derivative of `f_prime`).
 ///
 /// Returns 0 when `y >= f_prime_zero` (the action is cut off, Theorem 1) and 1 when
 /// `y <= f_prime(1)`; this clamped inverse is what the greedy step needs. Converges to
-/// `|hi - lo| <= 1e-15` or `|f_prime(x) - y| <= 1e-14 (1 + |y|)`.
+/// `hi - lo <= 1e-15 hi` (relative, so tiny roots such as shannon's `e^{-y-1}` keep their
+/// digits) or `|f_prime(x) - y| <= 1e-14 (1 + |y|)`. While the bracket spans several orders of
+/// magnitude the fallback step is the geometric mean of its ends, so a root near 0 is reached
+/// in O(log log) steps rather than by 50 halvings.
 pub fn invert_decreasing(
     f_prime: impl Fn(f64) -> f64,
     f_second: impl Fn(f64) -> f64,
@@ -38,6 +44,11 @@ pub fn invert_decreasing(
     if y <= f_prime(1.0) {
         return 1.0;
     }
+    if f_prime(TINY) <= y {
+        // The root is below 1e-300: report TINY, which is positive (Theorem 2: an infinite
+        // f'(0) never gives an exact zero) and within 1e-300 of the true value.
+        return TINY;
+    }
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
     let mut x = 0.5;
     for _ in 0..200 {
@@ -51,13 +62,20 @@ pub fn invert_decreasing(
         } else {
             hi = x;
         }
-        if hi - lo <= 1e-15 {
+        if hi - lo <= 1e-15 * hi {
             break;
         }
         let slope = f_second(x);
-        let newton = x - r / slope;
+        // Near 0 take the Newton step in log x (exact in one step for shannon, f' = -ln x - 1).
+        let newton = if lo < 1e-3 * hi {
+            (x.ln() - r / (x * slope)).exp()
+        } else {
+            x - r / slope
+        };
         x = if slope.is_finite() && slope < 0.0 && newton > lo && newton < hi {
             newton
+        } else if lo < 1e-3 * hi {
+            (lo.max(TINY) * hi).sqrt()
         } else {
             0.5 * (lo + hi)
         };
