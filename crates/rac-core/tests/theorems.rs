@@ -47,7 +47,7 @@ fn theorem2_shannon_and_mix_are_never_sparse() {
         assert!(reg.can_be_sparse(), "{name}");
         let step = greedy_step(reg.as_ref(), &random_q(7, 10), 0.05).unwrap();
         assert!(
-            step.policy.iter().any(|p| *p == 0.0),
+            step.policy.contains(&0.0),
             "{name} should be sparse at lambda 0.05"
         );
     }

@@ -85,7 +85,7 @@ pub fn greedy_step_batch(
     if n_actions == 0 {
         return Err(GreedyError::EmptyQ);
     }
-    if q.len() % n_actions != 0 {
+    if !q.len().is_multiple_of(n_actions) {
         return Err(GreedyError::RaggedBatch {
             len: q.len(),
             n_actions,

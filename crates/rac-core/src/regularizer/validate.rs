@@ -101,6 +101,8 @@ const GRID: usize = 2000;
 /// points; a second difference of `f` above `1e-12 (1 + max|f|)` (convexity), or
 /// `f''(x) >= 0` at 3 consecutive grid points (not strict); Assumption 2 needs `|f(1e-12)| <= 1e-3` or
 /// `|f|` strictly decreasing towards 0 with `|f(1e-12)| <= |f(1e-4)| / 2`.
+// The negated comparisons are deliberate: a NaN must count as a violation.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError> {
     let mut violations = Vec::new();
     let uniform: Vec<f64> = (1..=GRID).map(|i| i as f64 / GRID as f64).collect();
