@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs what rac needs on a fresh Debian machine and is safe to run again:
 #  - system packages for the PNG plots (fontconfig, freetype, a font, pkg-config);
-#  - a Python venv in .venv with the reference solvers the tests compare against (CVXOPT).
+#  - a Python venv in .venv with the references the tests compare against (CVXOPT, Gymnasium);
+#  - MuJoCo: the C library from the `mujoco` wheel and Gymnasium's model files, copied into
+#    .mujoco/ (ignored by git) where the build (.cargo/config.toml) and the binaries (rpath) find it.
 # Nothing third-party is committed: everything comes from Debian's packages and PyPI.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -26,4 +28,14 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r tests/reference/requirements.txt
-echo "setup: done (.venv has $(.venv/bin/python -c 'import cvxopt; print("cvxopt", cvxopt.__version__)'))"
+
+# MuJoCo for rac-envs: copy (not link) the library so that the binaries' rpath does not depend on
+# the venv, and give it the unversioned name mujoco-rs's build script looks for.
+site="$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+mkdir -p .mujoco/lib .mujoco/assets
+cp -f "$site/mujoco/libmujoco.so.3.17.0" .mujoco/lib/
+ln -sf libmujoco.so.3.17.0 .mujoco/lib/libmujoco.so
+for xml in hopper.xml walker2d_v5.xml half_cheetah.xml ant.xml; do
+  cp -f "$site/gymnasium/envs/mujoco/assets/$xml" .mujoco/assets/
+done
+echo "setup: done (.venv: $(.venv/bin/python -c 'import cvxopt, gymnasium, mujoco; print("cvxopt", cvxopt.__version__, "gymnasium", gymnasium.__version__, "mujoco", mujoco.__version__)'); .mujoco: libmujoco.so.3.17.0 + 4 model files)"

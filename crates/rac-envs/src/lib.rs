@@ -1,1 +1,26 @@
-//! Gymnasium-style environments (MuJoCo, MinAtar, classic control): filled in by issue 3; nothing here yet.
+//! rac-envs: Gymnasium-style environments for rac.
+//!
+//! - [`Env`]: `reset(seed) -> (obs, info)`, `step(action) -> Step { obs, reward, terminated,
+//!   truncated, info }`, with terminated (inside the MDP) kept apart from truncated (time limit).
+//! - [`registry`]: [`make`] by name (`Hopper`, `Hopper-v5`, `Pendulum`, ...), with the time limit
+//!   applied as `gym.make` does, and [`make_unwrapped`] without it.
+//! - [`mujoco`] (cargo feature `mujoco`, on by default): Hopper, Walker2d, HalfCheetah and Ant v5
+//!   on the real MuJoCo 3.17.0 library, matching Gymnasium step for step.
+//! - [`classic`]: Pendulum-v1, CartPole-v1, MountainCarContinuous-v0 in pure Rust.
+//! - [`wrappers`], [`vec_env`], and [`checker`] (Gymnasium's env checker).
+
+pub mod checker;
+pub mod classic;
+pub mod env;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
+pub mod numpy;
+pub mod registry;
+pub mod seeding;
+pub mod spaces;
+pub mod vec_env;
+pub mod wrappers;
+
+pub use env::{Action, EnvError, EnvState, EpisodeStatistics, Env, Info, Obs, RewardTerms, Step};
+pub use registry::{make, make_unwrapped, EnvSpec, ENV_SPECS};
+pub use spaces::{BoxSpace, DType, Space};

@@ -1,0 +1,163 @@
+//! Environments by name, as `gym.make` does: `make("Hopper")` and `make("Hopper-v5")` give the
+//! same env, wrapped in its `TimeLimit`; an unknown name is an error listing the known ones with
+//! the nearest match.
+
+use crate::classic::{CartPole, MountainCarContinuous, Pendulum};
+use crate::env::{Env, EnvError};
+use crate::wrappers::TimeLimit;
+
+/// What builds an env.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnvKind {
+    Hopper,
+    Walker2d,
+    HalfCheetah,
+    Ant,
+    Pendulum,
+    CartPole,
+    MountainCarContinuous,
+}
+
+/// A registered environment (Gymnasium's `EnvSpec`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvSpec {
+    /// The versioned id, e.g. `Hopper-v5`.
+    pub id: &'static str,
+    /// The short name, e.g. `Hopper`.
+    pub name: &'static str,
+    pub kind: EnvKind,
+    /// The `TimeLimit` that [`make`] applies.
+    pub max_episode_steps: usize,
+    /// Gymnasium's `reward_threshold` ("solved"), where it defines one.
+    pub reward_threshold: Option<f64>,
+    /// Whether the env needs the `mujoco` feature and libmujoco.
+    pub needs_mujoco: bool,
+}
+
+const fn spec(id: &'static str, name: &'static str, kind: EnvKind, steps: usize, threshold: Option<f64>, mj: bool) -> EnvSpec {
+    EnvSpec { id, name, kind, max_episode_steps: steps, reward_threshold: threshold, needs_mujoco: mj }
+}
+
+/// Every registered environment.
+pub const ENV_SPECS: &[EnvSpec] = &[
+    spec("Hopper-v5", "Hopper", EnvKind::Hopper, 1000, Some(3800.0), true),
+    spec("Walker2d-v5", "Walker2d", EnvKind::Walker2d, 1000, None, true),
+    spec("HalfCheetah-v5", "HalfCheetah", EnvKind::HalfCheetah, 1000, Some(4800.0), true),
+    spec("Ant-v5", "Ant", EnvKind::Ant, 1000, Some(6000.0), true),
+    spec("Pendulum-v1", "Pendulum", EnvKind::Pendulum, 200, None, false),
+    spec("CartPole-v1", "CartPole", EnvKind::CartPole, 500, Some(475.0), false),
+    spec("MountainCarContinuous-v0", "MountainCarContinuous", EnvKind::MountainCarContinuous, 999, Some(90.0), false),
+];
+
+/// Finds a registered env by id or short name (case-insensitive).
+pub fn find(name: &str) -> Result<&'static EnvSpec, EnvError> {
+    let wanted = name.trim().to_ascii_lowercase();
+    ENV_SPECS
+        .iter()
+        .find(|s| s.id.to_ascii_lowercase() == wanted || s.name.to_ascii_lowercase() == wanted)
+        .ok_or_else(|| unknown(name))
+}
+
+fn unknown(name: &str) -> EnvError {
+    let candidates = ENV_SPECS.iter().flat_map(|s| [s.name, s.id]);
+    let suggestion = nearest(name, candidates).map_or(String::new(), |n| format!(" (did you mean '{n}'?)"));
+    let known = ENV_SPECS.iter().map(|s| format!("{} ({})", s.name, s.id)).collect::<Vec<_>>().join(", ");
+    EnvError::UnknownEnv { name: name.to_string(), suggestion, known }
+}
+
+/// The candidate closest to `name` in edit distance (case-insensitive), if any is close enough
+/// to be a plausible typo (distance at most a third of the longer name, and at least 3).
+pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let lower = name.to_ascii_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| (levenshtein(&lower, &c.to_ascii_lowercase()), c))
+        .min_by_key(|&(d, _)| d)
+        .filter(|&(d, c)| d <= (c.len().max(name.len()) / 3).max(3))
+        .map(|(_, c)| c)
+}
+
+/// The edit distance (insertions, deletions, substitutions) between two strings.
+pub fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The env without wrappers (Gymnasium's `env.unwrapped`): no time limit, steps go on after a
+/// termination.
+pub fn make_unwrapped(name: &str) -> Result<Box<dyn Env>, EnvError> {
+    let spec = find(name)?;
+    Ok(match spec.kind {
+        EnvKind::Pendulum => Box::new(Pendulum::new()),
+        EnvKind::CartPole => Box::new(CartPole::new()),
+        EnvKind::MountainCarContinuous => Box::new(MountainCarContinuous::new()),
+        EnvKind::Hopper | EnvKind::Walker2d | EnvKind::HalfCheetah | EnvKind::Ant => make_mujoco(spec)?,
+    })
+}
+
+#[cfg(feature = "mujoco")]
+fn make_mujoco(spec: &EnvSpec) -> Result<Box<dyn Env>, EnvError> {
+    use crate::mujoco::{MujocoEnv, Task};
+    let task = match spec.kind {
+        EnvKind::Hopper => Task::HOPPER,
+        EnvKind::Walker2d => Task::WALKER2D,
+        EnvKind::HalfCheetah => Task::HALF_CHEETAH,
+        _ => Task::ANT,
+    };
+    Ok(Box::new(MujocoEnv::new(task)?))
+}
+
+#[cfg(not(feature = "mujoco"))]
+fn make_mujoco(spec: &EnvSpec) -> Result<Box<dyn Env>, EnvError> {
+    Err(EnvError::Unsupported {
+        env: spec.id.to_string(),
+        what: "running without MuJoCo: this build has the `mujoco` cargo feature off. Run `bash scripts/setup.sh` \
+               (installs libmujoco and Gymnasium's model files), then build with default features"
+            .to_string(),
+    })
+}
+
+/// The env as `gym.make` gives it: wrapped in `TimeLimit(max_episode_steps)`.
+pub fn make(name: &str) -> Result<Box<dyn Env>, EnvError> {
+    let spec = find(name)?;
+    Ok(Box::new(TimeLimit::new(make_unwrapped(spec.id)?, spec.max_episode_steps)))
+}
+
+/// The envs this build can make (all but the MuJoCo ones without the `mujoco` feature).
+pub fn available() -> impl Iterator<Item = &'static EnvSpec> {
+    ENV_SPECS.iter().filter(|s| cfg!(feature = "mujoco") || !s.needs_mujoco)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_ids_resolve_and_typos_get_a_suggestion() {
+        assert_eq!(find("Hopper").unwrap().id, "Hopper-v5");
+        assert_eq!(find("hopper-v5").unwrap().id, "Hopper-v5");
+        assert_eq!(find("CartPole").unwrap().id, "CartPole-v1");
+        let msg = find("Hoper").unwrap_err().to_string();
+        assert!(msg.contains("did you mean 'Hopper'"), "{msg}");
+        assert!(msg.contains("Walker2d (Walker2d-v5)"), "{msg}");
+        let msg = find("Walker2d-v4").unwrap_err().to_string();
+        assert!(msg.contains("did you mean 'Walker2d-v5'"), "{msg}");
+        let msg = find("Breakout-v9999").unwrap_err().to_string();
+        assert!(!msg.contains("did you mean"), "{msg}");
+    }
+
+    #[test]
+    fn levenshtein_distances() {
+        assert_eq!(levenshtein("kitten", "sitting"), 3);
+        assert_eq!(levenshtein("", "abc"), 3);
+        assert_eq!(levenshtein("same", "same"), 0);
+    }
+}

@@ -1,0 +1,137 @@
+//! Observation and action spaces, as in Gymnasium's `spaces.Box` and `spaces.Discrete`.
+
+use rand::Rng;
+use serde::Serialize;
+
+/// The element type Gymnasium declares for a `Box` space. Values are always carried as `f64`;
+/// a `Float32` space promises that every value is exactly representable as an `f32` (Gymnasium's
+/// classic-control observations are `float32` arrays, its MuJoCo observations `float64`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DType {
+    Float32,
+    Float64,
+}
+
+/// A box `[low, high]` (bounds may be infinite) of the given shape, row-major.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoxSpace {
+    pub low: Vec<f64>,
+    pub high: Vec<f64>,
+    pub shape: Vec<usize>,
+    pub dtype: DType,
+}
+
+/// A space: `Box { low, high, shape }` or `Discrete(n)` (the integers `0..n`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type")]
+pub enum Space {
+    Box(BoxSpace),
+    Discrete { n: usize },
+}
+
+impl BoxSpace {
+    /// A box with the same bounds in every coordinate.
+    pub fn uniform(low: f64, high: f64, shape: &[usize], dtype: DType) -> Self {
+        let len = shape.iter().product();
+        BoxSpace { low: vec![low; len], high: vec![high; len], shape: shape.to_vec(), dtype }
+    }
+
+    /// A one-dimensional box from per-coordinate bounds.
+    pub fn from_bounds(low: Vec<f64>, high: Vec<f64>, dtype: DType) -> Self {
+        let shape = vec![low.len()];
+        BoxSpace { low, high, shape, dtype }
+    }
+
+    /// The number of scalars in one element (the product of the shape).
+    pub fn flat_dim(&self) -> usize {
+        self.shape.iter().product()
+    }
+
+    /// Whether `x` has the right length, every value lies in its bounds, and a `Float32` box's
+    /// values are exact `f32`s. NaN is never contained.
+    pub fn contains(&self, x: &[f64]) -> bool {
+        x.len() == self.flat_dim()
+            && x.iter().zip(self.low.iter().zip(&self.high)).all(|(&v, (&lo, &hi))| {
+                v >= lo && v <= hi && (self.dtype == DType::Float64 || f64::from(v as f32) == v)
+            })
+    }
+
+    /// A uniform sample, as Gymnasium's `Box.sample` does for finite bounds; an unbounded side
+    /// falls back to an exponential tail and a fully unbounded coordinate to a standard normal.
+    pub fn sample(&self, rng: &mut impl Rng) -> Vec<f64> {
+        use rand_distr::{Distribution, Exp1, StandardNormal};
+        let values = self.low.iter().zip(&self.high).map(|(&lo, &hi)| match (lo.is_finite(), hi.is_finite()) {
+            (true, true) => lo + (hi - lo) * rng.random::<f64>(),
+            (true, false) => lo + <Exp1 as Distribution<f64>>::sample(&Exp1, rng),
+            (false, true) => hi - <Exp1 as Distribution<f64>>::sample(&Exp1, rng),
+            (false, false) => StandardNormal.sample(rng),
+        });
+        let values: Vec<f64> = values.collect();
+        match self.dtype {
+            DType::Float64 => values,
+            // Bounds of a float32 box are float32 values, so the clamp keeps the sample exact.
+            DType::Float32 => self.clip(&values.iter().map(|&v| f64::from(v as f32)).collect::<Vec<_>>()),
+        }
+    }
+
+    /// Clip `x` into the box, coordinate by coordinate.
+    pub fn clip(&self, x: &[f64]) -> Vec<f64> {
+        x.iter().zip(self.low.iter().zip(&self.high)).map(|(&v, (&lo, &hi))| v.clamp(lo, hi)).collect()
+    }
+
+    /// Whether every bound is finite (needed to rescale actions).
+    pub fn is_bounded(&self) -> bool {
+        self.low.iter().chain(&self.high).all(|b| b.is_finite())
+    }
+}
+
+impl Space {
+    /// Whether `x` (a flat `f64` vector for a box, a single integer value for `Discrete`) is in
+    /// the space.
+    pub fn contains_obs(&self, x: &[f64]) -> bool {
+        match self {
+            Space::Box(b) => b.contains(x),
+            Space::Discrete { n } => x.len() == 1 && x[0] >= 0.0 && x[0] < *n as f64 && x[0].fract() == 0.0,
+        }
+    }
+
+    /// The number of scalars in one element (1 for `Discrete`).
+    pub fn flat_dim(&self) -> usize {
+        match self {
+            Space::Box(b) => b.flat_dim(),
+            Space::Discrete { .. } => 1,
+        }
+    }
+
+    /// The box, if this is one.
+    pub fn as_box(&self) -> Option<&BoxSpace> {
+        match self {
+            Space::Box(b) => Some(b),
+            Space::Discrete { .. } => None,
+        }
+    }
+
+    /// A short human-readable form, like Gymnasium's repr: `Box(-1.0, 1.0, (3,), float32)`.
+    pub fn describe(&self) -> String {
+        match self {
+            Space::Discrete { n } => format!("Discrete({n})"),
+            Space::Box(b) => {
+                let bound = |v: &[f64]| {
+                    if v.windows(2).all(|w| w[0] == w[1]) {
+                        v.first().map_or("[]".to_string(), |x| format!("{x}"))
+                    } else {
+                        format!("{v:?}")
+                    }
+                };
+                let shape: Vec<String> = b.shape.iter().map(|d| d.to_string()).collect();
+                let shape = if shape.len() == 1 { format!("({},)", shape[0]) } else { format!("({})", shape.join(", ")) };
+                let dtype = match b.dtype {
+                    DType::Float32 => "float32",
+                    DType::Float64 => "float64",
+                };
+                format!("Box({}, {}, {shape}, {dtype})", bound(&b.low), bound(&b.high))
+            }
+        }
+    }
+}
