@@ -1,6 +1,7 @@
 //! Shared by the crates' reference tests (`#[path = ".../tests/support/reference_python.rs"]`):
 //! the Python of the venv that `scripts/setup.sh` makes, which holds the reference
-//! implementations (CVXOPT, Gymnasium).
+//! implementations (CVXOPT, Gymnasium). Each test binary uses a subset of these helpers.
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 

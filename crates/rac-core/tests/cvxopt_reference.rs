@@ -8,20 +8,15 @@
 //! KKT property tests instead.
 
 mod common;
+#[path = "../../../tests/support/reference_python.rs"]
+mod reference_python;
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
+use reference_python::{python_or_skip, repo_root};
 use serde_json::{json, Value};
 
-fn python() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let venv = std::env::var_os("RAC_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv/bin/python"));
-    venv.exists().then_some(venv)
-}
 
 /// (spec, the reference script's description of the same phi)
 fn families() -> Vec<(&'static str, Value)> {
@@ -58,12 +53,7 @@ fn families() -> Vec<(&'static str, Value)> {
 
 #[test]
 fn greedy_step_matches_cvxopt() {
-    let Some(python) = python() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI needs the CVXOPT reference: run `bash scripts/setup.sh`"
-        );
-        eprintln!("SKIPPED: no .venv with cvxopt (run `bash scripts/setup.sh`)");
+    let Some(python) = python_or_skip("CVXOPT reference") else {
         return;
     };
     let mut cases = Vec::new();
@@ -86,7 +76,7 @@ fn greedy_step_matches_cvxopt() {
         }
     }
     let script =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference/greedy_cvxopt.py");
+        repo_root().join("tests/reference/greedy_cvxopt.py");
     let mut child = Command::new(&python)
         .arg(&script)
         .stdin(Stdio::piped())

@@ -117,11 +117,16 @@ impl Space {
         match self {
             Space::Discrete { n } => format!("Discrete({n})"),
             Space::Box(b) => {
+                // float32 bounds print as float32 (4.8, not 4.800000190734863), like NumPy does.
+                let num = |x: f64| match b.dtype {
+                    DType::Float32 => format!("{}", x as f32),
+                    DType::Float64 => format!("{x}"),
+                };
                 let bound = |v: &[f64]| {
                     if v.windows(2).all(|w| w[0] == w[1]) {
-                        v.first().map_or("[]".to_string(), |x| format!("{x}"))
+                        v.first().map_or("[]".to_string(), |&x| num(x))
                     } else {
-                        format!("{v:?}")
+                        format!("[{}]", v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", "))
                     }
                 };
                 let shape: Vec<String> = b.shape.iter().map(|d| d.to_string()).collect();

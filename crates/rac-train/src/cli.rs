@@ -20,6 +20,43 @@ pub enum Command {
         #[command(subcommand)]
         command: TabularCommand,
     },
+    /// Environments: list them (no subcommand), the random baseline, action replays.
+    Envs {
+        /// Print the list as JSON lines.
+        #[arg(long)]
+        json: bool,
+        #[command(subcommand)]
+        command: Option<EnvsCommand>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum EnvsCommand {
+    /// Uniform random policy: prints {"mean_return", "std_return", "mean_length", "std_length", "episodes"}.
+    Random {
+        /// Environment name, e.g. Hopper or Hopper-v5 (`rac-train envs` lists them).
+        #[arg(long)]
+        env: String,
+        #[arg(long, default_value_t = 10)]
+        episodes: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Replay a JSON list of actions on the unwrapped env; prints one JSON line per step
+    /// {"obs", "reward", "terminated", "truncated"}, continuing past terminations.
+    Rollout {
+        #[arg(long)]
+        env: String,
+        /// JSON list of actions: arrays of numbers (Box) or integers (Discrete).
+        #[arg(long)]
+        actions: PathBuf,
+        /// Start state: {"qpos": [...], "qvel": [...]} (MuJoCo) or {"state": [...]} (classic control).
+        #[arg(long)]
+        init_state: Option<PathBuf>,
+        /// Seed of the reset that precedes the replay.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -120,6 +157,13 @@ pub fn run(cli: Cli) -> Result<()> {
             TabularCommand::Greedy { reg, lambda, q } => crate::tabular::greedy(&reg, lambda, &q),
             TabularCommand::Solve(args) => crate::tabular::solve(&args),
             TabularCommand::Figures(args) => crate::tabular::figures::run(&args),
+        },
+        Command::Envs { json, command } => match command {
+            None => crate::envs::list(json),
+            Some(EnvsCommand::Random { env, episodes, seed }) => crate::envs::random_baseline(&env, episodes, seed),
+            Some(EnvsCommand::Rollout { env, actions, init_state, seed }) => {
+                crate::envs::rollout(&env, &actions, init_state.as_deref(), seed)
+            }
         },
     }
 }

@@ -1,9 +1,11 @@
 //! `rac-train`: the rac command line.
 //!
-//! Today it holds the tabular tools (`rac-train tabular greedy|solve|figures`); training of the
-//! deep agents (`--env Hopper --reg tsallis --lambda 0.1`) arrives with the agent issue.
+//! Today it holds the tabular tools (`rac-train tabular greedy|solve|figures`) and the env tools
+//! (`rac-train envs [random|rollout]`); training of the deep agents
+//! (`--env Hopper --reg tsallis --lambda 0.1`) arrives with the agent issue.
 
 mod cli;
+mod envs;
 mod tabular;
 
 use std::process::ExitCode;

@@ -10,6 +10,20 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use std::sync::Arc;
 
+/// MuJoCo appends every warning to `MUJOCO_LOG.TXT` in the working directory (Gymnasium's
+/// half_cheetah.xml triggers a harmless `settotalmass` deprecation warning); keep the console
+/// message (stderr) and drop the file.
+fn quiet_log_file() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let config = mujoco_rs::prelude::log_config().with_logto_file(false);
+        // SAFETY: runs once, before this crate loads its first model; rac's envs reach MuJoCo
+        // only through `MujocoEnv::new`, which passes here first, so no other thread reads the
+        // configuration while it is written.
+        unsafe { mujoco_rs::prelude::set_log_config(config) };
+    });
+}
+
 /// A MuJoCo locomotion env: `step` sets `ctrl = action`, runs `frame_skip` `mj_step`s, then
 /// `mj_rnePostConstraint` (for `cfrc_ext`), and computes observation, reward and termination with
 /// the [`Task`]'s rules; `dt = timestep * frame_skip`.
@@ -27,6 +41,7 @@ pub struct MujocoEnv {
 impl MujocoEnv {
     /// Loads the task's model from Gymnasium's XML (see [`super::assets_dir`]).
     pub fn new(task: Task) -> Result<Self, EnvError> {
+        quiet_log_file();
         let path = model_path(task.xml)?;
         let model = MjModel::from_xml(&path)
             .map_err(|e| EnvError::Mujoco(format!("MuJoCo could not load {}: {e}", path.display())))?;

@@ -54,7 +54,8 @@ impl RunningMeanStd {
     /// (Chan et al.'s parallel update, see the type's doc).
     pub fn update_from_moments(&mut self, batch_mean: &[f64], batch_var: &[f64], batch_count: f64) {
         let total = self.count + batch_count;
-        for ((m, v), (&bm, &bv)) in self.mean.iter_mut().zip(self.var.iter_mut()).zip(batch_mean.iter().zip(batch_var)) {
+        let batch = batch_mean.iter().zip(batch_var);
+        for ((m, v), (&bm, &bv)) in self.mean.iter_mut().zip(self.var.iter_mut()).zip(batch) {
             let delta = bm - *m;
             let m2 = *v * self.count + bv * batch_count + delta * delta * self.count * batch_count / total;
             *m += delta * batch_count / total;
@@ -138,9 +139,10 @@ impl<E: Env> NormalizeObservation<E> {
     /// Restores saved statistics; an error if their size does not match the observation size or
     /// they are not finite (variances non-negative, count positive).
     pub fn set_stats(&mut self, stats: RunningMeanStd) -> Result<(), EnvError> {
-        stats
-            .check(self.space.flat_dim())
-            .map_err(|reason| EnvError::InvalidState { env: self.env.id().to_string(), reason: format!("observation statistics: {reason}") })?;
+        stats.check(self.space.flat_dim()).map_err(|reason| EnvError::InvalidState {
+            env: self.env.id().to_string(),
+            reason: format!("observation statistics: {reason}"),
+        })?;
         self.rms = stats;
         Ok(())
     }
@@ -237,6 +239,12 @@ mod tests {
         (mean, var)
     }
 
+    /// The last of `samples`, normalized by hand: `(x - mean) / sqrt(var + 1e-8)`.
+    fn expected(samples: &[Obs], mean: &[f64], var: &[f64]) -> Vec<f64> {
+        let last = &samples[samples.len() - 1];
+        last.iter().zip(mean.iter().zip(var)).map(|(x, (m, v))| (x - m) / (v + 1e-8).sqrt()).collect()
+    }
+
     fn assert_close(what: &str, got: &[f64], want: &[f64]) {
         assert_eq!(got.len(), want.len(), "{what}");
         for (i, (g, w)) in got.iter().zip(want).enumerate() {
@@ -256,20 +264,19 @@ mod tests {
             let (mean, var) = direct(&seen);
             assert_close("mean", env.mean(), &mean);
             assert_close("var", env.var(), &var);
-            let want: Vec<f64> = seen[seen.len() - 1].iter().zip(mean.iter().zip(&var)).map(|(x, (m, v))| (x - m) / (v + 1e-8).sqrt()).collect();
-            assert_close("reset obs", &obs, &want);
+            assert_close("reset obs", &obs, &expected(&seen, &mean, &var));
             for _ in 0..4 {
                 let step = env.step(&act()).expect("valid action");
                 seen.push(raw.step(&act()).expect("valid action").obs);
                 let (mean, var) = direct(&seen);
                 assert_close("mean", env.mean(), &mean);
                 assert_close("var", env.var(), &var);
-                let want: Vec<f64> = seen[seen.len() - 1].iter().zip(mean.iter().zip(&var)).map(|(x, (m, v))| (x - m) / (v + 1e-8).sqrt()).collect();
-                assert_close("step obs", &step.obs, &want);
+                assert_close("step obs", &step.obs, &expected(&seen, &mean, &var));
             }
         }
         assert!((env.count() - (15.0 + RMS_INITIAL_COUNT)).abs() <= TOL);
-        assert_eq!(env.observation_space().as_box().map(|b| (b.shape.clone(), b.dtype, b.is_bounded())), Some((vec![3], DType::Float64, false)));
+        let space = env.observation_space().as_box().map(|b| (b.shape.clone(), b.dtype, b.is_bounded()));
+        assert_eq!(space, Some((vec![3], DType::Float64, false)));
     }
 
     #[test]

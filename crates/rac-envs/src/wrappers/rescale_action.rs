@@ -44,7 +44,8 @@ impl<E: Env> RescaleAction<E> {
         };
         if !(min_action.is_finite() && max_action.is_finite() && min_action < max_action) {
             return Err(unsupported(format!(
-                "RescaleAction to [{min_action}, {max_action}]: give finite bounds with min_action < max_action, e.g. -1 and 1"
+                "RescaleAction to [{min_action}, {max_action}]: \
+                 give finite bounds with min_action < max_action, e.g. -1 and 1"
             )));
         }
         let space = Space::Box(BoxSpace::uniform(min_action, max_action, &inner_box.shape, inner_box.dtype));
@@ -155,7 +156,8 @@ mod tests {
     #[test]
     fn rejects_discrete_unbounded_and_bad_bounds() {
         assert!(RescaleAction::new(CounterEnv::with_action_space(5, Space::Discrete { n: 3 }), -1.0, 1.0).is_err());
-        let unbounded = Space::Box(BoxSpace::from_bounds(vec![-1.0, f64::NEG_INFINITY], vec![1.0, 1.0], DType::Float32));
+        let low = vec![-1.0, f64::NEG_INFINITY];
+        let unbounded = Space::Box(BoxSpace::from_bounds(low, vec![1.0, 1.0], DType::Float32));
         assert!(RescaleAction::new(CounterEnv::with_action_space(5, unbounded), -1.0, 1.0).is_err());
         assert!(RescaleAction::new(CounterEnv::new(5), 1.0, 1.0).is_err());
         assert!(RescaleAction::new(CounterEnv::new(5), f64::NAN, 1.0).is_err());

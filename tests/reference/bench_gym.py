@@ -1,0 +1,83 @@
+"""Env-speed bench, Gymnasium side: single-env steps per second of the envs rac registers, as
+gym.make(id) builds them, under env.action_space.sample() actions (seeded), resetting whenever
+an episode is terminated or truncated. Sampling the action is part of the timed loop. It is the
+same loop, step counts, repeats and JSON format as rac's `benches/envs.rs`:
+
+  each env is warmed up (a tenth of the steps), then 20k steps (MuJoCo) or 200k steps (classic
+  control) are timed --repeats times (default 5); --quick takes 10x fewer steps.
+  JSON: [{"env", "steps_per_s_median", "steps_per_s_best", "repeats", "steps"}]
+
+usage: .venv/bin/python tests/reference/bench_gym.py [--json PATH] [--repeats N] [--quick]
+(scripts/bench_envs.sh runs both benches and prints the comparison)
+"""
+
+import argparse
+import json
+import os
+import statistics
+import time
+
+import gymnasium as gym
+
+SEED = 0
+MUJOCO = ["Hopper-v5", "Walker2d-v5", "HalfCheetah-v5", "Ant-v5"]
+CLASSIC = ["Pendulum-v1", "CartPole-v1", "MountainCarContinuous-v0"]
+
+
+def bench_env(env_id, steps, repeats):
+    env = gym.make(env_id)
+    env.reset(seed=SEED)
+    env.action_space.seed(SEED)
+
+    def timed(n):
+        start = time.perf_counter()
+        for _ in range(n):
+            _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            if terminated or truncated:
+                env.reset()
+        return n / (time.perf_counter() - start)
+
+    timed(steps // 10)  # warm-up
+    rates = [timed(steps) for _ in range(repeats)]
+    env.close()
+    return {
+        "env": env_id,
+        "steps_per_s_median": statistics.median(rates),
+        "steps_per_s_best": max(rates),
+        "repeats": repeats,
+        "steps": steps,
+    }
+
+
+def positive_int(text):
+    value = int(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text}")
+    return value
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--json", help="write the results to this JSON file")
+    parser.add_argument("--repeats", type=positive_int, default=5)
+    parser.add_argument("--quick", action="store_true", help="10x fewer steps")
+    args = parser.parse_args()
+
+    print(f"Gymnasium {gym.__version__} env bench: {args.repeats} repeat(s){', quick' if args.quick else ''}")
+    print(f"{'env':<26} {'steps':>8} {'median step/s':>14} {'best step/s':>14}")
+    results = []
+    for env_id in MUJOCO + CLASSIC:
+        steps = 20_000 if env_id in MUJOCO else 200_000
+        r = bench_env(env_id, steps // 10 if args.quick else steps, args.repeats)
+        print(f"{r['env']:<26} {r['steps']:>8} {r['steps_per_s_median']:>14.0f} {r['steps_per_s_best']:>14.0f}")
+        results.append(r)
+    if args.json:
+        os.makedirs(os.path.dirname(args.json) or ".", exist_ok=True)
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=2)
+            f.write("\n")
+        print(f"wrote {args.json}")
+
+
+if __name__ == "__main__":
+    main()
