@@ -1,10 +1,14 @@
 //! Build script shared by the crates whose binaries link MuJoCo (`build = "../../build/mujoco_link.rs"`).
 //!
-//! mujoco-rs links `libmujoco.so` from `MUJOCO_DYNAMIC_LINK_DIR` (set to `.mujoco/lib` by
-//! `.cargo/config.toml`; `bash scripts/setup.sh` puts the library there) but adds no rpath, so
-//! this script adds one: the binaries find `libmujoco.so.3.17.0` without `LD_LIBRARY_PATH`.
-//! With the package's `mujoco` feature on and the library missing, it stops the build with a
-//! message that names the fix instead of mujoco-rs's build-script panic.
+//! It does the linking that mujoco-rs's build script would do (that one is skipped through
+//! `DOCS_RS`, see `.cargo/config.toml`), plus what mujoco-rs lacks:
+//! - with the package's `mujoco` feature on and `libmujoco.so` in `MUJOCO_DYNAMIC_LINK_DIR`
+//!   (`.mujoco/lib`, filled by `bash scripts/setup.sh`): link it and add an rpath, so the binaries
+//!   find `libmujoco.so.3.17.0` at run time without `LD_LIBRARY_PATH`;
+//! - with the feature on and the library missing: stop the build with a message that names the
+//!   fix (run the setup, or build without the `mujoco` feature), not a panic;
+//! - with the feature off: nothing, unless the library is there, in which case only the
+//!   (harmless) rpath is added, for binaries that get MuJoCo through feature unification.
 
 use std::path::PathBuf;
 
@@ -15,17 +19,23 @@ fn main() {
     if let Some(lib) = &lib {
         println!("cargo::rerun-if-changed={}", lib.display());
     }
-    let found = lib.as_ref().is_some_and(|l| l.exists());
-    if found {
-        // Harmless when nothing links MuJoCo; needed whenever feature unification pulls it in.
-        let dir = dir.expect("found implies a directory");
-        println!("cargo::rustc-link-arg=-Wl,-rpath,{}", dir.display());
-    } else if std::env::var_os("CARGO_FEATURE_MUJOCO").is_some() {
-        let place = dir.map_or("(MUJOCO_DYNAMIC_LINK_DIR is not set)".to_string(), |d| d.display().to_string());
-        println!(
-            "cargo::error=MuJoCo is not installed: no libmujoco.so in {place}. \
-             Run `bash scripts/setup.sh` (it installs the `mujoco` wheel and copies libmujoco into .mujoco/lib), \
-             or build without MuJoCo: `cargo test --workspace --no-default-features`."
-        );
+    let wanted = std::env::var_os("CARGO_FEATURE_MUJOCO").is_some();
+    match (dir, lib.is_some_and(|l| l.is_file())) {
+        (Some(dir), true) => {
+            if wanted {
+                println!("cargo::rustc-link-search=native={}", dir.display());
+                println!("cargo::rustc-link-lib=dylib=mujoco");
+            }
+            println!("cargo::rustc-link-arg=-Wl,-rpath,{}", dir.display());
+        }
+        (dir, _) if wanted => {
+            let place = dir.map_or("(MUJOCO_DYNAMIC_LINK_DIR is not set)".to_string(), |d| d.display().to_string());
+            println!(
+                "cargo::error=MuJoCo is not installed: no libmujoco.so in {place}. \
+                 Run `bash scripts/setup.sh` (it installs the `mujoco` wheel and copies libmujoco into .mujoco/lib), \
+                 or build without MuJoCo: `cargo test --workspace --no-default-features`."
+            );
+        }
+        _ => {}
     }
 }

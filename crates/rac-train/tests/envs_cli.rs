@@ -21,13 +21,17 @@ fn envs_lists_every_registered_env_with_its_spaces() {
     let text = stdout(&rac(&["envs", "--json"]));
     let rows: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).expect("a JSON line")).collect();
     let ids: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
+    // Without the `mujoco` feature the MuJoCo envs are still listed, as unavailable.
     for id in ["Hopper-v5", "Walker2d-v5", "HalfCheetah-v5", "Ant-v5", "Pendulum-v1", "CartPole-v1", "MountainCarContinuous-v0"] {
         assert!(ids.contains(&id), "{id} missing from {ids:?}");
     }
     let cartpole = rows.iter().find(|r| r["id"] == "CartPole-v1").unwrap();
     assert_eq!(cartpole["action_space"]["n"], 2);
     let table = stdout(&rac(&["envs"]));
-    assert!(table.contains("Box(-1, 1, (3,), float32)") && table.contains("Discrete(2)"), "{table}");
+    assert!(table.contains("Box(-2, 2, (1,), float32)") && table.contains("Discrete(2)"), "{table}");
+    if cfg!(feature = "mujoco") {
+        assert!(table.contains("Box(-inf, inf, (11,), float64)") && table.contains("Box(-1, 1, (3,), float32)"), "{table}");
+    }
 }
 
 #[test]
@@ -97,6 +101,7 @@ fn rollout_matches_gymnasium_on_cartpole() {
     rollout_matches_gymnasium("CartPole-v1", 100);
 }
 
+#[cfg(feature = "mujoco")]
 #[test]
 fn rollout_matches_gymnasium_on_hopper() {
     rollout_matches_gymnasium("Hopper-v5", 200);

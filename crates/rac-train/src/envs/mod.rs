@@ -42,7 +42,7 @@ pub fn list(as_json: bool) -> Result<()> {
         }
     }
     if available().count() < ENV_SPECS.len() && !as_json {
-        println!("(MuJoCo envs need the `mujoco` feature: run `bash scripts/setup.sh`, then build with default features)");
+        println!("(the MuJoCo envs need the `mujoco` cargo feature: run `bash scripts/setup.sh`, then build with default features)");
     }
     Ok(())
 }
