@@ -34,11 +34,7 @@ pub struct CartPole {
     act_space: Space,
 }
 
-impl Default for CartPole {
-    fn default() -> Self {
-        Self::new()
-    }
-}
+default_from_new!(CartPole);
 
 impl CartPole {
     pub fn new() -> Self {
@@ -54,15 +50,7 @@ impl CartPole {
 }
 
 impl Env for CartPole {
-    fn id(&self) -> &str {
-        "CartPole-v1"
-    }
-    fn observation_space(&self) -> &Space {
-        &self.obs_space
-    }
-    fn action_space(&self) -> &Space {
-        &self.act_space
-    }
+    id_and_spaces!("CartPole-v1");
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let rng = self.seeder.reset(seed);
         let s: [f64; 4] = std::array::from_fn(|_| rng.random_range(-0.05..0.05));

@@ -30,11 +30,7 @@ pub struct MountainCarContinuous {
     act_space: Space,
 }
 
-impl Default for MountainCarContinuous {
-    fn default() -> Self {
-        Self::new()
-    }
-}
+default_from_new!(MountainCarContinuous);
 
 impl MountainCarContinuous {
     pub fn new() -> Self {
@@ -57,15 +53,7 @@ impl MountainCarContinuous {
 }
 
 impl Env for MountainCarContinuous {
-    fn id(&self) -> &str {
-        "MountainCarContinuous-v0"
-    }
-    fn observation_space(&self) -> &Space {
-        &self.obs_space
-    }
-    fn action_space(&self) -> &Space {
-        &self.act_space
-    }
+    id_and_spaces!("MountainCarContinuous-v0");
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let rng = self.seeder.reset(seed);
         let s = [rng.random_range(-0.6..-0.4), 0.0];

@@ -25,11 +25,7 @@ pub struct Pendulum {
     act_space: Space,
 }
 
-impl Default for Pendulum {
-    fn default() -> Self {
-        Self::new()
-    }
-}
+default_from_new!(Pendulum);
 
 impl Pendulum {
     pub fn new() -> Self {
@@ -52,15 +48,7 @@ fn angle_normalize(x: f64) -> f64 {
 }
 
 impl Env for Pendulum {
-    fn id(&self) -> &str {
-        "Pendulum-v1"
-    }
-    fn observation_space(&self) -> &Space {
-        &self.obs_space
-    }
-    fn action_space(&self) -> &Space {
-        &self.act_space
-    }
+    id_and_spaces!("Pendulum-v1");
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let rng = self.seeder.reset(seed);
         let s = [rng.random_range(-PI..PI), rng.random_range(-1.0..1.0)];

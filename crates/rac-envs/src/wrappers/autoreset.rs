@@ -1,7 +1,6 @@
 //! `AutoReset`: resets the env when an episode ends, in one of Gymnasium's two autoreset modes.
 
-use crate::env::{Action, Env, EnvError, EnvState, Info, Obs, Step};
-use crate::spaces::Space;
+use crate::env::{Action, Env, EnvError, Info, Obs, Step};
 use serde::{Deserialize, Serialize};
 
 /// When and how [`AutoReset`] starts the next episode.
@@ -54,15 +53,7 @@ impl<E: Env> AutoReset<E> {
         self.mode
     }
 
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-    pub fn inner_mut(&mut self) -> &mut E {
-        &mut self.env
-    }
-    pub fn into_inner(self) -> E {
-        self.env
-    }
+    inner_accessors!();
 }
 
 /// Same-step autoreset of `step`, which `env` just returned: on a done step (that the env did not
@@ -77,15 +68,7 @@ pub(crate) fn same_step_autoreset<E: Env + ?Sized>(env: &mut E, mut step: Step) 
 }
 
 impl<E: Env> Env for AutoReset<E> {
-    fn id(&self) -> &str {
-        self.env.id()
-    }
-    fn observation_space(&self) -> &Space {
-        self.env.observation_space()
-    }
-    fn action_space(&self) -> &Space {
-        self.env.action_space()
-    }
+    forward_env!(id, observation_space, action_space, set_state, max_episode_steps);
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.needs_reset = false;
         self.env.reset(seed)
@@ -107,12 +90,6 @@ impl<E: Env> Env for AutoReset<E> {
                 Ok(step)
             }
         }
-    }
-    fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
-        self.env.set_state(state)
-    }
-    fn max_episode_steps(&self) -> Option<usize> {
-        self.env.max_episode_steps()
     }
 }
 

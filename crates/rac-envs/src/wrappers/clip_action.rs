@@ -1,6 +1,6 @@
 //! `ClipAction`: clips continuous actions into the env's `Box` (Gymnasium's `ClipAction`).
 
-use crate::env::{continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step};
+use crate::env::{continuous_action, Action, Env, EnvError, Step};
 use crate::spaces::{BoxSpace, Space};
 
 /// Clips every continuous action into the inner env's action box, coordinate by coordinate,
@@ -25,30 +25,14 @@ impl<E: Env> ClipAction<E> {
         ClipAction { env, space }
     }
 
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-    pub fn inner_mut(&mut self) -> &mut E {
-        &mut self.env
-    }
-    pub fn into_inner(self) -> E {
-        self.env
-    }
+    inner_accessors!();
 }
 
 impl<E: Env> Env for ClipAction<E> {
-    fn id(&self) -> &str {
-        self.env.id()
-    }
-    fn observation_space(&self) -> &Space {
-        self.env.observation_space()
-    }
+    forward_env!(id, observation_space, reset, set_state, max_episode_steps);
     /// `Box(-inf, inf)` of the inner shape and dtype (the inner space if it is `Discrete`).
     fn action_space(&self) -> &Space {
         &self.space
-    }
-    fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
-        self.env.reset(seed)
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
         match self.env.action_space() {
@@ -59,12 +43,6 @@ impl<E: Env> Env for ClipAction<E> {
             }
             Space::Discrete { .. } => self.env.step(action),
         }
-    }
-    fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
-        self.env.set_state(state)
-    }
-    fn max_episode_steps(&self) -> Option<usize> {
-        self.env.max_episode_steps()
     }
 }
 

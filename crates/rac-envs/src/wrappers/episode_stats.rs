@@ -1,7 +1,6 @@
 //! `RecordEpisodeStatistics`: the return, length and duration of each episode, in `info.episode`.
 
-use crate::env::{Action, Env, EnvError, EnvState, EpisodeStatistics, Info, Obs, Step};
-use crate::spaces::Space;
+use crate::env::{Action, Env, EnvError, EpisodeStatistics, Info, Obs, Step};
 use std::time::Instant;
 
 /// Accumulates the undiscounted return and the length of the current episode, and on the step
@@ -47,15 +46,7 @@ impl<E: Env> RecordEpisodeStatistics<E> {
         self.episode_count
     }
 
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-    pub fn inner_mut(&mut self) -> &mut E {
-        &mut self.env
-    }
-    pub fn into_inner(self) -> E {
-        self.env
-    }
+    inner_accessors!();
 
     fn restart(&mut self) {
         self.episode_return = 0.0;
@@ -65,15 +56,7 @@ impl<E: Env> RecordEpisodeStatistics<E> {
 }
 
 impl<E: Env> Env for RecordEpisodeStatistics<E> {
-    fn id(&self) -> &str {
-        self.env.id()
-    }
-    fn observation_space(&self) -> &Space {
-        self.env.observation_space()
-    }
-    fn action_space(&self) -> &Space {
-        self.env.action_space()
-    }
+    forward_env!(id, observation_space, action_space, set_state, max_episode_steps);
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let out = self.env.reset(seed);
         self.restart();
@@ -93,12 +76,6 @@ impl<E: Env> Env for RecordEpisodeStatistics<E> {
             self.restart();
         }
         Ok(step)
-    }
-    fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
-        self.env.set_state(state)
-    }
-    fn max_episode_steps(&self) -> Option<usize> {
-        self.env.max_episode_steps()
     }
 }
 

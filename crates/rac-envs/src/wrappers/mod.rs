@@ -4,6 +4,81 @@
 //! A typical training stack, innermost first, as `gymnasium.make` plus the usual extras builds it:
 //! `TimeLimit` -> `RecordEpisodeStatistics` -> `RescaleAction` / `ClipAction` ->
 //! `NormalizeObservation` -> `AutoReset`.
+//!
+//! Every wrapper keeps the wrapped env in a field named `env`; the two macros below write the
+//! code that is the same in all of them. They are defined before the `mod` lines so that the
+//! wrapper modules can use them.
+
+/// Generates the accessors of a wrapper whose wrapped env is the field `env`, for use inside
+/// `impl<E: Env> Wrapper<E> { ... }`:
+///
+/// - `pub fn inner(&self) -> &E`
+/// - `pub fn inner_mut(&mut self) -> &mut E`
+/// - `pub fn into_inner(self) -> E`
+macro_rules! inner_accessors {
+    () => {
+        /// The wrapped env.
+        pub fn inner(&self) -> &E {
+            &self.env
+        }
+        /// The wrapped env, mutably.
+        pub fn inner_mut(&mut self) -> &mut E {
+            &mut self.env
+        }
+        /// Unwraps one layer, giving the wrapped env back.
+        pub fn into_inner(self) -> E {
+            self.env
+        }
+    };
+}
+
+/// Generates, inside `impl<E: Env> Env for Wrapper<E> { ... }`, the named `Env` methods as plain
+/// pass-throughs to the wrapped env `self.env`. List only the methods the wrapper does not
+/// change; write the others out by hand next to the invocation. Accepted names:
+///
+/// - `id` -> `self.env.id()`
+/// - `observation_space` -> `self.env.observation_space()`
+/// - `action_space` -> `self.env.action_space()`
+/// - `reset` -> `self.env.reset(seed)`
+/// - `set_state` -> `self.env.set_state(state)`
+/// - `max_episode_steps` -> `self.env.max_episode_steps()`
+///
+/// For example `forward_env!(id, observation_space, set_state, max_episode_steps);`.
+macro_rules! forward_env {
+    ($($method:ident),+ $(,)?) => {
+        $(forward_env!(@one $method);)+
+    };
+    (@one id) => {
+        fn id(&self) -> &str {
+            self.env.id()
+        }
+    };
+    (@one observation_space) => {
+        fn observation_space(&self) -> &$crate::spaces::Space {
+            self.env.observation_space()
+        }
+    };
+    (@one action_space) => {
+        fn action_space(&self) -> &$crate::spaces::Space {
+            self.env.action_space()
+        }
+    };
+    (@one reset) => {
+        fn reset(&mut self, seed: Option<u64>) -> ($crate::env::Obs, $crate::env::Info) {
+            self.env.reset(seed)
+        }
+    };
+    (@one set_state) => {
+        fn set_state(&mut self, state: &$crate::env::EnvState) -> Result<$crate::env::Obs, $crate::env::EnvError> {
+            self.env.set_state(state)
+        }
+    };
+    (@one max_episode_steps) => {
+        fn max_episode_steps(&self) -> Option<usize> {
+            self.env.max_episode_steps()
+        }
+    };
+}
 
 mod autoreset;
 mod clip_action;

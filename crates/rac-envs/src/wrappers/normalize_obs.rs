@@ -161,15 +161,7 @@ impl<E: Env> NormalizeObservation<E> {
         self.rms.normalize(obs, NORMALIZE_EPSILON)
     }
 
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-    pub fn inner_mut(&mut self) -> &mut E {
-        &mut self.env
-    }
-    pub fn into_inner(self) -> E {
-        self.env
-    }
+    inner_accessors!();
 
     fn observe(&mut self, obs: &[f64]) -> Obs {
         if self.update {
@@ -180,15 +172,10 @@ impl<E: Env> NormalizeObservation<E> {
 }
 
 impl<E: Env> Env for NormalizeObservation<E> {
-    fn id(&self) -> &str {
-        self.env.id()
-    }
+    forward_env!(id, action_space, max_episode_steps);
     /// The unbounded `Float64` box of the inner shape.
     fn observation_space(&self) -> &Space {
         &self.space
-    }
-    fn action_space(&self) -> &Space {
-        self.env.action_space()
     }
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let (obs, info) = self.env.reset(seed);
@@ -205,9 +192,6 @@ impl<E: Env> Env for NormalizeObservation<E> {
     fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
         let obs = self.env.set_state(state)?;
         Ok(self.normalize(&obs))
-    }
-    fn max_episode_steps(&self) -> Option<usize> {
-        self.env.max_episode_steps()
     }
 }
 

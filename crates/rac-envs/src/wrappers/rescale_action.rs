@@ -1,7 +1,7 @@
 //! `RescaleAction`: the agent acts in `[min_action, max_action]` (typically `[-1, 1]`), the env in
 //! its own `Box` bounds (Gymnasium's `RescaleAction`).
 
-use crate::env::{continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step};
+use crate::env::{continuous_action, Action, Env, EnvError, Step};
 use crate::spaces::{BoxSpace, Space};
 
 /// Maps an action from the box `[min_action, max_action]^d` affinely onto the inner env's box
@@ -68,41 +68,19 @@ impl<E: Env> RescaleAction<E> {
         self.inner_box.clip(&mapped)
     }
 
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-    pub fn inner_mut(&mut self) -> &mut E {
-        &mut self.env
-    }
-    pub fn into_inner(self) -> E {
-        self.env
-    }
+    inner_accessors!();
 }
 
 impl<E: Env> Env for RescaleAction<E> {
-    fn id(&self) -> &str {
-        self.env.id()
-    }
-    fn observation_space(&self) -> &Space {
-        self.env.observation_space()
-    }
+    forward_env!(id, observation_space, reset, set_state, max_episode_steps);
     /// The box `[min_action, max_action]` with the inner shape and dtype.
     fn action_space(&self) -> &Space {
         &self.space
-    }
-    fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
-        self.env.reset(seed)
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
         let a = continuous_action(self.env.id(), &self.space, action)?;
         let env_action = Action::Continuous(self.rescale(a));
         self.env.step(&env_action)
-    }
-    fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
-        self.env.set_state(state)
-    }
-    fn max_episode_steps(&self) -> Option<usize> {
-        self.env.max_episode_steps()
     }
 }
 

@@ -1,7 +1,6 @@
 //! `TimeLimit`: truncates episodes after a fixed number of steps (Gymnasium's `TimeLimit`).
 
-use crate::env::{Action, Env, EnvError, EnvState, Info, Obs, Step};
-use crate::spaces::Space;
+use crate::env::{Action, Env, EnvError, Info, Obs, Step};
 
 /// Ends every episode after `max_episode_steps` steps by setting `truncated = true`.
 ///
@@ -28,27 +27,12 @@ impl<E: Env> TimeLimit<E> {
         self.elapsed_steps
     }
 
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-    pub fn inner_mut(&mut self) -> &mut E {
-        &mut self.env
-    }
-    pub fn into_inner(self) -> E {
-        self.env
-    }
+    inner_accessors!();
 }
 
 impl<E: Env> Env for TimeLimit<E> {
-    fn id(&self) -> &str {
-        self.env.id()
-    }
-    fn observation_space(&self) -> &Space {
-        self.env.observation_space()
-    }
-    fn action_space(&self) -> &Space {
-        self.env.action_space()
-    }
+    // `set_state` leaves the step count alone (as Gymnasium's `set_state` on the unwrapped env).
+    forward_env!(id, observation_space, action_space, set_state);
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.elapsed_steps = 0;
         self.env.reset(seed)
@@ -61,10 +45,6 @@ impl<E: Env> Env for TimeLimit<E> {
         }
         Ok(step)
     }
-    /// Forwarded; the step count is left alone (as Gymnasium's `set_state` on the unwrapped env).
-    fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
-        self.env.set_state(state)
-    }
     /// This wrapper's limit.
     fn max_episode_steps(&self) -> Option<usize> {
         Some(self.max_episode_steps)
@@ -74,6 +54,7 @@ impl<E: Env> Env for TimeLimit<E> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::env::EnvState;
     use crate::wrappers::test_env::CounterEnv;
 
     fn act() -> Action {
