@@ -1,1 +1,17 @@
-//! RAC agents (twin-Q actor-critic over any regularizer): filled in by issue 4; nothing here yet.
+//! rac-agent: the building blocks of RAC, the regularized actor-critic of Li, Yang and Zhang
+//! (NeurIPS 2019), Section 4 / Algorithm 1, on Burn (the backend is a run-time `Device`).
+//!
+//! - [`mlp`]: the MLP used by actors and critics.
+//! - [`actor`]: the tanh-Gaussian reparameterized actor for continuous actions.
+//! - [`critic`]: twin Q networks (the caller takes the min).
+//! - [`losses`]: the critic target and the two losses as pure functions of tensors.
+//! - [`polyak`]: Polyak averaging of target networks.
+//!
+//! Status: the training step (optimizers, temperature, the agent struct) and the discrete
+//! head arrive with the rest of issue 4.
+
+pub mod actor;
+pub mod critic;
+pub mod losses;
+pub mod mlp;
+pub mod polyak;

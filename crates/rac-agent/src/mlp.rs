@@ -1,0 +1,45 @@
+//! A multilayer perceptron with ReLU between layers (SAC's 256-256 networks).
+
+use burn::module::Module;
+use burn::nn::{Linear, LinearConfig};
+use burn::tensor::activation::relu;
+use burn::tensor::{Device, Tensor};
+use serde::{Deserialize, Serialize};
+
+/// The shape of an [`Mlp`]: `input -> hidden[0] -> ... -> output`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MlpConfig {
+    pub input: usize,
+    pub hidden: Vec<usize>,
+    pub output: usize,
+}
+
+impl MlpConfig {
+    pub fn new(input: usize, hidden: &[usize], output: usize) -> Self {
+        MlpConfig { input, hidden: hidden.to_vec(), output }
+    }
+
+    /// Builds the network on `device` (Burn's default Kaiming-uniform initialization).
+    pub fn init(&self, device: &Device) -> Mlp {
+        let sizes: Vec<usize> = std::iter::once(self.input).chain(self.hidden.iter().copied()).chain([self.output]).collect();
+        let layers = sizes.windows(2).map(|w| LinearConfig::new(w[0], w[1]).init(device)).collect();
+        Mlp { layers }
+    }
+}
+
+/// Linear layers with ReLU after every layer but the last.
+#[derive(Module, Debug)]
+pub struct Mlp {
+    layers: Vec<Linear>,
+}
+
+impl Mlp {
+    /// `[batch, input] -> [batch, output]`.
+    pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        let last = self.layers.len() - 1;
+        self.layers.iter().enumerate().fold(x, |h, (i, layer)| {
+            let h = layer.forward(h);
+            if i < last { relu(h) } else { h }
+        })
+    }
+}
