@@ -62,6 +62,11 @@ impl TanhGaussianActor {
         self.distribution(obs).0.tanh()
     }
 
+    /// [`Self::deterministic`] through a gradient-free copy (`valid()`), for acting.
+    pub fn valid_deterministic(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.valid().deterministic(obs)
+    }
+
     pub fn act_dim(&self) -> usize {
         self.act_dim
     }

@@ -11,6 +11,7 @@
 //! head arrive with the rest of issue 4.
 
 pub mod actor;
+pub mod continuous;
 pub mod critic;
 pub mod losses;
 pub mod mlp;

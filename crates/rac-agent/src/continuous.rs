@@ -1,0 +1,130 @@
+//! One RAC learner step for continuous actions (Algorithm 1 of the paper, as SAC implements it):
+//! a critic step on `L_Q = sum_i E[(Q_i(s, a) - y)^2]`, an actor step on
+//! `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]`, then Polyak averaging of the target critics.
+//! The learner lives on an autodiff device; target critics and acting use `valid()` copies.
+
+use crate::actor::TanhGaussianActor;
+use crate::critic::TwinQ;
+use crate::losses::{actor_loss, critic_loss, critic_target};
+use crate::polyak::polyak_update;
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::{Device, Tensor};
+use rac_core::SharedRegularizer;
+use serde::{Deserialize, Serialize};
+
+/// Hyperparameters of the learner (SAC's published defaults).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RacConfig {
+    /// Discount `gamma`.
+    pub gamma: f64,
+    /// Polyak coefficient `tau` of the target critics.
+    pub tau: f64,
+    /// Adam learning rate of actor and critics.
+    pub lr: f64,
+    /// Hidden sizes of actor and critics.
+    pub hidden: Vec<usize>,
+}
+
+impl Default for RacConfig {
+    fn default() -> Self {
+        RacConfig { gamma: 0.99, tau: 0.005, lr: 3e-4, hidden: vec![256, 256] }
+    }
+}
+
+/// A minibatch on the learner's (autodiff) device. `terminated` is 1 for a terminal transition
+/// (no bootstrap) and 0 otherwise, including time-limit truncations.
+#[derive(Debug, Clone)]
+pub struct Batch {
+    pub obs: Tensor<2>,
+    pub action: Tensor<2>,
+    pub reward: Tensor<1>,
+    pub next_obs: Tensor<2>,
+    pub terminated: Tensor<1>,
+}
+
+/// What one update measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct UpdateMetrics {
+    pub critic_loss: f64,
+    pub actor_loss: f64,
+    pub q_mean: f64,
+    pub lambda: f64,
+}
+
+/// A loss or value that is not finite: training must stop.
+#[derive(Debug, thiserror::Error)]
+#[error("{what} is not finite ({value}); the last finite parameters are kept")]
+pub struct NonFinite {
+    pub what: &'static str,
+    pub value: f64,
+}
+
+fn scalar(t: Tensor<1>) -> f64 {
+    t.into_data().convert::<f64>().try_to_vec::<f64>().ok().and_then(|v| v.first().copied()).unwrap_or(f64::NAN)
+}
+
+fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
+    if value.is_finite() { Ok(value) } else { Err(NonFinite { what, value }) }
+}
+
+/// The continuous-action RAC learner.
+pub struct ContinuousRac {
+    pub actor: TanhGaussianActor,
+    pub critic: TwinQ,
+    pub critic_target: TwinQ,
+    actor_opt: ModuleOptimizer,
+    critic_opt: ModuleOptimizer,
+    pub reg: SharedRegularizer,
+    pub lambda: f64,
+    pub config: RacConfig,
+}
+
+impl ContinuousRac {
+    /// Builds the networks on `device` (an autodiff device, e.g. `Device::flex().autodiff()`).
+    pub fn new(obs_dim: usize, act_dim: usize, reg: SharedRegularizer, lambda: f64, config: RacConfig, device: &Device) -> Self {
+        let actor = TanhGaussianActor::new(obs_dim, act_dim, &config.hidden, device);
+        let critic = TwinQ::new(obs_dim, act_dim, &config.hidden, device);
+        let critic_target = critic.valid();
+        ContinuousRac {
+            actor,
+            critic,
+            critic_target,
+            actor_opt: AdamConfig::new().init(),
+            critic_opt: AdamConfig::new().init(),
+            reg,
+            lambda,
+            config,
+        }
+    }
+
+    /// One gradient step of the critics and the actor, then the target update.
+    /// On a non-finite loss nothing is changed and the error says which loss.
+    pub fn update(&mut self, batch: &Batch) -> Result<UpdateMetrics, NonFinite> {
+        let (gamma, lambda, lr) = (self.config.gamma, self.lambda, self.config.lr);
+        // Critic target from the target critics and a fresh a' ~ pi(.|s') (no gradients).
+        let actor_now = self.actor.valid();
+        let next_obs = batch.next_obs.clone().inner();
+        let next = actor_now.sample(next_obs.clone());
+        let next_q_min = self.critic_target.min_q(next_obs, next.action);
+        let y = critic_target(batch.reward.clone().inner(), batch.terminated.clone().inner(), next_q_min, next.log_prob, self.reg.as_ref(), lambda, gamma);
+        let (q1, q2) = self.critic.forward(batch.obs.clone(), batch.action.clone());
+        let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
+        let loss_q = critic_loss(q1, q2, y.autodiff());
+        let critic_loss_value = finite("critic loss", scalar(loss_q.clone().inner()))?;
+
+        // Actor loss through the current critics as constants.
+        let sample = self.actor.sample(batch.obs.clone());
+        let q_min = self.critic.valid().min_q(batch.obs.clone().inner(), sample.action.clone());
+        let loss_pi = actor_loss(sample.log_prob, q_min, self.reg.as_ref(), lambda);
+        let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
+
+        let grads = GradientsParams::from_grads(loss_q.backward(), &self.critic);
+        self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
+        let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
+        self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
+        self.critic_target = polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        Ok(UpdateMetrics { critic_loss: critic_loss_value, actor_loss: actor_loss_value, q_mean, lambda })
+    }
+}
