@@ -67,6 +67,16 @@ impl TanhGaussianActor {
         self.valid().deterministic(obs)
     }
 
+    /// A gradient-free copy for acting (e.g. a whole evaluation).
+    pub fn valid_deterministic_module(&self) -> Self {
+        self.valid()
+    }
+
+    /// A sampled action (`[batch, act_dim]`) through a gradient-free copy, for exploration.
+    pub fn valid_sample(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.valid().sample(obs).action
+    }
+
     pub fn act_dim(&self) -> usize {
         self.act_dim
     }

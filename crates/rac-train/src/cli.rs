@@ -6,11 +6,54 @@ use anyhow::Result;
 use clap::{Parser, Subcommand, ValueEnum};
 
 /// rac: regularized actor-critic (Li, Yang and Zhang, NeurIPS 2019) in Rust.
+///
+/// Train: `rac-train --env Pendulum --reg tsallis --lambda 0.1`; tools: `rac-train envs`,
+/// `rac-train tabular ...`.
 #[derive(Debug, Parser)]
-#[command(name = "rac-train", version, about)]
+#[command(name = "rac-train", version, about, args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub train: TrainArgs,
+}
+
+/// Training options (SAC's published defaults).
+#[derive(Debug, clap::Args)]
+pub struct TrainArgs {
+    /// Environment name (`rac-train envs` lists them), e.g. Hopper, Pendulum.
+    #[arg(long, required = true)]
+    pub env: Option<String>,
+    /// Regularizer spec, e.g. shannon (= SAC), tsallis, cos, exp, `0.5*tsallis + shannon`.
+    #[arg(long, default_value = "shannon")]
+    pub reg: String,
+    /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon).
+    #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
+    pub lambda: f64,
+    #[arg(long, default_value_t = 1_000_000)]
+    pub total_steps: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Where everything of the run goes (default runs/<env>-<reg>-s<seed>).
+    #[arg(long)]
+    pub run_dir: Option<PathBuf>,
+    #[arg(long, default_value_t = 5000)]
+    pub eval_every: usize,
+    #[arg(long, default_value_t = 10)]
+    pub eval_episodes: usize,
+    /// Uniform-random steps before learning starts.
+    #[arg(long, default_value_t = 5000)]
+    pub learning_starts: usize,
+    #[arg(long, default_value_t = 256)]
+    pub batch_size: usize,
+    #[arg(long, default_value_t = 1_000_000)]
+    pub buffer_size: usize,
+    #[arg(long, default_value_t = 0.99)]
+    pub gamma: f64,
+    #[arg(long, default_value_t = 0.005)]
+    pub tau: f64,
+    #[arg(long, default_value_t = 3e-4)]
+    pub lr: f64,
 }
 
 #[derive(Debug, Subcommand)]
@@ -151,8 +194,32 @@ pub struct FiguresArgs {
     pub convergence_lambda: f64,
 }
 
+fn train(a: TrainArgs) -> Result<()> {
+    let env = a.env.unwrap_or_default();
+    let run_dir = a.run_dir.unwrap_or_else(|| {
+        let reg: String = a.reg.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+        PathBuf::from(format!("runs/{env}-{reg}-s{}", a.seed))
+    });
+    let agent = rac_agent::continuous::RacConfig { gamma: a.gamma, tau: a.tau, lr: a.lr, ..Default::default() };
+    crate::train::train(&crate::train::TrainOptions {
+        env,
+        reg: a.reg,
+        lambda: a.lambda,
+        total_steps: a.total_steps,
+        seed: a.seed,
+        run_dir,
+        eval_every: a.eval_every,
+        eval_episodes: a.eval_episodes,
+        learning_starts: a.learning_starts,
+        batch_size: a.batch_size,
+        buffer_size: a.buffer_size,
+        agent,
+    })
+}
+
 pub fn run(cli: Cli) -> Result<()> {
-    match cli.command {
+    let Some(command) = cli.command else { return train(cli.train) };
+    match command {
         Command::Tabular { command } => match command {
             TabularCommand::Greedy { reg, lambda, q } => crate::tabular::greedy(&reg, lambda, &q),
             TabularCommand::Solve(args) => crate::tabular::solve(&args),

@@ -1,12 +1,13 @@
 //! `rac-train`: the rac command line.
 //!
 //! Today it holds the tabular tools (`rac-train tabular greedy|solve|figures`) and the env tools
-//! (`rac-train envs [random|rollout]`); training of the deep agents
-//! (`--env Hopper --reg tsallis --lambda 0.1`) arrives with the agent issue.
+//! (`rac-train envs [random|rollout]`), and training (`--env Pendulum --reg tsallis --lambda 0.1`;
+//! continuous actions for now, see `train`).
 
 mod cli;
 mod envs;
 mod tabular;
+mod train;
 
 use std::process::ExitCode;
 

@@ -1,0 +1,52 @@
+//! `rac-train --env ...`: a short real training run writes its run directory, and bad input is a
+//! one-line error with exit code 2.
+
+use std::process::{Command, Output};
+
+fn rac(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rac-train")).args(args).output().expect("rac-train runs")
+}
+
+#[test]
+fn a_short_pendulum_run_writes_config_eval_and_metrics() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_pendulum");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = rac(&[
+        "--env", "Pendulum", "--reg", "tsallis", "--lambda", "0.1", "--total-steps", "1200", "--learning-starts", "200",
+        "--eval-every", "600", "--eval-episodes", "2", "--batch-size", "64", "--seed", "1", "--run-dir", dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    let lines: Vec<&str> = eval.lines().collect();
+    assert_eq!(lines[0], "step,mean_return,std_return");
+    assert_eq!(lines.len(), 3, "{eval}");
+    for line in &lines[1..] {
+        let fields: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
+        // Pendulum returns over 200 steps lie in [-16.3 * 200, 0].
+        assert!(fields[1] <= 0.0 && fields[1] >= -3300.0 && fields[2] >= 0.0, "{line}");
+    }
+    let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+    assert!(metrics.starts_with("step,tag,value\n"));
+    for tag in ["rollout/ep_return", "train/critic_loss", "train/actor_loss", "train/q_mean", "train/lambda", "perf/sps", "eval/return"] {
+        assert!(metrics.contains(&format!(",{tag},")), "{tag} missing from metrics.csv");
+    }
+    let config: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
+    assert_eq!(config["reg"], "tsallis");
+    assert_eq!(config["agent"]["hidden"], serde_json::json!([256, 256]));
+}
+
+#[test]
+fn bad_training_input_is_a_one_line_error() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["--env", "Hopperr"], "did you mean 'Hopper'"),
+        (&["--env", "Pendulum", "--lambda", "0"], "lambda"),
+        (&["--env", "Pendulum", "--reg", "tsalis"], "tsalis"),
+        (&["--env", "CartPole"], "discrete"),
+    ];
+    for (args, needle) in cases {
+        let out = rac(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+    }
+}
