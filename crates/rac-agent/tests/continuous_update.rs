@@ -5,7 +5,6 @@
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_core::parse_spec;
-use std::sync::Arc;
 
 fn batch(dev: &Device, reward_value: f32) -> Batch {
     let b = 64;
@@ -27,7 +26,7 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
     let dev = Device::flex().autodiff();
     dev.seed(0);
     for spec in ["shannon", "tsallis", "cos", "exp"] {
-        let reg: rac_core::SharedRegularizer = Arc::from(parse_spec(spec).unwrap());
+        let reg: rac_core::SharedRegularizer = parse_spec(spec).unwrap();
         let config = RacConfig { hidden: vec![32, 32], lr: 3e-3, ..RacConfig::default() };
         let mut rac = ContinuousRac::new(3, 1, reg, 0.1, config, &dev);
         // All transitions terminal with reward 1: the target is y = 1 whatever the policy.

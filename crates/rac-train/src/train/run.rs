@@ -164,7 +164,8 @@ pub fn train(opts: &TrainOptions) -> Result<()> {
             metrics.row(format_args!("{t},eval/return,{mean}"))?;
             eval_csv.0.flush()?;
             metrics.0.flush()?;
-            eprintln!("step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({:.0} steps/s)", t as f64 / start.elapsed().as_secs_f64());
+            let sps = t as f64 / start.elapsed().as_secs_f64();
+            eprintln!("step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({sps:.0} steps/s, {} transitions stored)", buffer.len());
         }
     }
     Ok(())
