@@ -26,7 +26,9 @@ fn bad_files_give_the_documented_errors() {
         format!(r#"{{"gamma": {g}, "transitions": {p}, "rewards": {r}}}"#)
     };
     assert!(TabularMdp::from_json(&file("0.9", ok_p, ok_r)).is_ok());
-    let cases: Vec<(String, fn(&MdpError) -> bool, &str)> = vec![
+    /// (JSON, which error it must give, a word the message must contain)
+    type Case<'a> = (String, fn(&MdpError) -> bool, &'a str);
+    let cases: Vec<Case> = vec![
         (
             file("1.0", ok_p, ok_r),
             |e| matches!(e, MdpError::Gamma(_)),
