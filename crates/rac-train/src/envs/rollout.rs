@@ -7,7 +7,8 @@ use serde_json::{json, Value};
 use std::path::Path;
 
 /// Parses one action of the actions file for `space`: an array of numbers for a `Box` (a bare
-/// number is accepted for a one-dimensional box), a non-negative integer for `Discrete`.
+/// number is accepted for a one-dimensional box), a non-negative integer (or `[integer]`) for
+/// `Discrete`.
 fn parse_action(value: &Value, space: &Space, index: usize) -> Result<Action> {
     let describe = space.describe();
     match (space, value) {
@@ -15,6 +16,8 @@ fn parse_action(value: &Value, space: &Space, index: usize) -> Result<Action> {
             Some(i) if (i as usize) < *n => Ok(Action::Discrete(i as usize)),
             _ => bail!("action {index} is {x}: expected an integer in 0..{n} (the action space is {describe})"),
         },
+        // `[i]` is accepted for a discrete action too (a one-element array, as NumPy writes it).
+        (Space::Discrete { .. }, Value::Array(xs)) if xs.len() == 1 => parse_action(&xs[0], space, index),
         (Space::Box(b), Value::Array(xs)) => {
             let values: Option<Vec<f64>> = xs.iter().map(Value::as_f64).collect();
             match values {
