@@ -61,11 +61,13 @@ pub struct NonFinite {
     pub value: f64,
 }
 
-fn scalar(t: Tensor<1>) -> f64 {
+/// The first value of a tensor as `f64` (NaN if it cannot be read).
+pub(crate) fn scalar(t: Tensor<1>) -> f64 {
     t.into_data().convert::<f64>().try_to_vec::<f64>().ok().and_then(|v| v.first().copied()).unwrap_or(f64::NAN)
 }
 
-fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
+/// `value`, or the error naming `what` if it is not finite.
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
     if value.is_finite() { Ok(value) } else { Err(NonFinite { what, value }) }
 }
 

@@ -13,6 +13,7 @@
 pub mod actor;
 pub mod continuous;
 pub mod critic;
+pub mod discrete;
 pub mod losses;
 pub mod mlp;
 pub mod polyak;

@@ -1,0 +1,170 @@
+//! RAC for discrete actions (the paper's Appendix H.2): twin Q networks with `|A|` outputs, a
+//! policy head that can put exact zeros on actions, and losses that take the exact expectation
+//! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
+
+use crate::losses::critic_loss;
+use crate::mlp::{Mlp, MlpConfig};
+use crate::polyak::polyak_update;
+use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateMetrics};
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::activation::{relu, softmax};
+use burn::tensor::{Device, Int, Tensor};
+use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
+
+/// Below this total mass the softmax-times-ReLU product is treated as all-zero.
+const ALL_ZERO: f64 = 1e-12;
+
+/// The policy head. For shannon a softmax (the optimal policy is never sparse, Theorem 2);
+/// for every other regularizer the paper's head: `pi ~ softmax(z_1) * relu(z_2)`, rescaled to
+/// sum 1, so that exact zeros are possible. If every ReLU output is 0 the softmax is used.
+#[derive(Module, Debug)]
+pub struct DiscreteActor {
+    net: Mlp,
+    n_actions: usize,
+    sparse: bool,
+}
+
+impl DiscreteActor {
+    /// `sparse = false` gives the plain softmax head.
+    pub fn new(obs_dim: usize, n_actions: usize, hidden: &[usize], sparse: bool, device: &Device) -> Self {
+        let out = if sparse { 2 * n_actions } else { n_actions };
+        DiscreteActor { net: MlpConfig::new(obs_dim, hidden, out).init(device), n_actions, sparse }
+    }
+
+    /// `pi(.|s)`, `[batch, |A|]`, rows summing to 1.
+    pub fn probs(&self, obs: Tensor<2>) -> Tensor<2> {
+        let out = self.net.forward(obs);
+        if !self.sparse {
+            return softmax(out, 1);
+        }
+        let n = self.n_actions;
+        let soft = softmax(out.clone().narrow(1, 0, n), 1);
+        let gated = soft.clone() * relu(out.narrow(1, n, n)); // [batch, n]
+        let mass = gated.clone().sum_dim(1); // [batch, 1]
+        let empty = mass.clone().lower_elem(ALL_ZERO); // [batch, 1]
+        let normalized = gated / mass.clamp_min(ALL_ZERO);
+        let [batch, _] = normalized.dims();
+        normalized.mask_where(empty.expand([batch, n]), soft)
+    }
+
+    pub fn n_actions(&self) -> usize {
+        self.n_actions
+    }
+}
+
+/// Twin Q networks with one output per action.
+#[derive(Module, Debug)]
+pub struct DiscreteTwinQ {
+    q1: Mlp,
+    q2: Mlp,
+}
+
+impl DiscreteTwinQ {
+    pub fn new(obs_dim: usize, n_actions: usize, hidden: &[usize], device: &Device) -> Self {
+        let config = MlpConfig::new(obs_dim, hidden, n_actions);
+        DiscreteTwinQ { q1: config.init(device), q2: config.init(device) }
+    }
+
+    /// Both heads, `[batch, |A|]` each.
+    pub fn forward(&self, obs: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
+        (self.q1.forward(obs.clone()), self.q2.forward(obs))
+    }
+
+    /// `min(Q_1, Q_2)`, `[batch, |A|]`.
+    pub fn min_q(&self, obs: Tensor<2>) -> Tensor<2> {
+        let (q1, q2) = self.forward(obs);
+        q1.min_pair(q2)
+    }
+}
+
+/// The discrete critic target with the exact expectation over `a'`:
+/// `y = r + gamma (1 - terminated) sum_a' pi(a'|s') (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`
+/// `  = r + gamma (1 - terminated) (sum_a' pi Qbar_min + lambda sum_a' f(pi))`. Detached.
+pub fn discrete_critic_target(
+    reward: Tensor<1>,
+    terminated: Tensor<1>,
+    next_probs: Tensor<2>,
+    next_q_min: Tensor<2>,
+    reg: &dyn Regularizer,
+    lambda: f64,
+    gamma: f64,
+) -> Tensor<1> {
+    let expected_q = (next_probs.clone() * next_q_min).sum_dim(1).squeeze_dim(1);
+    let bonus = reg.f_t(next_probs).sum_dim(1).squeeze_dim(1).mul_scalar(lambda);
+    let discount = terminated.neg().add_scalar(1.0).mul_scalar(gamma);
+    (reward + discount * (expected_q + bonus)).detach()
+}
+
+/// The discrete policy loss, exact over actions:
+/// `J_pi = E_s[sum_a pi(a|s) (-lambda phi(pi(a|s)) - min_i Q_i(s, a))]
+///       = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i]`.
+pub fn discrete_actor_loss(probs: Tensor<2>, q_min: Tensor<2>, reg: &dyn Regularizer, lambda: f64) -> Tensor<1> {
+    let expected_q = (probs.clone() * q_min).sum_dim(1);
+    let bonus = reg.f_t(probs).sum_dim(1).mul_scalar(lambda);
+    (bonus.neg() - expected_q).mean()
+}
+
+/// A discrete minibatch: `action` holds action indices.
+#[derive(Debug, Clone)]
+pub struct DiscreteBatch {
+    pub obs: Tensor<2>,
+    pub action: Tensor<1, Int>,
+    pub reward: Tensor<1>,
+    pub next_obs: Tensor<2>,
+    pub terminated: Tensor<1>,
+}
+
+/// The discrete-action RAC learner.
+pub struct DiscreteRac {
+    pub actor: DiscreteActor,
+    pub critic: DiscreteTwinQ,
+    pub critic_target: DiscreteTwinQ,
+    actor_opt: ModuleOptimizer,
+    critic_opt: ModuleOptimizer,
+    pub reg: SharedRegularizer,
+    pub lambda: f64,
+    pub config: RacConfig,
+}
+
+impl DiscreteRac {
+    /// The head is a softmax for regularizers that cannot be sparse (shannon, mix), the paper's
+    /// softmax-times-ReLU head otherwise.
+    pub fn new(obs_dim: usize, n_actions: usize, reg: SharedRegularizer, lambda: f64, config: RacConfig, device: &Device) -> Self {
+        let actor = DiscreteActor::new(obs_dim, n_actions, &config.hidden, reg.can_be_sparse(), device);
+        let critic = DiscreteTwinQ::new(obs_dim, n_actions, &config.hidden, device);
+        let critic_target = critic.valid();
+        DiscreteRac { actor, critic, critic_target, actor_opt: AdamConfig::new().init(), critic_opt: AdamConfig::new().init(), reg, lambda, config }
+    }
+
+    /// One gradient step of the critics and the actor, then the target update. Also reports the
+    /// policy's sparsity on the batch (`UpdateMetrics` has no field for it: returned beside).
+    pub fn update(&mut self, batch: &DiscreteBatch) -> Result<(UpdateMetrics, f64), NonFinite> {
+        let (gamma, lambda, lr) = (self.config.gamma, self.lambda, self.config.lr);
+        let next_obs = batch.next_obs.clone().inner();
+        let next_probs = self.actor.valid().probs(next_obs.clone());
+        let next_q_min = self.critic_target.min_q(next_obs);
+        let y = discrete_critic_target(batch.reward.clone().inner(), batch.terminated.clone().inner(), next_probs, next_q_min, self.reg.as_ref(), lambda, gamma);
+        let (q1_all, q2_all) = self.critic.forward(batch.obs.clone());
+        let [b] = batch.action.dims();
+        let idx = batch.action.clone().reshape([b as i32, 1]);
+        let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
+        let q2 = q2_all.gather(1, idx).squeeze_dim(1);
+        let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
+        let loss_q = critic_loss(q1, q2, y.autodiff());
+        let critic_loss_value = finite("critic loss", scalar(loss_q.clone().inner()))?;
+
+        let probs = self.actor.probs(batch.obs.clone());
+        let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
+        let q_min = self.critic.valid().min_q(batch.obs.clone().inner());
+        let loss_pi = discrete_actor_loss(probs, q_min, self.reg.as_ref(), lambda);
+        let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
+
+        let grads = GradientsParams::from_grads(loss_q.backward(), &self.critic);
+        self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
+        let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
+        self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
+        self.critic_target = polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        Ok((UpdateMetrics { critic_loss: critic_loss_value, actor_loss: actor_loss_value, q_mean, lambda }, sparsity))
+    }
+}

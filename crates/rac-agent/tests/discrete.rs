@@ -1,0 +1,92 @@
+//! The discrete head and losses (Appendix H.2) against hand-computed values: rows sum to 1,
+//! exact zeros are reachable and the all-zero case falls back to the softmax; the exact-
+//! expectation target and policy loss, with `pi = 0` entries contributing nothing; for shannon
+//! they are SAC-discrete's formulas.
+
+use burn::tensor::{Device, Tensor};
+use rac_agent::continuous::RacConfig;
+use rac_agent::discrete::{discrete_actor_loss, discrete_critic_target, DiscreteActor, DiscreteBatch, DiscreteRac};
+use rac_core::parse_spec;
+
+fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
+    t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap()
+}
+
+fn t2(rows: &[[f64; 3]], dev: &Device) -> Tensor<2> {
+    let flat: Vec<f32> = rows.iter().flatten().map(|&x| x as f32).collect();
+    Tensor::<1>::from_floats(flat.as_slice(), dev).reshape([rows.len() as i32, 3])
+}
+
+fn t1(xs: &[f64], dev: &Device) -> Tensor<1> {
+    let xs: Vec<f32> = xs.iter().map(|&x| x as f32).collect();
+    Tensor::from_floats(xs.as_slice(), dev)
+}
+
+#[test]
+fn the_sparse_head_gives_distributions_with_exact_zeros() {
+    let dev = Device::flex();
+    dev.seed(3);
+    let actor = DiscreteActor::new(4, 6, &[32], true, &dev);
+    let obs = Tensor::<2>::random([256, 4], burn::tensor::Distribution::Normal(0.0, 3.0), &dev);
+    let p = values(actor.probs(obs));
+    let mut zeros = 0;
+    for row in p.chunks(6) {
+        let sum: f64 = row.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-5, "row sums to {sum} (tol 1e-5)");
+        assert!(row.iter().all(|&x| (0.0..=1.0).contains(&x)));
+        zeros += row.iter().filter(|&&x| x == 0.0).count();
+    }
+    // A random ReLU branch is negative about half the time: many exact zeros.
+    assert!(zeros > 256, "only {zeros} zero entries in 256 x 6");
+}
+
+#[test]
+fn discrete_losses_match_hand_computed_values() {
+    let dev = Device::flex();
+    let (gamma, lambda) = (0.9, 0.5);
+    let probs = [[0.5, 0.5, 0.0], [1.0, 0.0, 0.0]];
+    let q = [[1.0, 3.0, 100.0], [2.0, -1.0, 7.0]];
+    let (reward, terminated) = ([1.0, 0.0], [0.0, 0.0]);
+    let shannon = parse_spec("shannon").unwrap();
+    let y = values(discrete_critic_target(t1(&reward, &dev), t1(&terminated, &dev), t2(&probs, &dev), t2(&q, &dev), shannon.as_ref(), lambda, gamma));
+    // SAC-discrete: y = r + gamma sum_a pi (Q - lambda log pi); the pi = 0 action adds nothing.
+    let sac0 = 1.0 + 0.9 * (0.5 * (1.0 - 0.5 * 0.5f64.ln()) + 0.5 * (3.0 - 0.5 * 0.5f64.ln()));
+    let sac1 = 0.0 + 0.9 * (1.0 * (2.0 - 0.0));
+    assert!((y[0] - sac0).abs() < 1e-5 && (y[1] - sac1).abs() < 1e-5, "{y:?} vs [{sac0}, {sac1}] (tol 1e-5)");
+    let loss = values(discrete_actor_loss(t2(&probs, &dev), t2(&q, &dev), shannon.as_ref(), lambda))[0];
+    // sum_a pi (lambda log pi - Q), averaged over states.
+    let want = ((0.5 * (0.5 * 0.5f64.ln() - 1.0) + 0.5 * (0.5 * 0.5f64.ln() - 3.0)) + (-2.0)) / 2.0;
+    assert!((loss - want).abs() < 1e-5, "actor loss {loss} vs {want} (tol 1e-5)");
+    // Tsallis (k = 1/2, q = 2): f(x) = x (1 - x) / 2.
+    let tsallis = parse_spec("tsallis").unwrap();
+    let loss = values(discrete_actor_loss(t2(&probs, &dev), t2(&q, &dev), tsallis.as_ref(), lambda))[0];
+    let f = |x: f64| x * (1.0 - x) / 2.0;
+    let want = ((-lambda * (f(0.5) + f(0.5)) - 2.0) + (-lambda * f(1.0) - 2.0)) / 2.0;
+    assert!((loss - want).abs() < 1e-5, "tsallis actor loss {loss} vs {want} (tol 1e-5)");
+}
+
+#[test]
+fn the_discrete_learner_fits_terminal_rewards() {
+    let dev = Device::flex().autodiff();
+    dev.seed(0);
+    for spec in ["shannon", "tsallis", "cos"] {
+        let reg = parse_spec(spec).unwrap();
+        let config = RacConfig { hidden: vec![32, 32], lr: 3e-3, ..RacConfig::default() };
+        let mut rac = DiscreteRac::new(4, 3, reg, 0.1, config, &dev);
+        let b = 64;
+        let batch = DiscreteBatch {
+            obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-1.0, 1.0), &dev),
+            action: Tensor::from_ints((0..b as i64).map(|i| i % 3).collect::<Vec<_>>().as_slice(), &dev),
+            reward: Tensor::ones([b], &dev),
+            next_obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-1.0, 1.0), &dev),
+            terminated: Tensor::ones([b], &dev),
+        };
+        let (first, _) = rac.update(&batch).unwrap();
+        let mut last = first;
+        for _ in 0..200 {
+            last = rac.update(&batch).unwrap().0;
+        }
+        assert!((last.q_mean - 1.0).abs() < 0.1, "{spec}: Q mean {} (want 1 +- 0.1)", last.q_mean);
+        assert!(last.critic_loss < first.critic_loss, "{spec}: critic loss {} -> {}", first.critic_loss, last.critic_loss);
+    }
+}
