@@ -10,7 +10,8 @@ use crate::polyak::polyak_update;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
-use rac_core::SharedRegularizer;
+use crate::temperature::{LambdaSetting, Temperature};
+use rac_core::{RegularizerExt, SharedRegularizer};
 use serde::{Deserialize, Serialize};
 
 /// Hyperparameters of the learner (SAC's published defaults).
@@ -79,13 +80,15 @@ pub struct ContinuousRac {
     actor_opt: ModuleOptimizer,
     critic_opt: ModuleOptimizer,
     pub reg: SharedRegularizer,
-    pub lambda: f64,
+    /// Lambda, fixed or learned.
+    pub temperature: Temperature,
     pub config: RacConfig,
 }
 
 impl ContinuousRac {
     /// Builds the networks on `device` (an autodiff device, e.g. `Device::flex().autodiff()`).
-    pub fn new(obs_dim: usize, act_dim: usize, reg: SharedRegularizer, lambda: f64, config: RacConfig, device: &Device) -> Self {
+    pub fn new(obs_dim: usize, act_dim: usize, reg: SharedRegularizer, lambda: impl Into<LambdaSetting>, config: RacConfig, device: &Device) -> Self {
+        let temperature = Temperature::new(lambda.into(), device);
         let actor = TanhGaussianActor::new(obs_dim, act_dim, &config.hidden, device);
         let critic = TwinQ::new(obs_dim, act_dim, &config.hidden, device);
         let critic_target = critic.valid();
@@ -96,15 +99,16 @@ impl ContinuousRac {
             actor_opt: AdamConfig::new().init(),
             critic_opt: AdamConfig::new().init(),
             reg,
-            lambda,
+            temperature,
             config,
         }
     }
 
-    /// One gradient step of the critics and the actor, then the target update.
+    /// One gradient step of the critics and the actor, then the target update and, if lambda is
+    /// learned, its step.
     /// On a non-finite loss nothing is changed and the error says which loss.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda, lr) = (self.config.gamma, self.lambda, self.config.lr);
+        let (gamma, lambda, lr) = (self.config.gamma, self.temperature.value(), self.config.lr);
         // Critic target from the target critics and a fresh a' ~ pi(.|s') (no gradients).
         let actor_now = self.actor.valid();
         let next_obs = batch.next_obs.clone().inner();
@@ -119,6 +123,7 @@ impl ContinuousRac {
         // Actor loss through the current critics as constants.
         let sample = self.actor.sample(batch.obs.clone());
         let q_min = self.critic.valid().min_q(batch.obs.clone().inner(), sample.action.clone());
+        let h_phi = scalar(self.reg.phi_from_log_prob_t(sample.log_prob.clone().inner()).mean());
         let loss_pi = actor_loss(sample.log_prob, q_min, self.reg.as_ref(), lambda);
         let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
 
@@ -127,6 +132,7 @@ impl ContinuousRac {
         let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
         self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
         self.critic_target = polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        self.temperature.update(h_phi, lr);
         Ok(UpdateMetrics { critic_loss: critic_loss_value, actor_loss: actor_loss_value, q_mean, lambda })
     }
 }

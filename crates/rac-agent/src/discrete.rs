@@ -10,6 +10,7 @@ use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Int, Tensor};
+use crate::temperature::{LambdaSetting, Temperature};
 use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
 
 /// Below this total mass the softmax-times-ReLU product is treated as all-zero.
@@ -50,6 +51,11 @@ impl DiscreteActor {
 
     pub fn n_actions(&self) -> usize {
         self.n_actions
+    }
+
+    /// [`Self::probs`] through a gradient-free copy (`valid()`), for acting.
+    pub fn valid_probs(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.valid().probs(obs)
     }
 }
 
@@ -123,24 +129,26 @@ pub struct DiscreteRac {
     actor_opt: ModuleOptimizer,
     critic_opt: ModuleOptimizer,
     pub reg: SharedRegularizer,
-    pub lambda: f64,
+    /// Lambda, fixed or learned.
+    pub temperature: Temperature,
     pub config: RacConfig,
 }
 
 impl DiscreteRac {
     /// The head is a softmax for regularizers that cannot be sparse (shannon, mix), the paper's
     /// softmax-times-ReLU head otherwise.
-    pub fn new(obs_dim: usize, n_actions: usize, reg: SharedRegularizer, lambda: f64, config: RacConfig, device: &Device) -> Self {
+    pub fn new(obs_dim: usize, n_actions: usize, reg: SharedRegularizer, lambda: impl Into<LambdaSetting>, config: RacConfig, device: &Device) -> Self {
+        let temperature = Temperature::new(lambda.into(), device);
         let actor = DiscreteActor::new(obs_dim, n_actions, &config.hidden, reg.can_be_sparse(), device);
         let critic = DiscreteTwinQ::new(obs_dim, n_actions, &config.hidden, device);
         let critic_target = critic.valid();
-        DiscreteRac { actor, critic, critic_target, actor_opt: AdamConfig::new().init(), critic_opt: AdamConfig::new().init(), reg, lambda, config }
+        DiscreteRac { actor, critic, critic_target, actor_opt: AdamConfig::new().init(), critic_opt: AdamConfig::new().init(), reg, temperature, config }
     }
 
     /// One gradient step of the critics and the actor, then the target update. Also reports the
     /// policy's sparsity on the batch (`UpdateMetrics` has no field for it: returned beside).
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<(UpdateMetrics, f64), NonFinite> {
-        let (gamma, lambda, lr) = (self.config.gamma, self.lambda, self.config.lr);
+        let (gamma, lambda, lr) = (self.config.gamma, self.temperature.value(), self.config.lr);
         let next_obs = batch.next_obs.clone().inner();
         let next_probs = self.actor.valid().probs(next_obs.clone());
         let next_q_min = self.critic_target.min_q(next_obs);
@@ -157,6 +165,7 @@ impl DiscreteRac {
         let probs = self.actor.probs(batch.obs.clone());
         let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
         let q_min = self.critic.valid().min_q(batch.obs.clone().inner());
+        let h_phi = scalar(self.reg.f_t(probs.clone().inner()).sum_dim(1).squeeze_dim::<1>(1).mean());
         let loss_pi = discrete_actor_loss(probs, q_min, self.reg.as_ref(), lambda);
         let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
 
@@ -165,6 +174,7 @@ impl DiscreteRac {
         let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
         self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
         self.critic_target = polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        self.temperature.update(h_phi, lr);
         Ok((UpdateMetrics { critic_loss: critic_loss_value, actor_loss: actor_loss_value, q_mean, lambda }, sparsity))
     }
 }

@@ -17,3 +17,4 @@ pub mod discrete;
 pub mod losses;
 pub mod mlp;
 pub mod polyak;
+pub mod temperature;

@@ -18,42 +18,68 @@ pub struct Cli {
     pub train: TrainArgs,
 }
 
-/// Training options (SAC's published defaults).
+/// Training options. Precedence: defaults (SAC's published settings) < `--config FILE` <
+/// these flags. Defaults in brackets.
 #[derive(Debug, clap::Args)]
 pub struct TrainArgs {
-    /// Environment name (`rac-train envs` lists them), e.g. Hopper, Pendulum.
-    #[arg(long, required = true)]
+    /// Environment name (`rac-train envs` lists them), e.g. Hopper, Pendulum, CartPole.
+    #[arg(long)]
     pub env: Option<String>,
-    /// Regularizer spec, e.g. shannon (= SAC), tsallis, cos, exp, `0.5*tsallis + shannon`.
-    #[arg(long, default_value = "shannon")]
-    pub reg: String,
-    /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon).
-    #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
-    pub lambda: f64,
-    #[arg(long, default_value_t = 1_000_000)]
-    pub total_steps: usize,
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Where everything of the run goes (default runs/<env>-<reg>-s<seed>).
+    /// A TOML file of settings (keys as these flags, with underscores; see configs/).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Regularizer spec, e.g. shannon (= SAC), tsallis, cos, exp, `0.5*tsallis + shannon` [shannon].
+    #[arg(long)]
+    pub reg: Option<String>,
+    /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon), or `auto`
+    /// to learn it (SAC's automatic temperature, generalized) [0.2].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::train::LambdaArg::parse)]
+    pub lambda: Option<crate::train::LambdaArg>,
+    /// With --lambda auto: the initial lambda [1.0].
+    #[arg(long)]
+    pub lambda_init: Option<f64>,
+    /// With --lambda auto: the target of E[phi(pi)] [see README].
+    #[arg(long, allow_negative_numbers = true)]
+    pub lambda_target: Option<f64>,
+    /// With --lambda auto, discrete actions: target = kappa * phi(1/|A|) [0.5].
+    #[arg(long)]
+    pub target_kappa: Option<f64>,
+    /// Environment steps [1000000].
+    #[arg(long)]
+    pub total_steps: Option<usize>,
+    /// Seed of the env, the networks and the sampling [0].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Where everything of the run goes [runs/<env>-<reg>-s<seed>].
     #[arg(long)]
     pub run_dir: Option<PathBuf>,
-    #[arg(long, default_value_t = 5000)]
-    pub eval_every: usize,
-    #[arg(long, default_value_t = 10)]
-    pub eval_episodes: usize,
-    /// Uniform-random steps before learning starts.
-    #[arg(long, default_value_t = 5000)]
-    pub learning_starts: usize,
-    #[arg(long, default_value_t = 256)]
-    pub batch_size: usize,
-    #[arg(long, default_value_t = 1_000_000)]
-    pub buffer_size: usize,
-    #[arg(long, default_value_t = 0.99)]
-    pub gamma: f64,
-    #[arg(long, default_value_t = 0.005)]
-    pub tau: f64,
-    #[arg(long, default_value_t = 3e-4)]
-    pub lr: f64,
+    /// Evaluate every N steps [5000].
+    #[arg(long)]
+    pub eval_every: Option<usize>,
+    /// Episodes per evaluation [10].
+    #[arg(long)]
+    pub eval_episodes: Option<usize>,
+    /// Uniform-random steps before learning starts [5000].
+    #[arg(long)]
+    pub learning_starts: Option<usize>,
+    /// Minibatch size [256].
+    #[arg(long)]
+    pub batch_size: Option<usize>,
+    /// Replay buffer capacity [1000000].
+    #[arg(long)]
+    pub buffer_size: Option<usize>,
+    /// Discount [0.99].
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// Polyak coefficient of the target critics [0.005].
+    #[arg(long)]
+    pub tau: Option<f64>,
+    /// Adam learning rate [3e-4].
+    #[arg(long)]
+    pub lr: Option<f64>,
+    /// Hidden layer sizes, comma separated [256,256].
+    #[arg(long, value_delimiter = ',')]
+    pub hidden: Option<Vec<usize>>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -194,31 +220,30 @@ pub struct FiguresArgs {
     pub convergence_lambda: f64,
 }
 
-fn train(a: TrainArgs) -> Result<()> {
-    let env = a.env.unwrap_or_default();
-    let run_dir = a.run_dir.unwrap_or_else(|| {
-        let reg: String = a.reg.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
-        PathBuf::from(format!("runs/{env}-{reg}-s{}", a.seed))
-    });
-    let agent = rac_agent::continuous::RacConfig { gamma: a.gamma, tau: a.tau, lr: a.lr, ..Default::default() };
-    crate::train::train(&crate::train::TrainOptions {
-        env,
-        reg: a.reg,
-        lambda: a.lambda,
-        total_steps: a.total_steps,
-        seed: a.seed,
-        run_dir,
-        eval_every: a.eval_every,
-        eval_episodes: a.eval_episodes,
-        learning_starts: a.learning_starts,
-        batch_size: a.batch_size,
-        buffer_size: a.buffer_size,
-        agent,
-    })
+/// Defaults, then the config file, then the flags.
+fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
+    let mut c = match &a.config {
+        Some(path) => crate::train::RunConfig::from_file(path)?,
+        None => crate::train::RunConfig::default(),
+    };
+    macro_rules! set {
+        ($($field:ident),*) => { $( if let Some(v) = a.$field { c.$field = v; } )* };
+    }
+    set!(env, reg, lambda, lambda_init, target_kappa, total_steps, seed, eval_every, eval_episodes, learning_starts, batch_size, buffer_size, gamma, tau, lr, hidden);
+    if a.run_dir.is_some() {
+        c.run_dir = a.run_dir;
+    }
+    if a.lambda_target.is_some() {
+        c.lambda_target = a.lambda_target;
+    }
+    if c.env.is_empty() {
+        anyhow::bail!("no environment: pass --env NAME (or `env = \"...\"` in the --config file); `rac-train envs` lists them");
+    }
+    Ok(c)
 }
 
 pub fn run(cli: Cli) -> Result<()> {
-    let Some(command) = cli.command else { return train(cli.train) };
+    let Some(command) = cli.command else { return crate::train::train(&resolve(cli.train)?) };
     match command {
         Command::Tabular { command } => match command {
             TabularCommand::Greedy { reg, lambda, q } => crate::tabular::greedy(&reg, lambda, &q),

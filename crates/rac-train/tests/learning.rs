@@ -1,7 +1,8 @@
 //! Learning tests (issue 4): real training runs through the CLI with fixed seeds. They take
 //! minutes on 2 cores, so they are `#[ignore]`d in `cargo test` and run by
 //! `scripts/learning_tests.sh` (`cargo test -p rac-train --test learning -- --ignored`).
-//! Threshold: Pendulum's final mean evaluation return (10 episodes) >= -300 within 20k steps.
+//! Thresholds (final mean evaluation return, 10 episodes): Pendulum >= -300 within 20k steps,
+//! CartPole (discrete agent) >= 400 within 50k steps.
 
 use std::process::Command;
 
@@ -32,4 +33,11 @@ fn pendulum_learns_with_shannon() {
 fn pendulum_learns_with_tsallis() {
     let ret = final_eval_return("Pendulum", "tsallis", "0.1", "20000", "0");
     assert!(ret >= -300.0, "Pendulum tsallis: final eval return {ret} < -300");
+}
+
+#[test]
+#[ignore = "minutes of training; run by scripts/learning_tests.sh"]
+fn cartpole_learns_with_the_discrete_tsallis_agent() {
+    let ret = final_eval_return("CartPole", "tsallis", "0.05", "50000", "0");
+    assert!(ret >= 400.0, "CartPole tsallis: final eval return {ret} < 400");
 }

@@ -32,7 +32,8 @@ fn a_short_pendulum_run_writes_config_eval_and_metrics() {
     }
     let config: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
     assert_eq!(config["reg"], "tsallis");
-    assert_eq!(config["agent"]["hidden"], serde_json::json!([256, 256]));
+    assert_eq!(config["hidden"], serde_json::json!([256, 256]));
+    assert_eq!(config["total_steps"], 1200);
 }
 
 #[test]
@@ -41,7 +42,7 @@ fn bad_training_input_is_a_one_line_error() {
         (&["--env", "Hopperr"], "did you mean 'Hopper'"),
         (&["--env", "Pendulum", "--lambda", "0"], "lambda"),
         (&["--env", "Pendulum", "--reg", "tsalis"], "tsalis"),
-        (&["--env", "CartPole"], "discrete"),
+        (&["--env", "CartPole", "--total-steps", "0"], "at least 1"),
     ];
     for (args, needle) in cases {
         let out = rac(args);
@@ -49,4 +50,38 @@ fn bad_training_input_is_a_one_line_error() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn a_short_cartpole_run_uses_the_discrete_agent_and_logs_sparsity() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_cartpole");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = rac(&[
+        "--env", "CartPole", "--reg", "tsallis", "--lambda", "0.05", "--total-steps", "1000", "--learning-starts", "200",
+        "--eval-every", "1000", "--eval-episodes", "2", "--batch-size", "64", "--run-dir", dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+    let sparsity: Vec<f64> = metrics.lines().filter(|l| l.contains(",train/policy_sparsity,")).map(|l| l.rsplit(',').next().unwrap().parse().unwrap()).collect();
+    assert!(!sparsity.is_empty() && sparsity.iter().all(|s| (0.0..=1.0).contains(s)), "{sparsity:?}");
+    let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    let ret: f64 = eval.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!((1.0..=500.0).contains(&ret), "CartPole returns lie in [1, 500]: {ret}");
+}
+
+#[test]
+fn configs_parse_and_flags_override_them() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+    for name in ["hopper.toml", "pendulum.toml", "cartpole.toml"] {
+        // An unknown env would fail before training; a zero step count fails after parsing.
+        let out = rac(&["--config", root.join(name).to_str().unwrap(), "--total-steps", "0"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("at least 1"), "{name}: {err}");
+    }
+    let bad = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("bad_config.toml");
+    std::fs::write(&bad, "env = \"Pendulum\"\nlamda = 0.1\n").unwrap();
+    let out = rac(&["--config", bad.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("unknown field `lamda`") && !err.contains("panicked"), "{err}");
 }

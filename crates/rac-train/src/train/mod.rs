@@ -4,14 +4,20 @@
 //! the first `learning_starts` steps, then a sample of the policy), step the env, store the
 //! transition with `terminated` (a truncation still bootstraps), reset at the end of an episode,
 //! one gradient step per env step; evaluate every `eval_every` steps with the deterministic
-//! action `tanh(mean)`. Everything of a run goes to `--run-dir`: `config.json` (the resolved
-//! options), `eval.csv` (`step,mean_return,std_return`), `metrics.csv` (`step,tag,value`).
+//! action `tanh(mean)` (the argmax for discrete actions). Settings: defaults < `--config` TOML <
+//! flags ([`RunConfig`]). Everything of a run goes to `--run-dir`: `config.json` (the resolved
+//! options), `eval.csv` (`step,mean_return,std_return`), `metrics.csv` (`step,tag,value`) and the same scalars in a TensorBoard event file
+//! (`events.out.tfevents.*`, tensorboard-rs).
 //!
-//! Status (issue 4, in progress): continuous actions with a fixed lambda on the CPU (`flex`).
-//! Not yet: the discrete head, `--lambda auto`, TensorBoard files, checkpoints and `--resume`,
-//! TOML configs.
+//! Status (issue 4, in progress): continuous and discrete actions with a fixed lambda on the CPU
+//! (`flex`), lambda fixed or `auto`. Not yet: checkpoints and `--resume`.
 
 mod buffer;
+mod config;
+mod learner;
+mod logger;
+use logger::Logger;
 mod run;
 
-pub use run::{train, TrainOptions};
+pub use config::{LambdaArg, RunConfig};
+pub use run::train;

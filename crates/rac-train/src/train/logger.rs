@@ -1,0 +1,247 @@
+//! The run logger: every scalar of a run goes to two sinks in the run directory,
+//! `metrics.csv` (`step,tag,value`, one row per scalar) and a TensorBoard event file
+//! (`events.out.tfevents.<secs>.<host>.<pid>.0`, written by `tensorboard-rs`), so that
+//! `tensorboard --logdir runs/` shows each run directory as one run.
+//!
+//! Tags follow the workspace's metric names: `rollout/ep_return`, `rollout/ep_length`,
+//! `eval/return`, `train/critic_loss`, `train/actor_loss`, `train/lambda`, `train/q_mean`,
+//! `train/policy_sparsity`, `perf/sps`.
+//!
+//! Values:
+//! - `metrics.csv` keeps the `f64` exactly (Rust's shortest round-trip formatting; `NaN`, `inf`,
+//!   `-inf` for non-finite values, which pandas and numpy read back).
+//! - TensorBoard stores `f32` only (`Summary.Value.simple_value`): the value is rounded to the
+//!   nearest `f32`, and a finite value beyond `f32::MAX` becomes `±inf`. Non-finite values are
+//!   written, not skipped: TensorBoard draws NaN and ±inf as triangle markers
+//!   (tensorflow/tensorboard#4461), which is how a diverging run should look there. Skipping them
+//!   would show a healthy curve that just stops.
+//!
+//! Limits of `tensorboard-rs` 0.5.9 worth knowing:
+//! - Its writer thread owns the event file; `flush()` only asks that thread to flush, so the
+//!   event file is complete on disk when the `Logger` is dropped (the drop joins the thread),
+//!   not necessarily right after `flush()`.
+//! - It panics (inside the library) when the event file cannot be created or written, e.g. on a
+//!   full disk. `Logger::new` creates `metrics.csv` in the same directory first, so an unwritable
+//!   run directory is an error, not a panic.
+//! - Two writers on one directory in the same second of the same process would get the same file
+//!   name; a run has one `Logger`.
+
+use anyhow::{bail, Context, Result};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use tensorboard_rs::summary_writer::SummaryWriter;
+
+/// The prefix of TensorBoard event file names.
+const EVENT_FILE_PREFIX: &str = "events.out.tfevents.";
+
+/// Writes each scalar to `RUN_DIR/metrics.csv` and to a TensorBoard event file in `RUN_DIR`.
+pub struct Logger {
+    run_dir: PathBuf,
+    csv: BufWriter<File>,
+    tb: SummaryWriter,
+}
+
+impl Logger {
+    /// Creates `run_dir` if needed, `run_dir/metrics.csv` (truncated, header `step,tag,value`)
+    /// and a new event file. A `Logger` starts a fresh run: like `metrics.csv`, which it
+    /// truncates, it removes the event files an earlier run left directly in `run_dir`, so that
+    /// TensorBoard does not draw two runs' curves on top of each other.
+    pub fn new(run_dir: &Path) -> Result<Self> {
+        std::fs::create_dir_all(run_dir).with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
+        let path = run_dir.join("metrics.csv");
+        let file = File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+        let mut csv = BufWriter::new(file);
+        writeln!(csv, "step,tag,value").with_context(|| format!("cannot write {}", path.display()))?;
+        remove_event_files(run_dir)?;
+        Ok(Logger { run_dir: run_dir.to_path_buf(), csv, tb: SummaryWriter::new(run_dir) })
+    }
+
+    /// Logs `value` under `tag` at env step `step`: one row of `metrics.csv`, one `f32` event
+    /// in TensorBoard (see the module doc for the conversion and for non-finite values).
+    /// A tag must be non-empty and hold no comma, quote or line break (it is a CSV field).
+    pub fn scalar(&mut self, tag: &str, step: usize, value: f64) -> Result<()> {
+        check_tag(tag)?;
+        writeln!(self.csv, "{step},{tag},{value}").with_context(|| format!("cannot write {}", self.run_dir.join("metrics.csv").display()))?;
+        self.tb.add_scalar(tag, value as f32, step);
+        Ok(())
+    }
+
+    /// Writes the buffered rows of `metrics.csv` to disk and asks the TensorBoard writer thread
+    /// to flush (it does so asynchronously; dropping the `Logger` waits for it).
+    pub fn flush(&mut self) -> Result<()> {
+        self.csv.flush().with_context(|| format!("cannot write {}", self.run_dir.join("metrics.csv").display()))?;
+        self.tb.flush();
+        Ok(())
+    }
+}
+
+impl Drop for Logger {
+    /// Flushes `metrics.csv` (an error can only be reported, not returned: call `flush` first to
+    /// handle it); then dropping the `SummaryWriter` stops its thread, which flushes the event file.
+    fn drop(&mut self) {
+        if let Err(err) = self.csv.flush() {
+            eprintln!("warning: cannot write {}: {err}", self.run_dir.join("metrics.csv").display());
+        }
+    }
+}
+
+/// A tag is one CSV field without quoting: non-empty, no `,`, `"` or line break.
+fn check_tag(tag: &str) -> Result<()> {
+    if tag.is_empty() || tag.contains([',', '"', '\n', '\r']) {
+        bail!("metric tag {tag:?} cannot be logged: a tag must be non-empty and hold no comma, quote or line break (tags look like train/critic_loss)");
+    }
+    Ok(())
+}
+
+/// Removes the files named `events.out.tfevents.*` directly in `dir`.
+fn remove_event_files(dir: &Path) -> Result<()> {
+    for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list the run directory {}", dir.display()))? {
+        let path = entry?.path();
+        let is_event_file = path.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with(EVENT_FILE_PREFIX));
+        if is_event_file && path.is_file() {
+            std::fs::remove_file(&path).with_context(|| format!("cannot remove the old event file {}", path.display()))?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tensorboard_rs::masked_crc32c::masked_crc32c;
+
+    /// A fresh, empty scratch directory for one test.
+    fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("rac-logger-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn event_files(dir: &Path) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.file_name().unwrap().to_str().unwrap().starts_with(EVENT_FILE_PREFIX))
+            .collect();
+        files.sort();
+        files
+    }
+
+    /// The payloads of a TFRecord file (`u64 len, u32 masked_crc(len), data, u32 masked_crc(data)`,
+    /// little-endian), with both checksums checked.
+    fn records(bytes: &[u8]) -> Vec<&[u8]> {
+        let mut out = Vec::new();
+        let mut rest = bytes;
+        while !rest.is_empty() {
+            assert!(rest.len() >= 12, "truncated record header");
+            let len_bytes = &rest[..8];
+            let len = u64::from_le_bytes(len_bytes.try_into().unwrap()) as usize;
+            assert_eq!(u32::from_le_bytes(rest[8..12].try_into().unwrap()), masked_crc32c(len_bytes), "length checksum");
+            assert!(rest.len() >= 12 + len + 4, "truncated record");
+            let data = &rest[12..12 + len];
+            assert_eq!(u32::from_le_bytes(rest[12 + len..16 + len].try_into().unwrap()), masked_crc32c(data), "data checksum");
+            out.push(data);
+            rest = &rest[16 + len..];
+        }
+        out
+    }
+
+    fn contains(haystack: &[u8], needle: &[u8]) -> bool {
+        haystack.windows(needle.len()).any(|w| w == needle)
+    }
+
+    #[test]
+    fn metrics_csv_holds_one_exact_row_per_scalar() {
+        let dir = scratch_dir("csv");
+        let mut log = Logger::new(&dir).unwrap();
+        log.scalar("rollout/ep_return", 200, -1234.5).unwrap();
+        log.scalar("rollout/ep_length", 200, 200.0).unwrap();
+        log.scalar("train/critic_loss", 1000, 0.1).unwrap();
+        log.scalar("train/lambda", 1000, 1e-7).unwrap();
+        log.scalar("train/actor_loss", 1000, f64::NAN).unwrap();
+        log.scalar("train/q_mean", 1000, f64::NEG_INFINITY).unwrap();
+        log.scalar("perf/sps", 1000, 512.25).unwrap();
+        log.flush().unwrap();
+        let expected = "step,tag,value\n\
+                        200,rollout/ep_return,-1234.5\n\
+                        200,rollout/ep_length,200\n\
+                        1000,train/critic_loss,0.1\n\
+                        1000,train/lambda,0.0000001\n\
+                        1000,train/actor_loss,NaN\n\
+                        1000,train/q_mean,-inf\n\
+                        1000,perf/sps,512.25\n";
+        assert_eq!(std::fs::read_to_string(dir.join("metrics.csv")).unwrap(), expected);
+        // Rows written after the last flush reach the file when the logger is dropped.
+        log.scalar("eval/return", 1200, -150.0).unwrap();
+        drop(log);
+        assert_eq!(std::fs::read_to_string(dir.join("metrics.csv")).unwrap(), format!("{expected}1200,eval/return,-150\n"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn the_event_file_holds_one_valid_record_per_scalar() {
+        let dir = scratch_dir("events");
+        let logged: [(&str, usize, f64); 3] = [("eval/return", 600, -812.375), ("perf/sps", 1000, 431.7), ("train/actor_loss", 1000, f64::NAN)];
+        {
+            let mut log = Logger::new(&dir).unwrap();
+            for (tag, step, value) in logged {
+                log.scalar(tag, step, value).unwrap();
+            }
+        } // The drop joins the writer thread: the event file is complete.
+        let files = event_files(&dir);
+        assert_eq!(files.len(), 1, "{files:?}");
+        let bytes = std::fs::read(&files[0]).unwrap();
+        let recs = records(&bytes);
+        // The first record is the header event (`file_version: "brain.Event:2"`).
+        assert_eq!(recs.len(), 1 + logged.len());
+        assert!(contains(recs[0], b"brain.Event:2"));
+        for ((tag, _, value), rec) in logged.iter().zip(&recs[1..]) {
+            assert!(contains(rec, tag.as_bytes()), "{tag} missing from its record");
+            // `simple_value` is field 2 of `Summary.Value`, a fixed32: key byte 0x15, then the f32.
+            let simple_value: Vec<u8> = std::iter::once(0x15).chain((*value as f32).to_le_bytes()).collect();
+            assert!(contains(rec, &simple_value), "{tag}: the f32 {value} is missing from its record");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_new_logger_replaces_the_event_files_of_an_earlier_run() {
+        let dir = scratch_dir("stale");
+        std::fs::write(dir.join("events.out.tfevents.1.oldhost.1.0"), b"old").unwrap();
+        std::fs::create_dir(dir.join("events.out.tfevents.subdir")).unwrap();
+        std::fs::write(dir.join("eval.csv"), b"kept").unwrap();
+        drop(Logger::new(&dir).unwrap());
+        let files = event_files(&dir);
+        assert_eq!(files.len(), 2, "{files:?}"); // the new file and the (untouched) directory
+        assert!(files.iter().all(|f| !f.ends_with("events.out.tfevents.1.oldhost.1.0")));
+        assert!(dir.join("events.out.tfevents.subdir").is_dir());
+        assert_eq!(std::fs::read_to_string(dir.join("eval.csv")).unwrap(), "kept");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_tag_that_would_break_the_csv_is_an_error() {
+        let dir = scratch_dir("tags");
+        let mut log = Logger::new(&dir).unwrap();
+        for tag in ["", "a,b", "say \"hi\"", "two\nlines"] {
+            let err = log.scalar(tag, 1, 1.0).unwrap_err().to_string();
+            assert!(err.contains("comma, quote or line break"), "{tag:?}: {err}");
+        }
+        log.flush().unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("metrics.csv")).unwrap(), "step,tag,value\n");
+        drop(log);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_unwritable_run_directory_is_an_error_not_a_panic() {
+        let dir = scratch_dir("unwritable");
+        let file = dir.join("a_file");
+        std::fs::write(&file, b"").unwrap();
+        let err = Logger::new(&file.join("run")).err().expect("a run directory under a file cannot be created");
+        assert!(err.to_string().contains("cannot create the run directory"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
