@@ -7,10 +7,11 @@
 //! - [`losses`]: the critic target and the two losses as pure functions of tensors.
 //! - [`polyak`]: Polyak averaging of target networks.
 //!
-//! Status: the training step (optimizers, temperature, the agent struct) and the discrete
-//! head arrive with the rest of issue 4.
+//! - [`continuous`] and [`discrete`]: the learners (Algorithm 1), [`temperature`]: lambda,
+//!   fixed or learned, [`checkpoint`]: saving and loading their state.
 
 pub mod actor;
+pub mod checkpoint;
 pub mod continuous;
 pub mod critic;
 pub mod discrete;

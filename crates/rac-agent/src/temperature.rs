@@ -54,6 +54,31 @@ impl Temperature {
         }
     }
 
+    /// Writes `dir/temperature.json` (lambda and target) and, if learned, `log_lambda.bpk` and
+    /// `lambda_opt.bpk`.
+    pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
+        let path = dir.join("temperature.json");
+        let text = format!("{{\"lambda\": {:?}, \"target\": {:?}}}\n", self.value, self.target());
+        std::fs::write(&path, text).map_err(|e| crate::checkpoint::CheckpointError { path: path.display().to_string(), reason: e.to_string() })?;
+        if let Some((param, opt, _)) = &self.learned {
+            crate::checkpoint::save_module(param, dir, "log_lambda")?;
+            crate::checkpoint::save_optimizer(opt, dir, "lambda_opt")?;
+        }
+        Ok(())
+    }
+
+    /// Loads what [`Self::save`] wrote; a fixed lambda stays as configured.
+    pub fn load(mut self, dir: &std::path::Path) -> Result<Self, crate::checkpoint::CheckpointError> {
+        if let Some((param, opt, target)) = self.learned.take() {
+            let param = crate::checkpoint::load_module(param, dir, "log_lambda")?;
+            let mut opt = opt;
+            crate::checkpoint::load_optimizer(&mut opt, dir, "lambda_opt")?;
+            self.value = param.value.val().exp().into_data().convert::<f64>().try_to_vec::<f64>().ok().and_then(|v| v.first().copied()).unwrap_or(self.value);
+            self.learned = Some((param, opt, target));
+        }
+        Ok(self)
+    }
+
     /// The current lambda.
     pub fn value(&self) -> f64 {
         self.value
