@@ -59,6 +59,13 @@ pub struct TrainArgs {
     /// Episodes per evaluation [10].
     #[arg(long)]
     pub eval_episodes: Option<usize>,
+    /// Save RUN_DIR/checkpoint/ every N steps [50000] (also at the end, on Ctrl-C, on a NaN).
+    #[arg(long)]
+    pub checkpoint_every: Option<usize>,
+    /// Continue a run from RUN_DIR/checkpoint/ with its saved config (flags still override,
+    /// e.g. a larger --total-steps).
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["config", "run_dir"])]
+    pub resume: Option<PathBuf>,
     /// Uniform-random steps before learning starts [5000].
     #[arg(long)]
     pub learning_starts: Option<usize>,
@@ -88,6 +95,16 @@ pub enum Command {
     Tabular {
         #[command(subcommand)]
         command: TabularCommand,
+    },
+    /// Run a saved policy: prints {"mean_return", "std_return", "episodes"} of greedy episodes.
+    Eval {
+        /// A run directory (or its checkpoint/ folder).
+        #[arg(long)]
+        checkpoint: PathBuf,
+        #[arg(long, default_value_t = 10)]
+        episodes: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -222,16 +239,20 @@ pub struct FiguresArgs {
 
 /// Defaults, then the config file, then the flags.
 fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
-    let mut c = match &a.config {
-        Some(path) => crate::train::RunConfig::from_file(path)?,
-        None => crate::train::RunConfig::default(),
+    let mut c = match (&a.resume, &a.config) {
+        (Some(dir), _) => crate::train::RunConfig::from_run_dir(dir)?,
+        (None, Some(path)) => crate::train::RunConfig::from_file(path)?,
+        (None, None) => crate::train::RunConfig::default(),
     };
     macro_rules! set {
         ($($field:ident),*) => { $( if let Some(v) = a.$field { c.$field = v; } )* };
     }
-    set!(env, reg, lambda, lambda_init, target_kappa, total_steps, seed, eval_every, eval_episodes, learning_starts, batch_size, buffer_size, gamma, tau, lr, hidden);
+    set!(env, reg, lambda, lambda_init, target_kappa, total_steps, seed, eval_every, eval_episodes, checkpoint_every, learning_starts, batch_size, buffer_size, gamma, tau, lr, hidden);
     if a.run_dir.is_some() {
         c.run_dir = a.run_dir;
+    }
+    if a.resume.is_some() {
+        c.run_dir = a.resume;
     }
     if a.lambda_target.is_some() {
         c.lambda_target = a.lambda_target;
@@ -243,13 +264,17 @@ fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
 }
 
 pub fn run(cli: Cli) -> Result<()> {
-    let Some(command) = cli.command else { return crate::train::train(&resolve(cli.train)?) };
+    let Some(command) = cli.command else {
+        let resume = cli.train.resume.is_some();
+        return crate::train::train(&resolve(cli.train)?, resume);
+    };
     match command {
         Command::Tabular { command } => match command {
             TabularCommand::Greedy { reg, lambda, q } => crate::tabular::greedy(&reg, lambda, &q),
             TabularCommand::Solve(args) => crate::tabular::solve(&args),
             TabularCommand::Figures(args) => crate::tabular::figures::run(&args),
         },
+        Command::Eval { checkpoint, episodes, seed } => crate::train::eval_checkpoint(&checkpoint, episodes, seed),
         Command::Envs { json, command } => match command {
             None => crate::envs::list(json),
             Some(EnvsCommand::Random { env, episodes, seed }) => crate::envs::random_baseline(&env, episodes, seed),

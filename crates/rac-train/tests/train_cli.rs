@@ -85,3 +85,60 @@ fn configs_parse_and_flags_override_them() {
     assert_eq!(out.status.code(), Some(2));
     assert!(err.contains("unknown field `lamda`") && !err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_resume");
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let common = ["--eval-every", "400", "--eval-episodes", "1", "--batch-size", "32", "--learning-starts", "100", "--checkpoint-every", "400"];
+    let first = [&["--env", "Pendulum", "--lambda", "auto", "--total-steps", "800", "--run-dir", d][..], &common[..]].concat();
+    let out = rac(&first);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap()).unwrap();
+    assert_eq!(state["step"], 800);
+    for file in ["actor.bpk", "critic.bpk", "critic_target.bpk", "actor_opt.bpk", "critic_opt.bpk", "log_lambda.bpk", "lambda_opt.bpk"] {
+        assert!(dir.join("checkpoint").join(file).is_file(), "{file} missing from the checkpoint");
+    }
+    // Resuming at the end is refused with a hint; a larger --total-steps continues.
+    let out = rac(&["--resume", d]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("larger --total-steps"));
+    let out = rac(&["--resume", d, "--total-steps", "1200"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && err.contains("resuming"), "{err}");
+    let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    let steps: Vec<&str> = eval.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(steps, ["400", "800", "1200"], "{eval}");
+    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap()).unwrap();
+    assert_eq!(state["step"], 1200);
+    let out = rac(&["eval", "--checkpoint", d, "--episodes", "2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap();
+    assert_eq!(v["episodes"], 2);
+    assert!(v["mean_return"].as_f64().is_some_and(|r| (-3300.0..=0.0).contains(&r)), "{v}");
+    let out = rac(&["eval", "--checkpoint", "/nonexistent/run"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a rac run directory"));
+}
+
+#[test]
+fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_ctrl_c");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args(["--env", "Pendulum", "--total-steps", "1000000", "--learning-starts", "100", "--batch-size", "32", "--run-dir", dir.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let it train a little, then interrupt it as a terminal would.
+    std::thread::sleep(std::time::Duration::from_secs(4));
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("interrupted at step") && err.contains("--resume"), "{err}");
+    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap()).unwrap();
+    assert!(state["step"].as_u64().unwrap() > 0);
+}

@@ -58,6 +58,8 @@ pub struct RunConfig {
     pub run_dir: Option<PathBuf>,
     pub eval_every: usize,
     pub eval_episodes: usize,
+    /// Save `RUN_DIR/checkpoint/` every N steps (and at the end, on Ctrl-C and on a NaN).
+    pub checkpoint_every: usize,
     /// Uniform-random steps before learning starts.
     pub learning_starts: usize,
     pub batch_size: usize,
@@ -86,6 +88,7 @@ impl Default for RunConfig {
             run_dir: None,
             eval_every: 5000,
             eval_episodes: 10,
+            checkpoint_every: 50_000,
             learning_starts: 5000,
             batch_size: 256,
             buffer_size: 1_000_000,
@@ -103,6 +106,15 @@ impl RunConfig {
         let text = std::fs::read_to_string(path).with_context(|| format!("cannot read the config file {}", path.display()))?;
         toml::from_str(&text).map_err(|e| anyhow::anyhow!("config file {}: {}", path.display(), e.message()))
             .with_context(|| "fix the key or value named above (every key is listed in configs/README.md)".to_string())
+    }
+
+    /// The saved config of a run (`RUN_DIR/config.json`), to resume or evaluate it.
+    pub fn from_run_dir(run_dir: &Path) -> Result<Self> {
+        let path = run_dir.join("config.json");
+        let text = std::fs::read_to_string(&path).with_context(|| format!("{} is not a rac run directory (no config.json)", run_dir.display()))?;
+        let mut c: RunConfig = serde_json::from_str(&text).with_context(|| format!("{} is not a rac run config", path.display()))?;
+        c.run_dir = Some(run_dir.to_path_buf());
+        Ok(c)
     }
 
     /// The run directory: the configured one or `runs/<env>-<reg>-s<seed>`.

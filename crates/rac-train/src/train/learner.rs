@@ -59,6 +59,23 @@ impl Learner {
         action_space.flat_dim()
     }
 
+    /// Writes the learner's state into `dir` (see `rac_agent::checkpoint`).
+    pub fn save(&self, dir: &std::path::Path) -> Result<()> {
+        match self {
+            Learner::Continuous(rac) => rac.save(dir)?,
+            Learner::Discrete(rac) => rac.save(dir)?,
+        }
+        Ok(())
+    }
+
+    /// Loads what [`Self::save`] wrote.
+    pub fn load(self, dir: &std::path::Path) -> Result<Self> {
+        Ok(match self {
+            Learner::Continuous(rac) => Learner::Continuous(rac.load(dir)?),
+            Learner::Discrete(rac) => Learner::Discrete(rac.load(dir)?),
+        })
+    }
+
     /// A uniformly random action (the warm-up before learning starts).
     pub fn random_action(action_space: &Space, rng: &mut impl Rng) -> Action {
         match action_space {

@@ -57,6 +57,19 @@ impl Logger {
         Ok(Logger { run_dir: run_dir.to_path_buf(), csv, tb: SummaryWriter::new(run_dir) })
     }
 
+    /// Continues a resumed run: appends to `metrics.csv` (created with its header if missing)
+    /// and adds a new event file beside the earlier ones (TensorBoard reads them as one run).
+    pub fn resume(run_dir: &Path) -> Result<Self> {
+        let path = run_dir.join("metrics.csv");
+        let fresh = !path.exists();
+        let file = std::fs::OpenOptions::new().create(true).append(true).open(&path).with_context(|| format!("cannot open {}", path.display()))?;
+        let mut csv = BufWriter::new(file);
+        if fresh {
+            writeln!(csv, "step,tag,value").with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        Ok(Logger { run_dir: run_dir.to_path_buf(), csv, tb: SummaryWriter::new(run_dir) })
+    }
+
     /// Logs `value` under `tag` at env step `step`: one row of `metrics.csv`, one `f32` event
     /// in TensorBoard (see the module doc for the conversion and for non-finite values).
     /// A tag must be non-empty and hold no comma, quote or line break (it is a CSV field).

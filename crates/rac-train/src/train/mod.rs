@@ -10,9 +10,10 @@
 //! (`events.out.tfevents.*`, tensorboard-rs).
 //!
 //! Status (issue 4, in progress): continuous and discrete actions with a fixed lambda on the CPU
-//! (`flex`), lambda fixed or `auto`. Not yet: checkpoints and `--resume`.
+//! (`flex`), lambda fixed or `auto`, checkpoints (`--resume`, Ctrl-C, NaN).
 
 mod buffer;
+mod checkpoint;
 mod config;
 mod learner;
 mod logger;
@@ -20,4 +21,4 @@ use logger::Logger;
 mod run;
 
 pub use config::{LambdaArg, RunConfig};
-pub use run::train;
+pub use run::{eval_checkpoint, train};

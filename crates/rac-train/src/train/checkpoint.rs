@@ -1,0 +1,76 @@
+//! Run checkpoints: `RUN_DIR/checkpoint/` holds the learner (networks, target networks,
+//! optimizer states, lambda; see `rac_agent::checkpoint`) and `state.json` (the step counter and
+//! the loop's random generator). Written atomically: into `checkpoint.tmp/`, then swapped in by
+//! renames, so a crash mid-write leaves the previous checkpoint intact. The replay buffer is not
+//! saved: a resumed run refills it with the policy's own transitions before updating again.
+
+use super::learner::Learner;
+use anyhow::{Context, Result};
+use rand_chacha::ChaCha8Rng;
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The loop's counters and generator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoopState {
+    /// The last completed env step.
+    pub step: usize,
+    /// The loop generator (sampling, exploration): seed, stream and word position.
+    pub rng_seed: [u8; 32],
+    pub rng_stream: u64,
+    /// `u128` as a decimal string (JSON numbers cannot hold it exactly).
+    pub rng_word_pos: String,
+}
+
+impl LoopState {
+    pub fn capture(step: usize, rng: &ChaCha8Rng) -> Self {
+        LoopState { step, rng_seed: rng.get_seed(), rng_stream: rng.get_stream(), rng_word_pos: rng.get_word_pos().to_string() }
+    }
+
+    pub fn rng(&self) -> Result<ChaCha8Rng> {
+        let mut rng = ChaCha8Rng::from_seed(self.rng_seed);
+        rng.set_stream(self.rng_stream);
+        rng.set_word_pos(self.rng_word_pos.parse().context("state.json: rng_word_pos is not an integer")?);
+        Ok(rng)
+    }
+}
+
+/// The checkpoint directory of a run.
+pub fn checkpoint_dir(run_dir: &Path) -> PathBuf {
+    run_dir.join("checkpoint")
+}
+
+/// Writes the learner and `state` atomically into `RUN_DIR/checkpoint/`.
+pub fn save(run_dir: &Path, learner: &Learner, state: &LoopState) -> Result<()> {
+    let tmp = run_dir.join("checkpoint.tmp");
+    let old = run_dir.join("checkpoint.old");
+    let dst = checkpoint_dir(run_dir);
+    if tmp.exists() {
+        std::fs::remove_dir_all(&tmp).with_context(|| format!("cannot clear {}", tmp.display()))?;
+    }
+    std::fs::create_dir_all(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    learner.save(&tmp)?;
+    std::fs::write(tmp.join("state.json"), serde_json::to_string_pretty(state)?)?;
+    if dst.exists() {
+        if old.exists() {
+            std::fs::remove_dir_all(&old)?;
+        }
+        std::fs::rename(&dst, &old).with_context(|| format!("cannot move {} aside", dst.display()))?;
+    }
+    std::fs::rename(&tmp, &dst).with_context(|| format!("cannot move the new checkpoint to {}", dst.display()))?;
+    if old.exists() {
+        std::fs::remove_dir_all(&old)?;
+    }
+    Ok(())
+}
+
+/// Loads `RUN_DIR/checkpoint/` into `learner` (built with the run's config).
+pub fn load(run_dir: &Path, learner: Learner) -> Result<(Learner, LoopState)> {
+    let dir = checkpoint_dir(run_dir);
+    let state_path = dir.join("state.json");
+    let text = std::fs::read_to_string(&state_path)
+        .with_context(|| format!("no checkpoint in {} (missing {}): was the run started with this --run-dir?", run_dir.display(), state_path.display()))?;
+    let state: LoopState = serde_json::from_str(&text).with_context(|| format!("{} is not a rac checkpoint state", state_path.display()))?;
+    Ok((learner.load(&dir)?, state))
+}
