@@ -126,7 +126,7 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
 fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_ctrl_c");
     let _ = std::fs::remove_dir_all(&dir);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
+    let child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
         .args(["--env", "Pendulum", "--total-steps", "1000000", "--learning-starts", "100", "--batch-size", "32", "--run-dir", dir.to_str().unwrap()])
         .stderr(std::process::Stdio::piped())
         .spawn()
