@@ -30,7 +30,11 @@ struct Args {
 }
 
 fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
-    let mut parsed = Args { json: None, repeats: 5, quick: false };
+    let mut parsed = Args {
+        json: None,
+        repeats: 5,
+        quick: false,
+    };
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--json" => parsed.json = Some(args.next().ok_or("--json needs a path")?.into()),
@@ -38,7 +42,11 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
                 let value = args.next().ok_or("--repeats needs a number")?;
                 parsed.repeats = match value.parse() {
                     Ok(n) if n > 0 => n,
-                    _ => return Err(format!("--repeats expects a positive integer, got '{value}'")),
+                    _ => {
+                        return Err(format!(
+                            "--repeats expects a positive integer, got '{value}'"
+                        ))
+                    }
                 };
             }
             "--quick" => parsed.quick = true,
@@ -51,7 +59,11 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
 /// Timed steps per repeat: ~1-2 s per env in a release build.
 fn steps_for(spec: &EnvSpec, quick: bool) -> usize {
     let steps = if spec.needs_mujoco { 20_000 } else { 200_000 };
-    if quick { steps / 10 } else { steps }
+    if quick {
+        steps / 10
+    } else {
+        steps
+    }
 }
 
 struct Measurement {
@@ -80,11 +92,23 @@ fn bench_env(spec: &EnvSpec, steps: usize, repeats: usize) -> Result<Measurement
         Ok(n as f64 / start.elapsed().as_secs_f64())
     };
     time(steps / 10)?; // warm-up
-    let mut rates = (0..repeats).map(|_| time(steps)).collect::<Result<Vec<_>, _>>()?;
+    let mut rates = (0..repeats)
+        .map(|_| time(steps))
+        .collect::<Result<Vec<_>, _>>()?;
     rates.sort_by(f64::total_cmp);
     let mid = rates.len() / 2;
-    let median = if rates.len() % 2 == 1 { rates[mid] } else { (rates[mid - 1] + rates[mid]) / 2.0 };
-    Ok(Measurement { env: spec.id, median, best: rates[rates.len() - 1], repeats, steps })
+    let median = if rates.len() % 2 == 1 {
+        rates[mid]
+    } else {
+        (rates[mid - 1] + rates[mid]) / 2.0
+    };
+    Ok(Measurement {
+        env: spec.id,
+        median,
+        best: rates[rates.len() - 1],
+        repeats,
+        steps,
+    })
 }
 
 fn write_json(path: &PathBuf, results: &[Measurement]) -> Result<(), String> {
@@ -102,19 +126,30 @@ fn write_json(path: &PathBuf, results: &[Measurement]) -> Result<(), String> {
         .collect();
     let text = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
     std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 fn run() -> Result<(), String> {
     let args = parse_args(std::env::args().skip(1))?;
-    println!("rac env bench: {} repeat(s){}", args.repeats, if args.quick { ", quick" } else { "" });
-    println!("{:<26} {:>8} {:>14} {:>14}", "env", "steps", "median step/s", "best step/s");
+    println!(
+        "rac env bench: {} repeat(s){}",
+        args.repeats,
+        if args.quick { ", quick" } else { "" }
+    );
+    println!(
+        "{:<26} {:>8} {:>14} {:>14}",
+        "env", "steps", "median step/s", "best step/s"
+    );
     let mut results = Vec::new();
     for spec in available() {
         let r = bench_env(spec, steps_for(spec, args.quick), args.repeats)?;
-        println!("{:<26} {:>8} {:>14.0} {:>14.0}", r.env, r.steps, r.median, r.best);
+        println!(
+            "{:<26} {:>8} {:>14.0} {:>14.0}",
+            r.env, r.steps, r.median, r.best
+        );
         results.push(r);
     }
     if let Some(path) = &args.json {

@@ -38,7 +38,11 @@ const LAMBDA: f64 = 0.2;
 const SPECS: [&str; 6] = ["shannon", "tsallis", "cos", "exp", "min", "mix"];
 
 fn env_usize(name: &str, default: usize) -> usize {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).filter(|&n| n > 0).unwrap_or(default)
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(default)
 }
 
 fn first(t: Tensor<1>) -> f64 {
@@ -79,7 +83,15 @@ fn critic_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
         let next_obs = data.next_obs.clone().inner();
         let next = rac.actor.valid().sample(next_obs.clone());
         let next_q_min = rac.critic_target.min_q(next_obs, next.action);
-        let y = critic_target(data.reward.clone().inner(), data.terminated.clone().inner(), next_q_min, next.log_prob, rac.reg.as_ref(), LAMBDA, gamma);
+        let y = critic_target(
+            data.reward.clone().inner(),
+            data.terminated.clone().inner(),
+            next_q_min,
+            next.log_prob,
+            rac.reg.as_ref(),
+            LAMBDA,
+            gamma,
+        );
         let (q1, q2) = rac.critic.forward(data.obs.clone(), data.action.clone());
         let q_mean = first((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
         let loss = critic_loss(q1, q2, y.autodiff());
@@ -96,7 +108,10 @@ fn actor_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
     let mut opt: ModuleOptimizer = AdamConfig::new().init();
     Box::new(move || {
         let sample = rac.actor.sample(data.obs.clone());
-        let q_min = rac.critic.valid().min_q(data.obs.clone().inner(), sample.action.clone());
+        let q_min = rac
+            .critic
+            .valid()
+            .min_q(data.obs.clone().inner(), sample.action.clone());
         let loss = actor_loss(sample.log_prob, q_min, rac.reg.as_ref(), LAMBDA);
         assert!(first(loss.clone().inner()).is_finite());
         let grads = GradientsParams::from_grads(loss.backward(), &rac.actor);
@@ -128,12 +143,23 @@ fn main() {
     dev.seed(0);
     let data = batch(&dev);
 
-    let mut cases: Vec<(String, Step)> = SPECS.iter().map(|s| (s.to_string(), full_update(s, &dev, &data))).collect();
-    cases.push(("ref: critic step only (shannon)".into(), critic_step(&dev, &data)));
-    cases.push(("ref: actor step only (shannon)".into(), actor_step(&dev, &data)));
+    let mut cases: Vec<(String, Step)> = SPECS
+        .iter()
+        .map(|s| (s.to_string(), full_update(s, &dev, &data)))
+        .collect();
+    cases.push((
+        "ref: critic step only (shannon)".into(),
+        critic_step(&dev, &data),
+    ));
+    cases.push((
+        "ref: actor step only (shannon)".into(),
+        actor_step(&dev, &data),
+    ));
     cases.push(("ref: Polyak update only".into(), polyak_step(&dev)));
 
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     eprintln!(
         "RAC update bench: obs {OBS}, act {ACT}, batch {BATCH}, hidden 256-256, twin critics, Adam, flex CPU \
          ({threads} threads available); {warmup} warm-up + {} timed updates per case, round-robin in {rounds} rounds",
@@ -146,7 +172,10 @@ fn main() {
             step();
         }
         dev.sync().expect("device sync");
-        eprintln!("warm-up {name}: {:.1} ms/update", t.elapsed().as_secs_f64() * 1e3 / warmup as f64);
+        eprintln!(
+            "warm-up {name}: {:.1} ms/update",
+            t.elapsed().as_secs_f64() * 1e3 / warmup as f64
+        );
     }
 
     let mut samples: Vec<Vec<f64>> = vec![Vec::new(); cases.len()];
@@ -178,9 +207,14 @@ fn main() {
         println!("| {name} | {median:.2} | {:.0} |", 1e3 / median);
     }
     let base = quantile(&stats[0].1, 0.5);
-    let parts: f64 = stats[SPECS.len()..].iter().map(|(_, t)| quantile(t, 0.5)).sum();
+    let parts: f64 = stats[SPECS.len()..]
+        .iter()
+        .map(|(_, t)| quantile(t, 0.5))
+        .sum();
     println!();
-    println!("Sum of the three reference parts: {parts:.2} ms (shannon full update: {base:.2} ms).");
+    println!(
+        "Sum of the three reference parts: {parts:.2} ms (shannon full update: {base:.2} ms)."
+    );
     println!();
     println!("Spread (ms per update):");
     println!();

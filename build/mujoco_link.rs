@@ -29,7 +29,9 @@ fn main() {
             println!("cargo::rustc-link-arg=-Wl,-rpath,{}", dir.display());
         }
         (dir, _) if wanted => {
-            let place = dir.map_or("(MUJOCO_DYNAMIC_LINK_DIR is not set)".to_string(), |d| d.display().to_string());
+            let place = dir.map_or("(MUJOCO_DYNAMIC_LINK_DIR is not set)".to_string(), |d| {
+                d.display().to_string()
+            });
             println!(
                 "cargo::error=MuJoCo is not installed: no libmujoco.so in {place}. \
                  Run `bash scripts/setup.sh` (it installs the `mujoco` wheel and copies libmujoco into .mujoco/lib), \

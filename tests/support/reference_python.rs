@@ -12,7 +12,9 @@ pub fn repo_root() -> PathBuf {
 
 /// `$RAC_PYTHON`, else `.venv/bin/python`, if it exists.
 pub fn python() -> Option<PathBuf> {
-    let venv = std::env::var_os("RAC_PYTHON").map(PathBuf::from).unwrap_or_else(|| repo_root().join(".venv/bin/python"));
+    let venv = std::env::var_os("RAC_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo_root().join(".venv/bin/python"));
     venv.exists().then_some(venv)
 }
 
@@ -21,7 +23,10 @@ pub fn python() -> Option<PathBuf> {
 pub fn python_or_skip(what: &str) -> Option<PathBuf> {
     let found = python();
     if found.is_none() {
-        assert!(std::env::var_os("CI").is_none(), "{what}: the reference venv is missing under CI; run `bash scripts/setup.sh`");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "{what}: the reference venv is missing under CI; run `bash scripts/setup.sh`"
+        );
         eprintln!("{what}: skipped, no .venv (run `bash scripts/setup.sh` to install the Python references)");
     }
     found

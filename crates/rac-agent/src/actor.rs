@@ -30,14 +30,19 @@ pub struct ActorSample {
 
 impl TanhGaussianActor {
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], device: &Device) -> Self {
-        TanhGaussianActor { net: MlpConfig::new(obs_dim, hidden, 2 * act_dim).init(device), act_dim }
+        TanhGaussianActor {
+            net: MlpConfig::new(obs_dim, hidden, 2 * act_dim).init(device),
+            act_dim,
+        }
     }
 
     /// `(mean, log_std)`, each `[batch, act_dim]`, `log_std` clamped.
     pub fn distribution(&self, obs: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
         let out = self.net.forward(obs); // [batch, 2 * act_dim]
         let mean = out.clone().narrow(1, 0, self.act_dim);
-        let log_std = out.narrow(1, self.act_dim, self.act_dim).clamp(LOG_STD_MIN, LOG_STD_MAX);
+        let log_std = out
+            .narrow(1, self.act_dim, self.act_dim)
+            .clamp(LOG_STD_MIN, LOG_STD_MAX);
         (mean, log_std)
     }
 
@@ -47,13 +52,20 @@ impl TanhGaussianActor {
         let (mean, log_std) = self.distribution(obs);
         let pre = mean.clone() + log_std.clone().exp() * eps;
         let log_prob = tanh_gaussian_log_prob(pre.clone(), mean, log_std);
-        ActorSample { action: pre.tanh(), log_prob }
+        ActorSample {
+            action: pre.tanh(),
+            log_prob,
+        }
     }
 
     /// A reparameterized sample with fresh noise from the device's generator.
     pub fn sample(&self, obs: Tensor<2>) -> ActorSample {
         let [batch, _] = obs.dims();
-        let eps = Tensor::random([batch, self.act_dim], Distribution::Normal(0.0, 1.0), &obs.device());
+        let eps = Tensor::random(
+            [batch, self.act_dim],
+            Distribution::Normal(0.0, 1.0),
+            &obs.device(),
+        );
         self.sample_with(obs, eps)
     }
 
@@ -89,6 +101,7 @@ impl TanhGaussianActor {
 pub fn tanh_gaussian_log_prob(pre: Tensor<2>, mean: Tensor<2>, log_std: Tensor<2>) -> Tensor<1> {
     let z = (pre.clone() - mean) / log_std.clone().exp();
     let gaussian = z.square().mul_scalar(-0.5) - log_std - 0.5 * (2.0 * PI).ln();
-    let log_det = (pre.clone().neg().add_scalar(LN_2) - softplus(pre.mul_scalar(-2.0), 1.0)).mul_scalar(2.0);
+    let log_det =
+        (pre.clone().neg().add_scalar(LN_2) - softplus(pre.mul_scalar(-2.0), 1.0)).mul_scalar(2.0);
     (gaussian - log_det).sum_dim(1).squeeze_dim(1)
 }

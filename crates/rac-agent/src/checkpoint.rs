@@ -15,7 +15,10 @@ pub struct CheckpointError {
 }
 
 fn err(path: &Path, e: impl std::fmt::Display) -> CheckpointError {
-    CheckpointError { path: path.display().to_string(), reason: e.to_string() }
+    CheckpointError {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    }
 }
 
 /// Writes `module` to `dir/name.bpk`.
@@ -31,13 +34,21 @@ pub fn load_module<M: Module>(module: M, dir: &Path, name: &str) -> Result<M, Ch
 }
 
 /// Writes an optimizer's state to `dir/name.bpk`.
-pub fn save_optimizer(opt: &ModuleOptimizer, dir: &Path, name: &str) -> Result<(), CheckpointError> {
+pub fn save_optimizer(
+    opt: &ModuleOptimizer,
+    dir: &Path,
+    name: &str,
+) -> Result<(), CheckpointError> {
     let path = dir.join(format!("{name}.bpk"));
     opt.to_record().save(&path).map_err(|e| err(&path, e))
 }
 
 /// Loads `dir/name.bpk` into `opt`.
-pub fn load_optimizer(opt: &mut ModuleOptimizer, dir: &Path, name: &str) -> Result<(), CheckpointError> {
+pub fn load_optimizer(
+    opt: &mut ModuleOptimizer,
+    dir: &Path,
+    name: &str,
+) -> Result<(), CheckpointError> {
     let path = dir.join(format!("{name}.bpk"));
     let record = OptimizerRecord::load(&path).map_err(|e| err(&path, e))?;
     let current = std::mem::replace(opt, AdamConfig::new().init());

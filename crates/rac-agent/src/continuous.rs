@@ -7,10 +7,10 @@ use crate::actor::TanhGaussianActor;
 use crate::critic::TwinQ;
 use crate::losses::{actor_loss, critic_loss, critic_target};
 use crate::polyak::polyak_update;
+use crate::temperature::{LambdaSetting, Temperature};
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
-use crate::temperature::{LambdaSetting, Temperature};
 use rac_core::{RegularizerExt, SharedRegularizer};
 use serde::{Deserialize, Serialize};
 
@@ -30,7 +30,12 @@ pub struct RacConfig {
 
 impl Default for RacConfig {
     fn default() -> Self {
-        RacConfig { gamma: 0.99, tau: 0.005, lr: 3e-4, hidden: vec![256, 256] }
+        RacConfig {
+            gamma: 0.99,
+            tau: 0.005,
+            lr: 3e-4,
+            hidden: vec![256, 256],
+        }
     }
 }
 
@@ -64,12 +69,21 @@ pub struct NonFinite {
 
 /// The first value of a tensor as `f64` (NaN if it cannot be read).
 pub(crate) fn scalar(t: Tensor<1>) -> f64 {
-    t.into_data().convert::<f64>().try_to_vec::<f64>().ok().and_then(|v| v.first().copied()).unwrap_or(f64::NAN)
+    t.into_data()
+        .convert::<f64>()
+        .try_to_vec::<f64>()
+        .ok()
+        .and_then(|v| v.first().copied())
+        .unwrap_or(f64::NAN)
 }
 
 /// `value`, or the error naming `what` if it is not finite.
 pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
-    if value.is_finite() { Ok(value) } else { Err(NonFinite { what, value }) }
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(NonFinite { what, value })
+    }
 }
 
 /// The continuous-action RAC learner.
@@ -87,7 +101,14 @@ pub struct ContinuousRac {
 
 impl ContinuousRac {
     /// Builds the networks on `device` (an autodiff device, e.g. `Device::flex().autodiff()`).
-    pub fn new(obs_dim: usize, act_dim: usize, reg: SharedRegularizer, lambda: impl Into<LambdaSetting>, config: RacConfig, device: &Device) -> Self {
+    pub fn new(
+        obs_dim: usize,
+        act_dim: usize,
+        reg: SharedRegularizer,
+        lambda: impl Into<LambdaSetting>,
+        config: RacConfig,
+        device: &Device,
+    ) -> Self {
         let temperature = Temperature::new(lambda.into(), device);
         let actor = TanhGaussianActor::new(obs_dim, act_dim, &config.hidden, device);
         let critic = TwinQ::new(obs_dim, act_dim, &config.hidden, device);
@@ -116,7 +137,10 @@ impl ContinuousRac {
     }
 
     /// Loads what [`Self::save`] wrote (the learner must have the same architecture).
-    pub fn load(mut self, dir: &std::path::Path) -> Result<Self, crate::checkpoint::CheckpointError> {
+    pub fn load(
+        mut self,
+        dir: &std::path::Path,
+    ) -> Result<Self, crate::checkpoint::CheckpointError> {
         use crate::checkpoint::{load_module, load_optimizer};
         self.actor = load_module(self.actor, dir, "actor")?;
         self.critic = load_module(self.critic, dir, "critic")?;
@@ -137,7 +161,15 @@ impl ContinuousRac {
         let next_obs = batch.next_obs.clone().inner();
         let next = actor_now.sample(next_obs.clone());
         let next_q_min = self.critic_target.min_q(next_obs, next.action);
-        let y = critic_target(batch.reward.clone().inner(), batch.terminated.clone().inner(), next_q_min, next.log_prob, self.reg.as_ref(), lambda, gamma);
+        let y = critic_target(
+            batch.reward.clone().inner(),
+            batch.terminated.clone().inner(),
+            next_q_min,
+            next.log_prob,
+            self.reg.as_ref(),
+            lambda,
+            gamma,
+        );
         let (q1, q2) = self.critic.forward(batch.obs.clone(), batch.action.clone());
         let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
         let loss_q = critic_loss(q1, q2, y.autodiff());
@@ -145,8 +177,15 @@ impl ContinuousRac {
 
         // Actor loss through the current critics as constants.
         let sample = self.actor.sample(batch.obs.clone());
-        let q_min = self.critic.valid().min_q(batch.obs.clone().inner(), sample.action.clone());
-        let h_phi = scalar(self.reg.phi_from_log_prob_t(sample.log_prob.clone().inner()).mean());
+        let q_min = self
+            .critic
+            .valid()
+            .min_q(batch.obs.clone().inner(), sample.action.clone());
+        let h_phi = scalar(
+            self.reg
+                .phi_from_log_prob_t(sample.log_prob.clone().inner())
+                .mean(),
+        );
         let loss_pi = actor_loss(sample.log_prob, q_min, self.reg.as_ref(), lambda);
         let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
 
@@ -154,8 +193,14 @@ impl ContinuousRac {
         self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
         let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
         self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
-        self.critic_target = polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        self.critic_target =
+            polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
         self.temperature.update(h_phi, lr);
-        Ok(UpdateMetrics { critic_loss: critic_loss_value, actor_loss: actor_loss_value, q_mean, lambda })
+        Ok(UpdateMetrics {
+            critic_loss: critic_loss_value,
+            actor_loss: actor_loss_value,
+            q_mean,
+            lambda,
+        })
     }
 }

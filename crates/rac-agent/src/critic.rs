@@ -14,13 +14,19 @@ pub struct TwinQ {
 impl TwinQ {
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], device: &Device) -> Self {
         let config = MlpConfig::new(obs_dim + act_dim, hidden, 1);
-        TwinQ { q1: config.init(device), q2: config.init(device) }
+        TwinQ {
+            q1: config.init(device),
+            q2: config.init(device),
+        }
     }
 
     /// Both heads, each `[batch]`.
     pub fn forward(&self, obs: Tensor<2>, action: Tensor<2>) -> (Tensor<1>, Tensor<1>) {
         let x = Tensor::cat(vec![obs, action], 1); // [batch, obs + act]
-        (self.q1.forward(x.clone()).squeeze_dim(1), self.q2.forward(x).squeeze_dim(1))
+        (
+            self.q1.forward(x.clone()).squeeze_dim(1),
+            self.q2.forward(x).squeeze_dim(1),
+        )
     }
 
     /// `min(Q_1, Q_2)`, `[batch]`.

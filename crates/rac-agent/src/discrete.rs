@@ -2,15 +2,15 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
+use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateMetrics};
 use crate::losses::critic_loss;
 use crate::mlp::{Mlp, MlpConfig};
 use crate::polyak::polyak_update;
-use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateMetrics};
+use crate::temperature::{LambdaSetting, Temperature};
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Int, Tensor};
-use crate::temperature::{LambdaSetting, Temperature};
 use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
 
 /// Below this total mass the softmax-times-ReLU product is treated as all-zero.
@@ -28,9 +28,19 @@ pub struct DiscreteActor {
 
 impl DiscreteActor {
     /// `sparse = false` gives the plain softmax head.
-    pub fn new(obs_dim: usize, n_actions: usize, hidden: &[usize], sparse: bool, device: &Device) -> Self {
+    pub fn new(
+        obs_dim: usize,
+        n_actions: usize,
+        hidden: &[usize],
+        sparse: bool,
+        device: &Device,
+    ) -> Self {
         let out = if sparse { 2 * n_actions } else { n_actions };
-        DiscreteActor { net: MlpConfig::new(obs_dim, hidden, out).init(device), n_actions, sparse }
+        DiscreteActor {
+            net: MlpConfig::new(obs_dim, hidden, out).init(device),
+            n_actions,
+            sparse,
+        }
     }
 
     /// `pi(.|s)`, `[batch, |A|]`, rows summing to 1.
@@ -69,7 +79,10 @@ pub struct DiscreteTwinQ {
 impl DiscreteTwinQ {
     pub fn new(obs_dim: usize, n_actions: usize, hidden: &[usize], device: &Device) -> Self {
         let config = MlpConfig::new(obs_dim, hidden, n_actions);
-        DiscreteTwinQ { q1: config.init(device), q2: config.init(device) }
+        DiscreteTwinQ {
+            q1: config.init(device),
+            q2: config.init(device),
+        }
     }
 
     /// Both heads, `[batch, |A|]` each.
@@ -97,7 +110,11 @@ pub fn discrete_critic_target(
     gamma: f64,
 ) -> Tensor<1> {
     let expected_q = (next_probs.clone() * next_q_min).sum_dim(1).squeeze_dim(1);
-    let bonus = reg.f_t(next_probs).sum_dim(1).squeeze_dim(1).mul_scalar(lambda);
+    let bonus = reg
+        .f_t(next_probs)
+        .sum_dim(1)
+        .squeeze_dim(1)
+        .mul_scalar(lambda);
     let discount = terminated.neg().add_scalar(1.0).mul_scalar(gamma);
     (reward + discount * (expected_q + bonus)).detach()
 }
@@ -105,7 +122,12 @@ pub fn discrete_critic_target(
 /// The discrete policy loss, exact over actions:
 /// `J_pi = E_s[sum_a pi(a|s) (-lambda phi(pi(a|s)) - min_i Q_i(s, a))]
 ///       = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i]`.
-pub fn discrete_actor_loss(probs: Tensor<2>, q_min: Tensor<2>, reg: &dyn Regularizer, lambda: f64) -> Tensor<1> {
+pub fn discrete_actor_loss(
+    probs: Tensor<2>,
+    q_min: Tensor<2>,
+    reg: &dyn Regularizer,
+    lambda: f64,
+) -> Tensor<1> {
     let expected_q = (probs.clone() * q_min).sum_dim(1);
     let bonus = reg.f_t(probs).sum_dim(1).mul_scalar(lambda);
     (bonus.neg() - expected_q).mean()
@@ -137,12 +159,34 @@ pub struct DiscreteRac {
 impl DiscreteRac {
     /// The head is a softmax for regularizers that cannot be sparse (shannon, mix), the paper's
     /// softmax-times-ReLU head otherwise.
-    pub fn new(obs_dim: usize, n_actions: usize, reg: SharedRegularizer, lambda: impl Into<LambdaSetting>, config: RacConfig, device: &Device) -> Self {
+    pub fn new(
+        obs_dim: usize,
+        n_actions: usize,
+        reg: SharedRegularizer,
+        lambda: impl Into<LambdaSetting>,
+        config: RacConfig,
+        device: &Device,
+    ) -> Self {
         let temperature = Temperature::new(lambda.into(), device);
-        let actor = DiscreteActor::new(obs_dim, n_actions, &config.hidden, reg.can_be_sparse(), device);
+        let actor = DiscreteActor::new(
+            obs_dim,
+            n_actions,
+            &config.hidden,
+            reg.can_be_sparse(),
+            device,
+        );
         let critic = DiscreteTwinQ::new(obs_dim, n_actions, &config.hidden, device);
         let critic_target = critic.valid();
-        DiscreteRac { actor, critic, critic_target, actor_opt: AdamConfig::new().init(), critic_opt: AdamConfig::new().init(), reg, temperature, config }
+        DiscreteRac {
+            actor,
+            critic,
+            critic_target,
+            actor_opt: AdamConfig::new().init(),
+            critic_opt: AdamConfig::new().init(),
+            reg,
+            temperature,
+            config,
+        }
     }
 
     /// Writes networks, target critics, optimizer states and the temperature into `dir`.
@@ -157,7 +201,10 @@ impl DiscreteRac {
     }
 
     /// Loads what [`Self::save`] wrote (the learner must have the same architecture).
-    pub fn load(mut self, dir: &std::path::Path) -> Result<Self, crate::checkpoint::CheckpointError> {
+    pub fn load(
+        mut self,
+        dir: &std::path::Path,
+    ) -> Result<Self, crate::checkpoint::CheckpointError> {
         use crate::checkpoint::{load_module, load_optimizer};
         self.actor = load_module(self.actor, dir, "actor")?;
         self.critic = load_module(self.critic, dir, "critic")?;
@@ -175,7 +222,15 @@ impl DiscreteRac {
         let next_obs = batch.next_obs.clone().inner();
         let next_probs = self.actor.valid().probs(next_obs.clone());
         let next_q_min = self.critic_target.min_q(next_obs);
-        let y = discrete_critic_target(batch.reward.clone().inner(), batch.terminated.clone().inner(), next_probs, next_q_min, self.reg.as_ref(), lambda, gamma);
+        let y = discrete_critic_target(
+            batch.reward.clone().inner(),
+            batch.terminated.clone().inner(),
+            next_probs,
+            next_q_min,
+            self.reg.as_ref(),
+            lambda,
+            gamma,
+        );
         let (q1_all, q2_all) = self.critic.forward(batch.obs.clone());
         let [b] = batch.action.dims();
         let idx = batch.action.clone().reshape([b as i32, 1]);
@@ -188,7 +243,13 @@ impl DiscreteRac {
         let probs = self.actor.probs(batch.obs.clone());
         let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
         let q_min = self.critic.valid().min_q(batch.obs.clone().inner());
-        let h_phi = scalar(self.reg.f_t(probs.clone().inner()).sum_dim(1).squeeze_dim::<1>(1).mean());
+        let h_phi = scalar(
+            self.reg
+                .f_t(probs.clone().inner())
+                .sum_dim(1)
+                .squeeze_dim::<1>(1)
+                .mean(),
+        );
         let loss_pi = discrete_actor_loss(probs, q_min, self.reg.as_ref(), lambda);
         let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
 
@@ -196,8 +257,17 @@ impl DiscreteRac {
         self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
         let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
         self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
-        self.critic_target = polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        self.critic_target =
+            polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
         self.temperature.update(h_phi, lr);
-        Ok((UpdateMetrics { critic_loss: critic_loss_value, actor_loss: actor_loss_value, q_mean, lambda }, sparsity))
+        Ok((
+            UpdateMetrics {
+                critic_loss: critic_loss_value,
+                actor_loss: actor_loss_value,
+                q_mean,
+                lambda,
+            },
+            sparsity,
+        ))
     }
 }

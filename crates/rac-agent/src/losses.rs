@@ -32,6 +32,11 @@ pub fn critic_loss(q1: Tensor<1>, q2: Tensor<1>, target: Tensor<1>) -> Tensor<1>
 /// The policy loss `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]` with `a` the
 /// reparameterized sample (Section 4, Appendix H.3). For shannon: `E[lambda log pi - min Q]`,
 /// SAC's actor loss with `alpha = lambda`.
-pub fn actor_loss(log_prob: Tensor<1>, q_min: Tensor<1>, reg: &dyn Regularizer, lambda: f64) -> Tensor<1> {
+pub fn actor_loss(
+    log_prob: Tensor<1>,
+    q_min: Tensor<1>,
+    reg: &dyn Regularizer,
+    lambda: f64,
+) -> Tensor<1> {
     (reg.phi_from_log_prob_t(log_prob).mul_scalar(-lambda) - q_min).mean()
 }

@@ -16,13 +16,23 @@ pub struct MlpConfig {
 
 impl MlpConfig {
     pub fn new(input: usize, hidden: &[usize], output: usize) -> Self {
-        MlpConfig { input, hidden: hidden.to_vec(), output }
+        MlpConfig {
+            input,
+            hidden: hidden.to_vec(),
+            output,
+        }
     }
 
     /// Builds the network on `device` (Burn's default Kaiming-uniform initialization).
     pub fn init(&self, device: &Device) -> Mlp {
-        let sizes: Vec<usize> = std::iter::once(self.input).chain(self.hidden.iter().copied()).chain([self.output]).collect();
-        let layers = sizes.windows(2).map(|w| LinearConfig::new(w[0], w[1]).init(device)).collect();
+        let sizes: Vec<usize> = std::iter::once(self.input)
+            .chain(self.hidden.iter().copied())
+            .chain([self.output])
+            .collect();
+        let layers = sizes
+            .windows(2)
+            .map(|w| LinearConfig::new(w[0], w[1]).init(device))
+            .collect();
         Mlp { layers }
     }
 }
@@ -39,7 +49,11 @@ impl Mlp {
         let last = self.layers.len() - 1;
         self.layers.iter().enumerate().fold(x, |h, (i, layer)| {
             let h = layer.forward(h);
-            if i < last { relu(h) } else { h }
+            if i < last {
+                relu(h)
+            } else {
+                h
+            }
         })
     }
 }

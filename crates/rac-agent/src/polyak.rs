@@ -21,7 +21,9 @@ struct Mix {
 
 impl ModuleMapper for Mix {
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
-        let Some(src) = self.online.next() else { return param };
+        let Some(src) = self.online.next() else {
+            return param;
+        };
         let tau = self.tau;
         param.map(|t| {
             let dims = t.dims();
@@ -36,5 +38,8 @@ impl ModuleMapper for Mix {
 pub fn polyak_update<M: Module>(target: M, online: &M, tau: f64) -> M {
     let mut collect = Collect(Vec::new());
     online.visit(&mut collect);
-    target.map(&mut Mix { online: collect.0.into_iter(), tau })
+    target.map(&mut Mix {
+        online: collect.0.into_iter(),
+        tau,
+    })
 }

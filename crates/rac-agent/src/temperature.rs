@@ -28,7 +28,10 @@ pub struct LogLambda {
 pub enum LambdaSetting {
     Fixed(f64),
     /// Learned from `init` towards keeping `H_phi` at `target`.
-    Auto { init: f64, target: f64 },
+    Auto {
+        init: f64,
+        target: f64,
+    },
 }
 
 impl From<f64> for LambdaSetting {
@@ -46,10 +49,16 @@ pub struct Temperature {
 impl Temperature {
     pub fn new(setting: LambdaSetting, device: &Device) -> Self {
         match setting {
-            LambdaSetting::Fixed(lambda) => Temperature { learned: None, value: lambda },
+            LambdaSetting::Fixed(lambda) => Temperature {
+                learned: None,
+                value: lambda,
+            },
             LambdaSetting::Auto { init, target } => {
                 let value = Param::from_tensor(Tensor::from_floats([init.ln() as f32], device));
-                Temperature { learned: Some((LogLambda { value }, AdamConfig::new().init(), target)), value: init }
+                Temperature {
+                    learned: Some((LogLambda { value }, AdamConfig::new().init(), target)),
+                    value: init,
+                }
             }
         }
     }
@@ -58,8 +67,15 @@ impl Temperature {
     /// `lambda_opt.bpk`.
     pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
         let path = dir.join("temperature.json");
-        let text = format!("{{\"lambda\": {:?}, \"target\": {:?}}}\n", self.value, self.target());
-        std::fs::write(&path, text).map_err(|e| crate::checkpoint::CheckpointError { path: path.display().to_string(), reason: e.to_string() })?;
+        let text = format!(
+            "{{\"lambda\": {:?}, \"target\": {:?}}}\n",
+            self.value,
+            self.target()
+        );
+        std::fs::write(&path, text).map_err(|e| crate::checkpoint::CheckpointError {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
         if let Some((param, opt, _)) = &self.learned {
             crate::checkpoint::save_module(param, dir, "log_lambda")?;
             crate::checkpoint::save_optimizer(opt, dir, "lambda_opt")?;
@@ -68,12 +84,24 @@ impl Temperature {
     }
 
     /// Loads what [`Self::save`] wrote; a fixed lambda stays as configured.
-    pub fn load(mut self, dir: &std::path::Path) -> Result<Self, crate::checkpoint::CheckpointError> {
+    pub fn load(
+        mut self,
+        dir: &std::path::Path,
+    ) -> Result<Self, crate::checkpoint::CheckpointError> {
         if let Some((param, opt, target)) = self.learned.take() {
             let param = crate::checkpoint::load_module(param, dir, "log_lambda")?;
             let mut opt = opt;
             crate::checkpoint::load_optimizer(&mut opt, dir, "lambda_opt")?;
-            self.value = param.value.val().exp().into_data().convert::<f64>().try_to_vec::<f64>().ok().and_then(|v| v.first().copied()).unwrap_or(self.value);
+            self.value = param
+                .value
+                .val()
+                .exp()
+                .into_data()
+                .convert::<f64>()
+                .try_to_vec::<f64>()
+                .ok()
+                .and_then(|v| v.first().copied())
+                .unwrap_or(self.value);
             self.learned = Some((param, opt, target));
         }
         Ok(self)
@@ -91,7 +119,9 @@ impl Temperature {
 
     /// One Adam step on `J(lambda) = lambda (h_phi - target)`; a no-op for a fixed lambda.
     pub fn update(&mut self, h_phi: f64, lr: f64) {
-        let Some((param, opt, target)) = self.learned.as_mut() else { return };
+        let Some((param, opt, target)) = self.learned.as_mut() else {
+            return;
+        };
         let lambda = param.value.val().exp(); // [1]
         let loss = lambda.mul_scalar(h_phi - *target).sum();
         let grads = GradientsParams::from_grads(loss.backward(), &*param);
@@ -132,7 +162,13 @@ pub fn continuous_target(reg: &dyn Regularizer, act_dim: usize) -> f64 {
         .collect();
     let dev = Device::flex();
     let phi = reg.phi_from_log_prob(Tensor::from_floats(log_p.as_slice(), &dev));
-    phi.mean().into_data().convert::<f64>().try_to_vec::<f64>().ok().and_then(|v| v.first().copied()).unwrap_or(f64::NAN)
+    phi.mean()
+        .into_data()
+        .convert::<f64>()
+        .try_to_vec::<f64>()
+        .ok()
+        .and_then(|v| v.first().copied())
+        .unwrap_or(f64::NAN)
 }
 
 /// The discrete target `kappa * phi(1/|A|)`: a fraction of the largest `H_phi` (the uniform

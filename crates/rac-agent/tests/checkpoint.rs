@@ -14,8 +14,24 @@ fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
 fn a_loaded_learner_continues_exactly() {
     let dev = Device::flex().autodiff();
     dev.seed(0);
-    let config = RacConfig { hidden: vec![16, 16], lr: 1e-2, ..RacConfig::default() };
-    let make = || ContinuousRac::new(3, 2, parse_spec("tsallis").unwrap(), LambdaSetting::Auto { init: 0.5, target: -2.0 }, config.clone(), &dev);
+    let config = RacConfig {
+        hidden: vec![16, 16],
+        lr: 1e-2,
+        ..RacConfig::default()
+    };
+    let make = || {
+        ContinuousRac::new(
+            3,
+            2,
+            parse_spec("tsallis").unwrap(),
+            LambdaSetting::Auto {
+                init: 0.5,
+                target: -2.0,
+            },
+            config.clone(),
+            &dev,
+        )
+    };
     let b = 32;
     let batch = Batch {
         obs: Tensor::random([b, 3], Distribution::Uniform(-1.0, 1.0), &dev),
@@ -34,7 +50,10 @@ fn a_loaded_learner_continues_exactly() {
     a.save(&dir).unwrap();
     let mut b2 = make().load(&dir).unwrap();
     let probe = Tensor::<2>::random([4, 3], Distribution::Uniform(-1.0, 1.0), &dev).inner();
-    assert_eq!(values(a.actor.valid_deterministic(probe.clone())), values(b2.actor.valid_deterministic(probe.clone())));
+    assert_eq!(
+        values(a.actor.valid_deterministic(probe.clone())),
+        values(b2.actor.valid_deterministic(probe.clone()))
+    );
     assert_eq!(a.temperature.value(), b2.temperature.value());
     // The same noise for both next updates: identical results need the Adam states back.
     dev.seed(7);
@@ -42,12 +61,22 @@ fn a_loaded_learner_continues_exactly() {
     dev.seed(7);
     let mb = b2.update(&batch).unwrap();
     assert_eq!(ma.critic_loss, mb.critic_loss);
-    let (pa, pb) = (values(a.actor.valid_deterministic(probe.clone())), values(b2.actor.valid_deterministic(probe)));
+    let (pa, pb) = (
+        values(a.actor.valid_deterministic(probe.clone())),
+        values(b2.actor.valid_deterministic(probe)),
+    );
     for (x, y) in pa.iter().zip(&pb) {
-        assert!((x - y).abs() < 1e-6, "after one more update: {x} vs {y} (tol 1e-6)");
+        assert!(
+            (x - y).abs() < 1e-6,
+            "after one more update: {x} vs {y} (tol 1e-6)"
+        );
     }
     assert!((a.temperature.value() - b2.temperature.value()).abs() < 1e-6);
     // A missing file is an error naming it, not a panic.
-    let missing = make().load(&dir.join("nope")).err().expect("an error").to_string();
+    let missing = make()
+        .load(&dir.join("nope"))
+        .err()
+        .expect("an error")
+        .to_string();
     assert!(missing.contains("actor.bpk"), "{missing}");
 }

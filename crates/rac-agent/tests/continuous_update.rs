@@ -27,7 +27,11 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
     dev.seed(0);
     for spec in ["shannon", "tsallis", "cos", "exp"] {
         let reg: rac_core::SharedRegularizer = parse_spec(spec).unwrap();
-        let config = RacConfig { hidden: vec![32, 32], lr: 3e-3, ..RacConfig::default() };
+        let config = RacConfig {
+            hidden: vec![32, 32],
+            lr: 3e-3,
+            ..RacConfig::default()
+        };
         let mut rac = ContinuousRac::new(3, 1, reg, 0.1, config, &dev);
         // All transitions terminal with reward 1: the target is y = 1 whatever the policy.
         let data = batch(&dev, 1.0);
@@ -36,14 +40,27 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
         for _ in 0..200 {
             last = rac.update(&data).unwrap();
         }
-        assert!(last.critic_loss < 0.05 * first.critic_loss.max(1e-3), "{spec}: critic loss {} -> {}", first.critic_loss, last.critic_loss);
-        assert!((last.q_mean - 1.0).abs() < 0.1, "{spec}: Q mean {} (want 1 +- 0.1)", last.q_mean);
+        assert!(
+            last.critic_loss < 0.05 * first.critic_loss.max(1e-3),
+            "{spec}: critic loss {} -> {}",
+            first.critic_loss,
+            last.critic_loss
+        );
+        assert!(
+            (last.q_mean - 1.0).abs() < 0.1,
+            "{spec}: Q mean {} (want 1 +- 0.1)",
+            last.q_mean
+        );
         assert!(last.actor_loss.is_finite());
 
         let probe = Tensor::<2>::zeros([1, 3], &dev).inner();
         let before = values(rac.actor.valid_deterministic(probe.clone()));
         let err = rac.update(&batch(&dev, f32::NAN)).unwrap_err();
         assert_eq!(err.what, "critic loss", "{spec}");
-        assert_eq!(values(rac.actor.valid_deterministic(probe)), before, "{spec}: the actor changed after a NaN loss");
+        assert_eq!(
+            values(rac.actor.valid_deterministic(probe)),
+            before,
+            "{spec}: the actor changed after a NaN loss"
+        );
     }
 }

@@ -5,7 +5,9 @@
 
 use burn::tensor::{Device, Tensor};
 use rac_agent::continuous::RacConfig;
-use rac_agent::discrete::{discrete_actor_loss, discrete_critic_target, DiscreteActor, DiscreteBatch, DiscreteRac};
+use rac_agent::discrete::{
+    discrete_actor_loss, discrete_critic_target, DiscreteActor, DiscreteBatch, DiscreteRac,
+};
 use rac_core::parse_spec;
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
@@ -48,21 +50,48 @@ fn discrete_losses_match_hand_computed_values() {
     let q = [[1.0, 3.0, 100.0], [2.0, -1.0, 7.0]];
     let (reward, terminated) = ([1.0, 0.0], [0.0, 0.0]);
     let shannon = parse_spec("shannon").unwrap();
-    let y = values(discrete_critic_target(t1(&reward, &dev), t1(&terminated, &dev), t2(&probs, &dev), t2(&q, &dev), shannon.as_ref(), lambda, gamma));
+    let y = values(discrete_critic_target(
+        t1(&reward, &dev),
+        t1(&terminated, &dev),
+        t2(&probs, &dev),
+        t2(&q, &dev),
+        shannon.as_ref(),
+        lambda,
+        gamma,
+    ));
     // SAC-discrete: y = r + gamma sum_a pi (Q - lambda log pi); the pi = 0 action adds nothing.
     let sac0 = 1.0 + 0.9 * (0.5 * (1.0 - 0.5 * 0.5f64.ln()) + 0.5 * (3.0 - 0.5 * 0.5f64.ln()));
     let sac1 = 0.0 + 0.9 * (1.0 * (2.0 - 0.0));
-    assert!((y[0] - sac0).abs() < 1e-5 && (y[1] - sac1).abs() < 1e-5, "{y:?} vs [{sac0}, {sac1}] (tol 1e-5)");
-    let loss = values(discrete_actor_loss(t2(&probs, &dev), t2(&q, &dev), shannon.as_ref(), lambda))[0];
+    assert!(
+        (y[0] - sac0).abs() < 1e-5 && (y[1] - sac1).abs() < 1e-5,
+        "{y:?} vs [{sac0}, {sac1}] (tol 1e-5)"
+    );
+    let loss = values(discrete_actor_loss(
+        t2(&probs, &dev),
+        t2(&q, &dev),
+        shannon.as_ref(),
+        lambda,
+    ))[0];
     // sum_a pi (lambda log pi - Q), averaged over states.
     let want = ((0.5 * (0.5 * 0.5f64.ln() - 1.0) + 0.5 * (0.5 * 0.5f64.ln() - 3.0)) + (-2.0)) / 2.0;
-    assert!((loss - want).abs() < 1e-5, "actor loss {loss} vs {want} (tol 1e-5)");
+    assert!(
+        (loss - want).abs() < 1e-5,
+        "actor loss {loss} vs {want} (tol 1e-5)"
+    );
     // Tsallis (k = 1/2, q = 2): f(x) = x (1 - x) / 2.
     let tsallis = parse_spec("tsallis").unwrap();
-    let loss = values(discrete_actor_loss(t2(&probs, &dev), t2(&q, &dev), tsallis.as_ref(), lambda))[0];
+    let loss = values(discrete_actor_loss(
+        t2(&probs, &dev),
+        t2(&q, &dev),
+        tsallis.as_ref(),
+        lambda,
+    ))[0];
     let f = |x: f64| x * (1.0 - x) / 2.0;
     let want = ((-lambda * (f(0.5) + f(0.5)) - 2.0) + (-lambda * f(1.0) - 2.0)) / 2.0;
-    assert!((loss - want).abs() < 1e-5, "tsallis actor loss {loss} vs {want} (tol 1e-5)");
+    assert!(
+        (loss - want).abs() < 1e-5,
+        "tsallis actor loss {loss} vs {want} (tol 1e-5)"
+    );
 }
 
 #[test]
@@ -71,12 +100,19 @@ fn the_discrete_learner_fits_terminal_rewards() {
     dev.seed(0);
     for spec in ["shannon", "tsallis", "cos"] {
         let reg = parse_spec(spec).unwrap();
-        let config = RacConfig { hidden: vec![32, 32], lr: 3e-3, ..RacConfig::default() };
+        let config = RacConfig {
+            hidden: vec![32, 32],
+            lr: 3e-3,
+            ..RacConfig::default()
+        };
         let mut rac = DiscreteRac::new(4, 3, reg, 0.1, config, &dev);
         let b = 64;
         let batch = DiscreteBatch {
             obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-1.0, 1.0), &dev),
-            action: Tensor::from_ints((0..b as i64).map(|i| i % 3).collect::<Vec<_>>().as_slice(), &dev),
+            action: Tensor::from_ints(
+                (0..b as i64).map(|i| i % 3).collect::<Vec<_>>().as_slice(),
+                &dev,
+            ),
             reward: Tensor::ones([b], &dev),
             next_obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-1.0, 1.0), &dev),
             terminated: Tensor::ones([b], &dev),
@@ -86,7 +122,16 @@ fn the_discrete_learner_fits_terminal_rewards() {
         for _ in 0..200 {
             last = rac.update(&batch).unwrap().0;
         }
-        assert!((last.q_mean - 1.0).abs() < 0.1, "{spec}: Q mean {} (want 1 +- 0.1)", last.q_mean);
-        assert!(last.critic_loss < first.critic_loss, "{spec}: critic loss {} -> {}", first.critic_loss, last.critic_loss);
+        assert!(
+            (last.q_mean - 1.0).abs() < 0.1,
+            "{spec}: Q mean {} (want 1 +- 0.1)",
+            last.q_mean
+        );
+        assert!(
+            last.critic_loss < first.critic_loss,
+            "{spec}: critic loss {} -> {}",
+            first.critic_loss,
+            last.critic_loss
+        );
     }
 }

@@ -17,7 +17,6 @@ use std::process::{Command, Stdio};
 use reference_python::{python_or_skip, repo_root};
 use serde_json::{json, Value};
 
-
 /// (spec, the reference script's description of the same phi)
 fn families() -> Vec<(&'static str, Value)> {
     let pi2 = std::f64::consts::FRAC_PI_2;
@@ -75,8 +74,7 @@ fn greedy_step_matches_cvxopt() {
             }
         }
     }
-    let script =
-        repo_root().join("tests/reference/greedy_cvxopt.py");
+    let script = repo_root().join("tests/reference/greedy_cvxopt.py");
     let mut child = Command::new(&python)
         .arg(&script)
         .stdin(Stdio::piped())

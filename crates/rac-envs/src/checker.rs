@@ -41,19 +41,28 @@ fn rollout(env: &mut dyn Env, seed: u64, steps: usize, report: &mut CheckReport)
             Ok(step) => {
                 check_obs(&obs_space, &step.obs, &format!("step {t}"), report);
                 if !step.reward.is_finite() {
-                    report.problems.push(format!("step {t}: reward {} is not finite", step.reward));
+                    report
+                        .problems
+                        .push(format!("step {t}: reward {} is not finite", step.reward));
                 }
                 let done = step.done();
                 traj.push((step.obs, step.reward, step.terminated, step.truncated));
                 if done {
                     report.episodes += 1;
                     let (obs, _) = env.reset(None);
-                    check_obs(&obs_space, &obs, &format!("reset after the episode ending at step {t}"), report);
+                    check_obs(
+                        &obs_space,
+                        &obs,
+                        &format!("reset after the episode ending at step {t}"),
+                        report,
+                    );
                     traj.push((obs, 0.0, false, false));
                 }
             }
             Err(e) => {
-                report.problems.push(format!("step {t}: a valid action {action:?} was rejected: {e}"));
+                report.problems.push(format!(
+                    "step {t}: a valid action {action:?} was rejected: {e}"
+                ));
                 break;
             }
         }
@@ -64,23 +73,37 @@ fn rollout(env: &mut dyn Env, seed: u64, steps: usize, report: &mut CheckReport)
 
 fn check_obs(space: &Space, obs: &[f64], when: &str, report: &mut CheckReport) {
     if obs.len() != space.flat_dim() {
-        report.problems.push(format!("{when}: observation has {} values, the space {} has {}", obs.len(), space.describe(), space.flat_dim()));
+        report.problems.push(format!(
+            "{when}: observation has {} values, the space {} has {}",
+            obs.len(),
+            space.describe(),
+            space.flat_dim()
+        ));
     } else if !space.contains_obs(obs) {
-        report.problems.push(format!("{when}: observation {obs:?} is outside {} (or not of its dtype)", space.describe()));
+        report.problems.push(format!(
+            "{when}: observation {obs:?} is outside {} (or not of its dtype)",
+            space.describe()
+        ));
     }
 }
 
 /// Checks the env that `make` builds (called several times: fresh instances must agree).
 /// `steps` random steps are taken per rollout; pass enough to see at least one episode end if
 /// the env should be checked for reset-after-termination (the report counts the episodes).
-pub fn check_env(make: &dyn Fn() -> Result<Box<dyn Env>, EnvError>, seed: u64, steps: usize) -> Result<CheckReport, EnvError> {
+pub fn check_env(
+    make: &dyn Fn() -> Result<Box<dyn Env>, EnvError>,
+    seed: u64,
+    steps: usize,
+) -> Result<CheckReport, EnvError> {
     let mut report = CheckReport::default();
 
     // Stepping before reset is an error, not a panic.
     let mut fresh = make()?;
     let action = sample_action(fresh.action_space(), &mut EnvRng::seed_from_u64(seed));
     if fresh.step(&action).is_ok() {
-        report.problems.push("step() before reset() succeeded; it should return EnvError::NotReset".into());
+        report
+            .problems
+            .push("step() before reset() succeeded; it should return EnvError::NotReset".into());
     }
 
     // Two fresh instances, same seed, same actions: the same trajectory, bit for bit.
@@ -90,29 +113,44 @@ pub fn check_env(make: &dyn Fn() -> Result<Box<dyn Env>, EnvError>, seed: u64, s
     let mut quiet = CheckReport::default();
     let second = rollout(b.as_mut(), seed, steps, &mut quiet);
     if first != second {
-        let at = first.iter().zip(&second).position(|(x, y)| x != y).unwrap_or(first.len().min(second.len()));
+        let at = first
+            .iter()
+            .zip(&second)
+            .position(|(x, y)| x != y)
+            .unwrap_or(first.len().min(second.len()));
         report.problems.push(format!("same seed {seed}, same actions, different trajectories (first difference at transition {at})"));
     }
     // Re-seeding the used instance reproduces the trajectory too.
     let mut quiet = CheckReport::default();
     if rollout(a.as_mut(), seed, steps, &mut quiet) != first {
-        report.problems.push(format!("reset(Some({seed})) on a used env did not reproduce the seeded trajectory"));
+        report.problems.push(format!(
+            "reset(Some({seed})) on a used env did not reproduce the seeded trajectory"
+        ));
     }
     // Another seed gives another start (every registered env has a random initial state).
     let (obs_other, _) = b.reset(Some(seed.wrapping_add(1)));
     if obs_other == first[0].0 {
-        report.problems.push(format!("seeds {seed} and {} gave the same initial observation", seed.wrapping_add(1)));
+        report.problems.push(format!(
+            "seeds {seed} and {} gave the same initial observation",
+            seed.wrapping_add(1)
+        ));
     }
 
     // Bad actions are errors, not panics.
     b.reset(Some(seed));
     let bad: Vec<Action> = match b.action_space() {
-        Space::Box(bx) => vec![Action::Continuous(vec![0.0; bx.flat_dim() + 1]), Action::Discrete(0), Action::Continuous(vec![f64::NAN; bx.flat_dim()])],
+        Space::Box(bx) => vec![
+            Action::Continuous(vec![0.0; bx.flat_dim() + 1]),
+            Action::Discrete(0),
+            Action::Continuous(vec![f64::NAN; bx.flat_dim()]),
+        ],
         Space::Discrete { n } => vec![Action::Discrete(*n), Action::Continuous(vec![0.0])],
     };
     for action in bad {
         if b.step(&action).is_ok() {
-            report.problems.push(format!("the invalid action {action:?} was accepted"));
+            report
+                .problems
+                .push(format!("the invalid action {action:?} was accepted"));
         }
     }
     Ok(report)

@@ -86,7 +86,11 @@ pub enum EnvState {
 #[derive(Debug, thiserror::Error)]
 pub enum EnvError {
     #[error("unknown environment '{name}'{suggestion}. Known environments: {known}")]
-    UnknownEnv { name: String, suggestion: String, known: String },
+    UnknownEnv {
+        name: String,
+        suggestion: String,
+        known: String,
+    },
     #[error("invalid action for {env}: {reason}")]
     InvalidAction { env: String, reason: String },
     #[error("invalid state for {env}: {reason}")]
@@ -118,7 +122,10 @@ pub trait Env: Send {
     /// for classic control) and returns the observation of that state.
     fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
         let _ = state;
-        Err(EnvError::Unsupported { env: self.id().to_string(), what: "set_state".into() })
+        Err(EnvError::Unsupported {
+            env: self.id().to_string(),
+            what: "set_state".into(),
+        })
     }
     /// The time limit the registry applies (`max_episode_steps`), if any.
     fn max_episode_steps(&self) -> Option<usize> {
@@ -152,7 +159,11 @@ impl Env for Box<dyn Env> {
 
 /// Checks that `action` is a `Box` action of the right length with finite values, and returns
 /// its values.
-pub fn continuous_action<'a>(env: &str, space: &Space, action: &'a Action) -> Result<&'a [f64], EnvError> {
+pub fn continuous_action<'a>(
+    env: &str,
+    space: &Space,
+    action: &'a Action,
+) -> Result<&'a [f64], EnvError> {
     let dim = space.flat_dim();
     match action {
         Action::Continuous(a) if a.len() == dim && a.iter().all(|v| v.is_finite()) => Ok(a),
@@ -175,7 +186,10 @@ pub fn continuous_action<'a>(env: &str, space: &Space, action: &'a Action) -> Re
 pub fn discrete_action(env: &str, n: usize, action: &Action) -> Result<usize, EnvError> {
     match action {
         Action::Discrete(i) if *i < n => Ok(*i),
-        Action::Discrete(i) => Err(EnvError::InvalidAction { env: env.into(), reason: format!("{i} is not in Discrete({n})") }),
+        Action::Discrete(i) => Err(EnvError::InvalidAction {
+            env: env.into(),
+            reason: format!("{i} is not in Discrete({n})"),
+        }),
         Action::Continuous(a) => Err(EnvError::InvalidAction {
             env: env.into(),
             reason: format!("expected an integer in 0..{n}, got the vector {a:?}"),
@@ -184,16 +198,26 @@ pub fn discrete_action(env: &str, n: usize, action: &Action) -> Result<usize, En
 }
 
 /// Checks a classic-control state vector's length and finiteness.
-pub fn classic_state<'a>(env: &str, state: &'a EnvState, len: usize) -> Result<&'a [f64], EnvError> {
+pub fn classic_state<'a>(
+    env: &str,
+    state: &'a EnvState,
+    len: usize,
+) -> Result<&'a [f64], EnvError> {
     match state {
-        EnvState::Classic { state } if state.len() == len && state.iter().all(|v| v.is_finite()) => Ok(state),
+        EnvState::Classic { state }
+            if state.len() == len && state.iter().all(|v| v.is_finite()) =>
+        {
+            Ok(state)
+        }
         EnvState::Classic { state } => Err(EnvError::InvalidState {
             env: env.into(),
             reason: format!("expected {len} finite values in \"state\", got {state:?}"),
         }),
         EnvState::Mujoco { .. } => Err(EnvError::InvalidState {
             env: env.into(),
-            reason: format!("{env} is a classic-control env: give {{\"state\": [{len} values]}}, not qpos/qvel"),
+            reason: format!(
+                "{env} is a classic-control env: give {{\"state\": [{len} values]}}, not qpos/qvel"
+            ),
         }),
     }
 }

@@ -21,6 +21,6 @@ pub mod spaces;
 pub mod vec_env;
 pub mod wrappers;
 
-pub use env::{Action, EnvError, EnvState, EpisodeStatistics, Env, Info, Obs, RewardTerms, Step};
+pub use env::{Action, Env, EnvError, EnvState, EpisodeStatistics, Info, Obs, RewardTerms, Step};
 pub use registry::{make, make_unwrapped, EnvSpec, ENV_SPECS};
 pub use spaces::{BoxSpace, DType, Space};

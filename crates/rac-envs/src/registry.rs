@@ -34,19 +34,75 @@ pub struct EnvSpec {
     pub needs_mujoco: bool,
 }
 
-const fn spec(id: &'static str, name: &'static str, kind: EnvKind, steps: usize, threshold: Option<f64>, mj: bool) -> EnvSpec {
-    EnvSpec { id, name, kind, max_episode_steps: steps, reward_threshold: threshold, needs_mujoco: mj }
+const fn spec(
+    id: &'static str,
+    name: &'static str,
+    kind: EnvKind,
+    steps: usize,
+    threshold: Option<f64>,
+    mj: bool,
+) -> EnvSpec {
+    EnvSpec {
+        id,
+        name,
+        kind,
+        max_episode_steps: steps,
+        reward_threshold: threshold,
+        needs_mujoco: mj,
+    }
 }
 
 /// Every registered environment.
 pub const ENV_SPECS: &[EnvSpec] = &[
-    spec("Hopper-v5", "Hopper", EnvKind::Hopper, 1000, Some(3800.0), true),
-    spec("Walker2d-v5", "Walker2d", EnvKind::Walker2d, 1000, None, true),
-    spec("HalfCheetah-v5", "HalfCheetah", EnvKind::HalfCheetah, 1000, Some(4800.0), true),
+    spec(
+        "Hopper-v5",
+        "Hopper",
+        EnvKind::Hopper,
+        1000,
+        Some(3800.0),
+        true,
+    ),
+    spec(
+        "Walker2d-v5",
+        "Walker2d",
+        EnvKind::Walker2d,
+        1000,
+        None,
+        true,
+    ),
+    spec(
+        "HalfCheetah-v5",
+        "HalfCheetah",
+        EnvKind::HalfCheetah,
+        1000,
+        Some(4800.0),
+        true,
+    ),
     spec("Ant-v5", "Ant", EnvKind::Ant, 1000, Some(6000.0), true),
-    spec("Pendulum-v1", "Pendulum", EnvKind::Pendulum, 200, None, false),
-    spec("CartPole-v1", "CartPole", EnvKind::CartPole, 500, Some(475.0), false),
-    spec("MountainCarContinuous-v0", "MountainCarContinuous", EnvKind::MountainCarContinuous, 999, Some(90.0), false),
+    spec(
+        "Pendulum-v1",
+        "Pendulum",
+        EnvKind::Pendulum,
+        200,
+        None,
+        false,
+    ),
+    spec(
+        "CartPole-v1",
+        "CartPole",
+        EnvKind::CartPole,
+        500,
+        Some(475.0),
+        false,
+    ),
+    spec(
+        "MountainCarContinuous-v0",
+        "MountainCarContinuous",
+        EnvKind::MountainCarContinuous,
+        999,
+        Some(90.0),
+        false,
+    ),
 ];
 
 /// Finds a registered env by id or short name (case-insensitive).
@@ -60,9 +116,18 @@ pub fn find(name: &str) -> Result<&'static EnvSpec, EnvError> {
 
 fn unknown(name: &str) -> EnvError {
     let candidates = ENV_SPECS.iter().flat_map(|s| [s.name, s.id]);
-    let suggestion = nearest(name, candidates).map_or(String::new(), |n| format!(" (did you mean '{n}'?)"));
-    let known = ENV_SPECS.iter().map(|s| format!("{} ({})", s.name, s.id)).collect::<Vec<_>>().join(", ");
-    EnvError::UnknownEnv { name: name.to_string(), suggestion, known }
+    let suggestion =
+        nearest(name, candidates).map_or(String::new(), |n| format!(" (did you mean '{n}'?)"));
+    let known = ENV_SPECS
+        .iter()
+        .map(|s| format!("{} ({})", s.name, s.id))
+        .collect::<Vec<_>>()
+        .join(", ");
+    EnvError::UnknownEnv {
+        name: name.to_string(),
+        suggestion,
+        known,
+    }
 }
 
 /// The candidate closest to `name` in edit distance (case-insensitive), if any is close enough
@@ -84,7 +149,9 @@ pub fn levenshtein(a: &str, b: &str) -> usize {
     for (i, ca) in a.chars().enumerate() {
         let mut cur = vec![i + 1; b.len() + 1];
         for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
         }
         prev = cur;
     }
@@ -99,7 +166,9 @@ pub fn make_unwrapped(name: &str) -> Result<Box<dyn Env>, EnvError> {
         EnvKind::Pendulum => Box::new(Pendulum::new()),
         EnvKind::CartPole => Box::new(CartPole::new()),
         EnvKind::MountainCarContinuous => Box::new(MountainCarContinuous::new()),
-        EnvKind::Hopper | EnvKind::Walker2d | EnvKind::HalfCheetah | EnvKind::Ant => make_mujoco(spec)?,
+        EnvKind::Hopper | EnvKind::Walker2d | EnvKind::HalfCheetah | EnvKind::Ant => {
+            make_mujoco(spec)?
+        }
     })
 }
 
@@ -128,12 +197,17 @@ fn make_mujoco(spec: &EnvSpec) -> Result<Box<dyn Env>, EnvError> {
 /// The env as `gym.make` gives it: wrapped in `TimeLimit(max_episode_steps)`.
 pub fn make(name: &str) -> Result<Box<dyn Env>, EnvError> {
     let spec = find(name)?;
-    Ok(Box::new(TimeLimit::new(make_unwrapped(spec.id)?, spec.max_episode_steps)))
+    Ok(Box::new(TimeLimit::new(
+        make_unwrapped(spec.id)?,
+        spec.max_episode_steps,
+    )))
 }
 
 /// The envs this build can make (all but the MuJoCo ones without the `mujoco` feature).
 pub fn available() -> impl Iterator<Item = &'static EnvSpec> {
-    ENV_SPECS.iter().filter(|s| cfg!(feature = "mujoco") || !s.needs_mujoco)
+    ENV_SPECS
+        .iter()
+        .filter(|s| cfg!(feature = "mujoco") || !s.needs_mujoco)
 }
 
 #[cfg(test)]

@@ -34,13 +34,23 @@ impl BoxSpace {
     /// A box with the same bounds in every coordinate.
     pub fn uniform(low: f64, high: f64, shape: &[usize], dtype: DType) -> Self {
         let len = shape.iter().product();
-        BoxSpace { low: vec![low; len], high: vec![high; len], shape: shape.to_vec(), dtype }
+        BoxSpace {
+            low: vec![low; len],
+            high: vec![high; len],
+            shape: shape.to_vec(),
+            dtype,
+        }
     }
 
     /// A one-dimensional box from per-coordinate bounds.
     pub fn from_bounds(low: Vec<f64>, high: Vec<f64>, dtype: DType) -> Self {
         let shape = vec![low.len()];
-        BoxSpace { low, high, shape, dtype }
+        BoxSpace {
+            low,
+            high,
+            shape,
+            dtype,
+        }
     }
 
     /// The number of scalars in one element (the product of the shape).
@@ -52,32 +62,44 @@ impl BoxSpace {
     /// values are exact `f32`s. NaN is never contained.
     pub fn contains(&self, x: &[f64]) -> bool {
         x.len() == self.flat_dim()
-            && x.iter().zip(self.low.iter().zip(&self.high)).all(|(&v, (&lo, &hi))| {
-                v >= lo && v <= hi && (self.dtype == DType::Float64 || f64::from(v as f32) == v)
-            })
+            && x.iter()
+                .zip(self.low.iter().zip(&self.high))
+                .all(|(&v, (&lo, &hi))| {
+                    v >= lo && v <= hi && (self.dtype == DType::Float64 || f64::from(v as f32) == v)
+                })
     }
 
     /// A uniform sample, as Gymnasium's `Box.sample` does for finite bounds; an unbounded side
     /// falls back to an exponential tail and a fully unbounded coordinate to a standard normal.
     pub fn sample(&self, rng: &mut impl Rng) -> Vec<f64> {
         use rand_distr::{Distribution, Exp1, StandardNormal};
-        let values = self.low.iter().zip(&self.high).map(|(&lo, &hi)| match (lo.is_finite(), hi.is_finite()) {
-            (true, true) => lo + (hi - lo) * rng.random::<f64>(),
-            (true, false) => lo + <Exp1 as Distribution<f64>>::sample(&Exp1, rng),
-            (false, true) => hi - <Exp1 as Distribution<f64>>::sample(&Exp1, rng),
-            (false, false) => StandardNormal.sample(rng),
+        let values = self.low.iter().zip(&self.high).map(|(&lo, &hi)| {
+            match (lo.is_finite(), hi.is_finite()) {
+                (true, true) => lo + (hi - lo) * rng.random::<f64>(),
+                (true, false) => lo + <Exp1 as Distribution<f64>>::sample(&Exp1, rng),
+                (false, true) => hi - <Exp1 as Distribution<f64>>::sample(&Exp1, rng),
+                (false, false) => StandardNormal.sample(rng),
+            }
         });
         let values: Vec<f64> = values.collect();
         match self.dtype {
             DType::Float64 => values,
             // Bounds of a float32 box are float32 values, so the clamp keeps the sample exact.
-            DType::Float32 => self.clip(&values.iter().map(|&v| f64::from(v as f32)).collect::<Vec<_>>()),
+            DType::Float32 => self.clip(
+                &values
+                    .iter()
+                    .map(|&v| f64::from(v as f32))
+                    .collect::<Vec<_>>(),
+            ),
         }
     }
 
     /// Clip `x` into the box, coordinate by coordinate.
     pub fn clip(&self, x: &[f64]) -> Vec<f64> {
-        x.iter().zip(self.low.iter().zip(&self.high)).map(|(&v, (&lo, &hi))| v.clamp(lo, hi)).collect()
+        x.iter()
+            .zip(self.low.iter().zip(&self.high))
+            .map(|(&v, (&lo, &hi))| v.clamp(lo, hi))
+            .collect()
     }
 
     /// Whether every bound is finite (needed to rescale actions).
@@ -92,7 +114,9 @@ impl Space {
     pub fn contains_obs(&self, x: &[f64]) -> bool {
         match self {
             Space::Box(b) => b.contains(x),
-            Space::Discrete { n } => x.len() == 1 && x[0] >= 0.0 && x[0] < *n as f64 && x[0].fract() == 0.0,
+            Space::Discrete { n } => {
+                x.len() == 1 && x[0] >= 0.0 && x[0] < *n as f64 && x[0].fract() == 0.0
+            }
         }
     }
 
@@ -126,16 +150,27 @@ impl Space {
                     if v.windows(2).all(|w| w[0] == w[1]) {
                         v.first().map_or("[]".to_string(), |&x| num(x))
                     } else {
-                        format!("[{}]", v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", "))
+                        format!(
+                            "[{}]",
+                            v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ")
+                        )
                     }
                 };
                 let shape: Vec<String> = b.shape.iter().map(|d| d.to_string()).collect();
-                let shape = if shape.len() == 1 { format!("({},)", shape[0]) } else { format!("({})", shape.join(", ")) };
+                let shape = if shape.len() == 1 {
+                    format!("({},)", shape[0])
+                } else {
+                    format!("({})", shape.join(", "))
+                };
                 let dtype = match b.dtype {
                     DType::Float32 => "float32",
                     DType::Float64 => "float64",
                 };
-                format!("Box({}, {}, {shape}, {dtype})", bound(&b.low), bound(&b.high))
+                format!(
+                    "Box({}, {}, {shape}, {dtype})",
+                    bound(&b.low),
+                    bound(&b.high)
+                )
             }
         }
     }

@@ -29,7 +29,11 @@ impl VecEnv {
         };
         for (i, env) in envs.iter().enumerate().skip(1) {
             for (kind, a, b) in [
-                ("observation", first.observation_space(), env.observation_space()),
+                (
+                    "observation",
+                    first.observation_space(),
+                    env.observation_space(),
+                ),
                 ("action", first.action_space(), env.action_space()),
             ] {
                 if a != b {
@@ -73,7 +77,10 @@ impl VecEnv {
 
     /// Resets every env, env `i` with seed `seed + i` (wrapping), and returns the observations.
     pub fn reset(&mut self, seed: Option<u64>) -> Vec<Obs> {
-        self.reset_with_info(seed).into_iter().map(|(obs, _)| obs).collect()
+        self.reset_with_info(seed)
+            .into_iter()
+            .map(|(obs, _)| obs)
+            .collect()
     }
 
     /// [`reset`](Self::reset), with each env's reset info.
@@ -95,7 +102,11 @@ impl VecEnv {
         if actions.len() != self.envs.len() {
             return Err(EnvError::InvalidAction {
                 env: format!("VecEnv of {}", self.id()),
-                reason: format!("expected {} actions (one per env), got {}", self.envs.len(), actions.len()),
+                reason: format!(
+                    "expected {} actions (one per env), got {}",
+                    self.envs.len(),
+                    actions.len()
+                ),
             });
         }
         let space = self.action_space();
@@ -135,7 +146,9 @@ mod tests {
     use crate::wrappers::RecordEpisodeStatistics;
 
     fn counters(n: usize, terminate_after: usize) -> Vec<Box<dyn Env>> {
-        (0..n).map(|_| Box::new(CounterEnv::new(terminate_after)) as Box<dyn Env>).collect()
+        (0..n)
+            .map(|_| Box::new(CounterEnv::new(terminate_after)) as Box<dyn Env>)
+            .collect()
     }
 
     fn acts(n: usize) -> Vec<Action> {
@@ -146,7 +159,10 @@ mod tests {
     fn rejects_empty_and_mismatched_envs() {
         assert!(VecEnv::new(Vec::new()).is_err());
         let mut envs = counters(2, 5);
-        envs.push(Box::new(CounterEnv::with_action_space(5, Space::Discrete { n: 2 })));
+        envs.push(Box::new(CounterEnv::with_action_space(
+            5,
+            Space::Discrete { n: 2 },
+        )));
         assert!(VecEnv::new(envs).is_err());
         let mut envs = counters(1, 5);
         let wider = Space::Box(BoxSpace::uniform(-2.0, 4.0, &[2], DType::Float32));
@@ -167,7 +183,10 @@ mod tests {
         assert_eq!(vec_env.reset(Some(100)), obs);
         let next = vec_env.reset(None);
         assert_ne!(next, obs);
-        assert_eq!(next.iter().map(|o| o[1]).collect::<Vec<_>>(), vec![100.0, 101.0, 102.0]);
+        assert_eq!(
+            next.iter().map(|o| o[1]).collect::<Vec<_>>(),
+            vec![100.0, 101.0, 102.0]
+        );
     }
 
     #[test]
@@ -198,9 +217,15 @@ mod tests {
         let mut vec_env = VecEnv::new(counters(2, 5)).expect("equal spaces");
         vec_env.reset(Some(0));
         assert!(vec_env.step(&acts(1)).is_err());
-        let mixed = vec![Action::Continuous(vec![0.0, 0.0]), Action::Continuous(vec![0.0])];
+        let mixed = vec![
+            Action::Continuous(vec![0.0, 0.0]),
+            Action::Continuous(vec![0.0]),
+        ];
         assert!(vec_env.step(&mixed).is_err());
         let steps = vec_env.step(&acts(2)).expect("valid actions");
-        assert!(steps.iter().all(|s| s.obs[0] == 1.0), "no env moved on the failed calls");
+        assert!(
+            steps.iter().all(|s| s.obs[0] == 1.0),
+            "no env moved on the failed calls"
+        );
     }
 }

@@ -41,7 +41,19 @@ fn gymnasium_traces(env: &str, steps: usize) -> Option<Vec<Trace>> {
     let out = scratch(&format!("gym_trace_{env}.json"));
     let status = Command::new(python)
         .arg(repo_root().join("tests/reference/gym_trace.py"))
-        .args(["--env", env, "--steps", &steps.to_string(), "--seeds", "0", "1", "2", "3", "4", "--out"])
+        .args([
+            "--env",
+            env,
+            "--steps",
+            &steps.to_string(),
+            "--seeds",
+            "0",
+            "1",
+            "2",
+            "3",
+            "4",
+            "--out",
+        ])
         .arg(&out)
         .status()
         .expect("the reference Python runs");
@@ -54,20 +66,38 @@ fn gymnasium_traces(env: &str, steps: usize) -> Option<Vec<Trace>> {
 fn replay(trace: &Trace) -> (f64, f64, usize, usize) {
     let mut env = make_unwrapped(&trace.env).unwrap_or_else(|e| panic!("{e}"));
     env.reset(Some(trace.seed));
-    env.set_state(&trace.init_state).unwrap_or_else(|e| panic!("{e}"));
+    env.set_state(&trace.init_state)
+        .unwrap_or_else(|e| panic!("{e}"));
     let (mut max_obs, mut max_rew, mut bitwise) = (0.0f64, 0.0f64, 0);
     for (t, (action, want)) in trace.actions.iter().zip(&trace.steps).enumerate() {
-        let got = env.step(action).unwrap_or_else(|e| panic!("{} seed {} step {t}: {e}", trace.env, trace.seed));
-        assert_eq!(got.obs.len(), want.obs.len(), "{} step {t}: observation length", trace.env);
-        let obs_diff = got.obs.iter().zip(&want.obs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let got = env
+            .step(action)
+            .unwrap_or_else(|e| panic!("{} seed {} step {t}: {e}", trace.env, trace.seed));
+        assert_eq!(
+            got.obs.len(),
+            want.obs.len(),
+            "{} step {t}: observation length",
+            trace.env
+        );
+        let obs_diff = got
+            .obs
+            .iter()
+            .zip(&want.obs)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         let rew_diff = (got.reward - want.reward).abs();
         assert!(
             obs_diff <= TOL && rew_diff <= TOL,
             "{} seed {} step {t}: |obs diff| {obs_diff:e}, |reward diff| {rew_diff:e} (tolerance {TOL:e}); reward {} vs Gymnasium {}",
             trace.env, trace.seed, got.reward, want.reward
         );
-        assert_eq!(got.terminated, want.terminated, "{} seed {} step {t}: terminated", trace.env, trace.seed);
-        bitwise += usize::from(got.obs == want.obs && got.reward.to_bits() == want.reward.to_bits());
+        assert_eq!(
+            got.terminated, want.terminated,
+            "{} seed {} step {t}: terminated",
+            trace.env, trace.seed
+        );
+        bitwise +=
+            usize::from(got.obs == want.obs && got.reward.to_bits() == want.reward.to_bits());
         max_obs = max_obs.max(obs_diff);
         max_rew = max_rew.max(rew_diff);
     }
@@ -75,7 +105,9 @@ fn replay(trace: &Trace) -> (f64, f64, usize, usize) {
 }
 
 fn differential(env: &str, steps: usize) {
-    let Some(traces) = gymnasium_traces(env, steps) else { return };
+    let Some(traces) = gymnasium_traces(env, steps) else {
+        return;
+    };
     assert_eq!(traces.len(), 5);
     let mut terminations = 0;
     for trace in &traces {

@@ -9,10 +9,16 @@ fn mujoco_is_the_pinned_version_and_missing_models_name_the_fix() {
     let saved = std::env::var_os(rac_envs::mujoco::ASSETS_ENV_VAR);
     // SAFETY: the only test in this binary, so no other thread reads the environment.
     unsafe { std::env::set_var(rac_envs::mujoco::ASSETS_ENV_VAR, "/nonexistent/rac-assets") };
-    let err = rac_envs::make("Hopper").err().expect("missing model file").to_string();
+    let err = rac_envs::make("Hopper")
+        .err()
+        .expect("missing model file")
+        .to_string();
     match saved {
         Some(v) => unsafe { std::env::set_var(rac_envs::mujoco::ASSETS_ENV_VAR, v) },
         None => unsafe { std::env::remove_var(rac_envs::mujoco::ASSETS_ENV_VAR) },
     }
-    assert!(err.contains("hopper.xml") && err.contains("bash scripts/setup.sh"), "{err}");
+    assert!(
+        err.contains("hopper.xml") && err.contains("bash scripts/setup.sh"),
+        "{err}"
+    );
 }

@@ -10,7 +10,13 @@ use clap::{Parser, Subcommand, ValueEnum};
 /// Train: `rac-train --env Pendulum --reg tsallis --lambda 0.1`; tools: `rac-train envs`,
 /// `rac-train tabular ...`.
 #[derive(Debug, Parser)]
-#[command(name = "rac-train", version, about, args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    name = "rac-train",
+    version,
+    about,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -247,7 +253,25 @@ fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
     macro_rules! set {
         ($($field:ident),*) => { $( if let Some(v) = a.$field { c.$field = v; } )* };
     }
-    set!(env, reg, lambda, lambda_init, target_kappa, total_steps, seed, eval_every, eval_episodes, checkpoint_every, learning_starts, batch_size, buffer_size, gamma, tau, lr, hidden);
+    set!(
+        env,
+        reg,
+        lambda,
+        lambda_init,
+        target_kappa,
+        total_steps,
+        seed,
+        eval_every,
+        eval_episodes,
+        checkpoint_every,
+        learning_starts,
+        batch_size,
+        buffer_size,
+        gamma,
+        tau,
+        lr,
+        hidden
+    );
     if a.run_dir.is_some() {
         c.run_dir = a.run_dir;
     }
@@ -274,13 +298,24 @@ pub fn run(cli: Cli) -> Result<()> {
             TabularCommand::Solve(args) => crate::tabular::solve(&args),
             TabularCommand::Figures(args) => crate::tabular::figures::run(&args),
         },
-        Command::Eval { checkpoint, episodes, seed } => crate::train::eval_checkpoint(&checkpoint, episodes, seed),
+        Command::Eval {
+            checkpoint,
+            episodes,
+            seed,
+        } => crate::train::eval_checkpoint(&checkpoint, episodes, seed),
         Command::Envs { json, command } => match command {
             None => crate::envs::list(json),
-            Some(EnvsCommand::Random { env, episodes, seed }) => crate::envs::random_baseline(&env, episodes, seed),
-            Some(EnvsCommand::Rollout { env, actions, init_state, seed }) => {
-                crate::envs::rollout(&env, &actions, init_state.as_deref(), seed)
-            }
+            Some(EnvsCommand::Random {
+                env,
+                episodes,
+                seed,
+            }) => crate::envs::random_baseline(&env, episodes, seed),
+            Some(EnvsCommand::Rollout {
+                env,
+                actions,
+                init_state,
+                seed,
+            }) => crate::envs::rollout(&env, &actions, init_state.as_deref(), seed),
         },
     }
 }

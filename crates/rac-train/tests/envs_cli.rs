@@ -8,35 +8,75 @@ use serde_json::Value;
 use std::process::{Command, Output};
 
 fn rac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rac-train")).args(args).output().expect("rac-train runs")
+    Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args(args)
+        .output()
+        .expect("rac-train runs")
 }
 
 fn stdout(out: &Output) -> String {
-    assert!(out.status.success(), "rac-train failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "rac-train failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout.clone()).expect("utf-8")
 }
 
 #[test]
 fn envs_lists_every_registered_env_with_its_spaces() {
     let text = stdout(&rac(&["envs", "--json"]));
-    let rows: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).expect("a JSON line")).collect();
+    let rows: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("a JSON line"))
+        .collect();
     let ids: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
     // Without the `mujoco` feature the MuJoCo envs are still listed, as unavailable.
-    for id in ["Hopper-v5", "Walker2d-v5", "HalfCheetah-v5", "Ant-v5", "Pendulum-v1", "CartPole-v1", "MountainCarContinuous-v0"] {
+    for id in [
+        "Hopper-v5",
+        "Walker2d-v5",
+        "HalfCheetah-v5",
+        "Ant-v5",
+        "Pendulum-v1",
+        "CartPole-v1",
+        "MountainCarContinuous-v0",
+    ] {
         assert!(ids.contains(&id), "{id} missing from {ids:?}");
     }
     let cartpole = rows.iter().find(|r| r["id"] == "CartPole-v1").unwrap();
     assert_eq!(cartpole["action_space"]["n"], 2);
     let table = stdout(&rac(&["envs"]));
-    assert!(table.contains("Box(-2, 2, (1,), float32)") && table.contains("Discrete(2)"), "{table}");
+    assert!(
+        table.contains("Box(-2, 2, (1,), float32)") && table.contains("Discrete(2)"),
+        "{table}"
+    );
     if cfg!(feature = "mujoco") {
-        assert!(table.contains("Box(-inf, inf, (11,), float64)") && table.contains("Box(-1, 1, (3,), float32)"), "{table}");
+        assert!(
+            table.contains("Box(-inf, inf, (11,), float64)")
+                && table.contains("Box(-1, 1, (3,), float32)"),
+            "{table}"
+        );
     }
 }
 
 #[test]
 fn random_baseline_is_seeded_and_plausible() {
-    let run = || -> Value { serde_json::from_str(stdout(&rac(&["envs", "random", "--env", "CartPole", "--episodes", "50", "--seed", "3"])).trim()).unwrap() };
+    let run = || -> Value {
+        serde_json::from_str(
+            stdout(&rac(&[
+                "envs",
+                "random",
+                "--env",
+                "CartPole",
+                "--episodes",
+                "50",
+                "--seed",
+                "3",
+            ]))
+            .trim(),
+        )
+        .unwrap()
+    };
     let (a, b) = (run(), run());
     assert_eq!(a, b, "same seed, same baseline");
     for key in ["mean_return", "std_return", "mean_length", "std_length"] {
@@ -46,7 +86,10 @@ fn random_baseline_is_seeded_and_plausible() {
     // CartPole's reward is 1 per step, so return == length; a random policy lasts ~22 steps.
     assert_eq!(a["mean_return"], a["mean_length"]);
     let mean = a["mean_length"].as_f64().unwrap();
-    assert!((12.0..40.0).contains(&mean), "random CartPole mean length {mean}");
+    assert!(
+        (12.0..40.0).contains(&mean),
+        "random CartPole mean length {mean}"
+    );
 }
 
 #[test]
@@ -54,44 +97,85 @@ fn bad_input_exits_2_with_a_message() {
     let out = rac(&["envs", "random", "--env", "Pendulm"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("did you mean 'Pendulum'") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("did you mean 'Pendulum'") && !err.contains("panicked"),
+        "{err}"
+    );
     let actions = scratch("bad_actions.json");
     std::fs::write(&actions, "[[0.5], [\"x\"]]").unwrap();
-    let out = rac(&["envs", "rollout", "--env", "Pendulum", "--actions", actions.to_str().unwrap()]);
+    let out = rac(&[
+        "envs",
+        "rollout",
+        "--env",
+        "Pendulum",
+        "--actions",
+        actions.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("action 1") && err.contains("expected an array of 1 numbers"), "{err}");
+    assert!(
+        err.contains("action 1") && err.contains("expected an array of 1 numbers"),
+        "{err}"
+    );
 }
 
 /// `rollout` reproduces a Gymnasium trace through files, as a user would check an env:
 /// every obs value and reward bitwise, every terminated flag equal.
 fn rollout_matches_gymnasium(env: &str, steps: usize) {
-    let Some(python) = python_or_skip("rollout vs Gymnasium") else { return };
+    let Some(python) = python_or_skip("rollout vs Gymnasium") else {
+        return;
+    };
     let trace_path = scratch(&format!("cli_trace_{env}.json"));
     let ok = Command::new(python)
         .arg(repo_root().join("tests/reference/gym_trace.py"))
-        .args(["--env", env, "--seeds", "3", "--steps", &steps.to_string(), "--out"])
+        .args([
+            "--env",
+            env,
+            "--seeds",
+            "3",
+            "--steps",
+            &steps.to_string(),
+            "--out",
+        ])
         .arg(&trace_path)
         .status()
         .unwrap()
         .success();
     assert!(ok, "gym_trace.py failed");
-    let trace: Value = serde_json::from_str(&std::fs::read_to_string(&trace_path).unwrap()).unwrap();
+    let trace: Value =
+        serde_json::from_str(&std::fs::read_to_string(&trace_path).unwrap()).unwrap();
     let trace = &trace[0];
-    let (actions, init) = (scratch(&format!("cli_actions_{env}.json")), scratch(&format!("cli_init_{env}.json")));
+    let (actions, init) = (
+        scratch(&format!("cli_actions_{env}.json")),
+        scratch(&format!("cli_init_{env}.json")),
+    );
     std::fs::write(&actions, trace["actions"].to_string()).unwrap();
     std::fs::write(&init, trace["init_state"].to_string()).unwrap();
     let text = stdout(&rac(&[
-        "envs", "rollout", "--env", env, "--seed", "3",
-        "--actions", actions.to_str().unwrap(), "--init-state", init.to_str().unwrap(),
+        "envs",
+        "rollout",
+        "--env",
+        env,
+        "--seed",
+        "3",
+        "--actions",
+        actions.to_str().unwrap(),
+        "--init-state",
+        init.to_str().unwrap(),
     ]));
-    let lines: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     let want = trace["steps"].as_array().unwrap();
     assert_eq!(lines.len(), want.len());
     for (t, (got, want)) in lines.iter().zip(want).enumerate() {
         assert_eq!(got["obs"], want["obs"], "{env} step {t}: obs");
         assert_eq!(got["reward"], want["reward"], "{env} step {t}: reward");
-        assert_eq!(got["terminated"], want["terminated"], "{env} step {t}: terminated");
+        assert_eq!(
+            got["terminated"], want["terminated"],
+            "{env} step {t}: terminated"
+        );
         assert_eq!(got["truncated"], false);
     }
 }

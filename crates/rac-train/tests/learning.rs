@@ -7,15 +7,33 @@
 use std::process::Command;
 
 fn final_eval_return(env: &str, reg: &str, lambda: &str, steps: &str, seed: &str) -> f64 {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("learning_{env}_{reg}_{seed}"));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("learning_{env}_{reg}_{seed}"));
     let _ = std::fs::remove_dir_all(&dir);
     let out = Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args(["--env", env, "--reg", reg, "--lambda", lambda, "--total-steps", steps, "--seed", seed, "--eval-every", "5000"])
+        .args([
+            "--env",
+            env,
+            "--reg",
+            reg,
+            "--lambda",
+            lambda,
+            "--total-steps",
+            steps,
+            "--seed",
+            seed,
+            "--eval-every",
+            "5000",
+        ])
         .arg("--run-dir")
         .arg(&dir)
         .output()
         .expect("rac-train runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
     let last = eval.lines().last().unwrap();
     last.split(',').nth(1).unwrap().parse().unwrap()
@@ -25,19 +43,28 @@ fn final_eval_return(env: &str, reg: &str, lambda: &str, steps: &str, seed: &str
 #[ignore = "minutes of training; run by scripts/learning_tests.sh"]
 fn pendulum_learns_with_shannon() {
     let ret = final_eval_return("Pendulum", "shannon", "0.2", "20000", "0");
-    assert!(ret >= -300.0, "Pendulum shannon: final eval return {ret} < -300");
+    assert!(
+        ret >= -300.0,
+        "Pendulum shannon: final eval return {ret} < -300"
+    );
 }
 
 #[test]
 #[ignore = "minutes of training; run by scripts/learning_tests.sh"]
 fn pendulum_learns_with_tsallis() {
     let ret = final_eval_return("Pendulum", "tsallis", "0.1", "20000", "0");
-    assert!(ret >= -300.0, "Pendulum tsallis: final eval return {ret} < -300");
+    assert!(
+        ret >= -300.0,
+        "Pendulum tsallis: final eval return {ret} < -300"
+    );
 }
 
 #[test]
 #[ignore = "minutes of training; run by scripts/learning_tests.sh"]
 fn cartpole_learns_with_the_discrete_tsallis_agent() {
     let ret = final_eval_return("CartPole", "tsallis", "0.05", "50000", "0");
-    assert!(ret >= 400.0, "CartPole tsallis: final eval return {ret} < 400");
+    assert!(
+        ret >= 400.0,
+        "CartPole tsallis: final eval return {ret} < 400"
+    );
 }

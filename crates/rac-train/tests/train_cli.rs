@@ -4,7 +4,10 @@
 use std::process::{Command, Output};
 
 fn rac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rac-train")).args(args).output().expect("rac-train runs")
+    Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args(args)
+        .output()
+        .expect("rac-train runs")
 }
 
 #[test]
@@ -12,10 +15,32 @@ fn a_short_pendulum_run_writes_config_eval_and_metrics() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_pendulum");
     let _ = std::fs::remove_dir_all(&dir);
     let out = rac(&[
-        "--env", "Pendulum", "--reg", "tsallis", "--lambda", "0.1", "--total-steps", "1200", "--learning-starts", "200",
-        "--eval-every", "600", "--eval-episodes", "2", "--batch-size", "64", "--seed", "1", "--run-dir", dir.to_str().unwrap(),
+        "--env",
+        "Pendulum",
+        "--reg",
+        "tsallis",
+        "--lambda",
+        "0.1",
+        "--total-steps",
+        "1200",
+        "--learning-starts",
+        "200",
+        "--eval-every",
+        "600",
+        "--eval-episodes",
+        "2",
+        "--batch-size",
+        "64",
+        "--seed",
+        "1",
+        "--run-dir",
+        dir.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
     let lines: Vec<&str> = eval.lines().collect();
     assert_eq!(lines[0], "step,mean_return,std_return");
@@ -23,14 +48,29 @@ fn a_short_pendulum_run_writes_config_eval_and_metrics() {
     for line in &lines[1..] {
         let fields: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
         // Pendulum returns over 200 steps lie in [-16.3 * 200, 0].
-        assert!(fields[1] <= 0.0 && fields[1] >= -3300.0 && fields[2] >= 0.0, "{line}");
+        assert!(
+            fields[1] <= 0.0 && fields[1] >= -3300.0 && fields[2] >= 0.0,
+            "{line}"
+        );
     }
     let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
     assert!(metrics.starts_with("step,tag,value\n"));
-    for tag in ["rollout/ep_return", "train/critic_loss", "train/actor_loss", "train/q_mean", "train/lambda", "perf/sps", "eval/return"] {
-        assert!(metrics.contains(&format!(",{tag},")), "{tag} missing from metrics.csv");
+    for tag in [
+        "rollout/ep_return",
+        "train/critic_loss",
+        "train/actor_loss",
+        "train/q_mean",
+        "train/lambda",
+        "perf/sps",
+        "eval/return",
+    ] {
+        assert!(
+            metrics.contains(&format!(",{tag},")),
+            "{tag} missing from metrics.csv"
+        );
     }
-    let config: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
+    let config: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
     assert_eq!(config["reg"], "tsallis");
     assert_eq!(config["hidden"], serde_json::json!([256, 256]));
     assert_eq!(config["total_steps"], 1200);
@@ -48,7 +88,10 @@ fn bad_training_input_is_a_one_line_error() {
         let out = rac(args);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            err.contains(needle) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
     }
 }
 
@@ -57,16 +100,54 @@ fn a_short_cartpole_run_uses_the_discrete_agent_and_logs_sparsity() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_cartpole");
     let _ = std::fs::remove_dir_all(&dir);
     let out = rac(&[
-        "--env", "CartPole", "--reg", "tsallis", "--lambda", "0.05", "--total-steps", "1000", "--learning-starts", "200",
-        "--eval-every", "1000", "--eval-episodes", "2", "--batch-size", "64", "--run-dir", dir.to_str().unwrap(),
+        "--env",
+        "CartPole",
+        "--reg",
+        "tsallis",
+        "--lambda",
+        "0.05",
+        "--total-steps",
+        "1000",
+        "--learning-starts",
+        "200",
+        "--eval-every",
+        "1000",
+        "--eval-episodes",
+        "2",
+        "--batch-size",
+        "64",
+        "--run-dir",
+        dir.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
-    let sparsity: Vec<f64> = metrics.lines().filter(|l| l.contains(",train/policy_sparsity,")).map(|l| l.rsplit(',').next().unwrap().parse().unwrap()).collect();
-    assert!(!sparsity.is_empty() && sparsity.iter().all(|s| (0.0..=1.0).contains(s)), "{sparsity:?}");
+    let sparsity: Vec<f64> = metrics
+        .lines()
+        .filter(|l| l.contains(",train/policy_sparsity,"))
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        !sparsity.is_empty() && sparsity.iter().all(|s| (0.0..=1.0).contains(s)),
+        "{sparsity:?}"
+    );
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
-    let ret: f64 = eval.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
-    assert!((1.0..=500.0).contains(&ret), "CartPole returns lie in [1, 500]: {ret}");
+    let ret: f64 = eval
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (1.0..=500.0).contains(&ret),
+        "CartPole returns lie in [1, 500]: {ret}"
+    );
 }
 
 #[test]
@@ -74,7 +155,12 @@ fn configs_parse_and_flags_override_them() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
     for name in ["hopper.toml", "pendulum.toml", "cartpole.toml"] {
         // An unknown env would fail before training; a zero step count fails after parsing.
-        let out = rac(&["--config", root.join(name).to_str().unwrap(), "--total-steps", "0"]);
+        let out = rac(&[
+            "--config",
+            root.join(name).to_str().unwrap(),
+            "--total-steps",
+            "0",
+        ]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("at least 1"), "{name}: {err}");
     }
@@ -83,7 +169,10 @@ fn configs_parse_and_flags_override_them() {
     let out = rac(&["--config", bad.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
-    assert!(err.contains("unknown field `lamda`") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("unknown field `lamda`") && !err.contains("panicked"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -91,14 +180,55 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_resume");
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.to_str().unwrap();
-    let common = ["--eval-every", "400", "--eval-episodes", "1", "--batch-size", "32", "--learning-starts", "100", "--checkpoint-every", "400"];
-    let first = [&["--env", "Pendulum", "--lambda", "auto", "--total-steps", "800", "--run-dir", d][..], &common[..]].concat();
+    let common = [
+        "--eval-every",
+        "400",
+        "--eval-episodes",
+        "1",
+        "--batch-size",
+        "32",
+        "--learning-starts",
+        "100",
+        "--checkpoint-every",
+        "400",
+    ];
+    let first = [
+        &[
+            "--env",
+            "Pendulum",
+            "--lambda",
+            "auto",
+            "--total-steps",
+            "800",
+            "--run-dir",
+            d,
+        ][..],
+        &common[..],
+    ]
+    .concat();
     let out = rac(&first);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap()).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+            .unwrap();
     assert_eq!(state["step"], 800);
-    for file in ["actor.bpk", "critic.bpk", "critic_target.bpk", "actor_opt.bpk", "critic_opt.bpk", "log_lambda.bpk", "lambda_opt.bpk"] {
-        assert!(dir.join("checkpoint").join(file).is_file(), "{file} missing from the checkpoint");
+    for file in [
+        "actor.bpk",
+        "critic.bpk",
+        "critic_target.bpk",
+        "actor_opt.bpk",
+        "critic_opt.bpk",
+        "log_lambda.bpk",
+        "lambda_opt.bpk",
+    ] {
+        assert!(
+            dir.join("checkpoint").join(file).is_file(),
+            "{file} missing from the checkpoint"
+        );
     }
     // Resuming at the end is refused with a hint; a larger --total-steps continues.
     let out = rac(&["--resume", d]);
@@ -108,15 +238,31 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && err.contains("resuming"), "{err}");
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
-    let steps: Vec<&str> = eval.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    let steps: Vec<&str> = eval
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
     assert_eq!(steps, ["400", "800", "1200"], "{eval}");
-    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap()).unwrap();
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+            .unwrap();
     assert_eq!(state["step"], 1200);
     let out = rac(&["eval", "--checkpoint", d, "--episodes", "2"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&out.stdout).trim()).unwrap();
     assert_eq!(v["episodes"], 2);
-    assert!(v["mean_return"].as_f64().is_some_and(|r| (-3300.0..=0.0).contains(&r)), "{v}");
+    assert!(
+        v["mean_return"]
+            .as_f64()
+            .is_some_and(|r| (-3300.0..=0.0).contains(&r)),
+        "{v}"
+    );
     let out = rac(&["eval", "--checkpoint", "/nonexistent/run"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a rac run directory"));
@@ -127,18 +273,37 @@ fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_ctrl_c");
     let _ = std::fs::remove_dir_all(&dir);
     let child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args(["--env", "Pendulum", "--total-steps", "1000000", "--learning-starts", "100", "--batch-size", "32", "--run-dir", dir.to_str().unwrap()])
+        .args([
+            "--env",
+            "Pendulum",
+            "--total-steps",
+            "1000000",
+            "--learning-starts",
+            "100",
+            "--batch-size",
+            "32",
+            "--run-dir",
+            dir.to_str().unwrap(),
+        ])
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     // Let it train a little, then interrupt it as a terminal would.
     std::thread::sleep(std::time::Duration::from_secs(4));
-    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(status.success());
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    assert!(err.contains("interrupted at step") && err.contains("--resume"), "{err}");
-    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap()).unwrap();
+    assert!(
+        err.contains("interrupted at step") && err.contains("--resume"),
+        "{err}"
+    );
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+            .unwrap();
     assert!(state["step"].as_u64().unwrap() > 0);
 }

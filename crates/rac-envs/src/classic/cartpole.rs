@@ -1,7 +1,9 @@
 //! `CartPole-v1` (gymnasium/envs/classic_control/cartpole.py), Euler integrator.
 
 use super::to_f32;
-use crate::env::{classic_state, discrete_action, Action, Env, EnvError, EnvState, Info, Obs, Step};
+use crate::env::{
+    classic_state, discrete_action, Action, Env, EnvError, EnvState, Info, Obs, Step,
+};
 use crate::seeding::Seeder;
 use crate::spaces::{BoxSpace, DType, Space};
 use rand::Rng;
@@ -38,12 +40,21 @@ default_from_new!(CartPole);
 
 impl CartPole {
     pub fn new() -> Self {
-        let high = [to_f32(X_THRESHOLD * 2.0), f64::INFINITY, to_f32(theta_threshold() * 2.0), f64::INFINITY];
+        let high = [
+            to_f32(X_THRESHOLD * 2.0),
+            f64::INFINITY,
+            to_f32(theta_threshold() * 2.0),
+            f64::INFINITY,
+        ];
         CartPole {
             state: None,
             steps_beyond_terminated: None,
             seeder: Seeder::default(),
-            obs_space: Space::Box(BoxSpace::from_bounds(high.iter().map(|h| -h).collect(), high.to_vec(), DType::Float32)),
+            obs_space: Space::Box(BoxSpace::from_bounds(
+                high.iter().map(|h| -h).collect(),
+                high.to_vec(),
+                DType::Float32,
+            )),
             act_space: Space::Discrete { n: 2 },
         }
     }
@@ -59,14 +70,25 @@ impl Env for CartPole {
         (s.iter().map(|&v| to_f32(v)).collect(), Info::default())
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
-        let [x, x_dot, theta, theta_dot] = self.state.ok_or_else(|| EnvError::NotReset(self.id().into()))?;
-        let force = if discrete_action(self.id(), 2, action)? == 1 { FORCE_MAG } else { -FORCE_MAG };
+        let [x, x_dot, theta, theta_dot] = self
+            .state
+            .ok_or_else(|| EnvError::NotReset(self.id().into()))?;
+        let force = if discrete_action(self.id(), 2, action)? == 1 {
+            FORCE_MAG
+        } else {
+            -FORCE_MAG
+        };
         let (costheta, sintheta) = (theta.cos(), theta.sin());
         let temp = (force + POLE_MASS_LENGTH * (theta_dot * theta_dot) * sintheta) / TOTAL_MASS;
         let thetaacc = (GRAVITY * sintheta - costheta * temp)
             / (LENGTH * (4.0 / 3.0 - MASS_POLE * (costheta * costheta) / TOTAL_MASS));
         let xacc = temp - POLE_MASS_LENGTH * thetaacc * costheta / TOTAL_MASS;
-        let s = [x + TAU * x_dot, x_dot + TAU * xacc, theta + TAU * theta_dot, theta_dot + TAU * thetaacc];
+        let s = [
+            x + TAU * x_dot,
+            x_dot + TAU * xacc,
+            theta + TAU * theta_dot,
+            theta_dot + TAU * thetaacc,
+        ];
         self.state = Some(s);
         let th = theta_threshold();
         let terminated = s[0] < -X_THRESHOLD || s[0] > X_THRESHOLD || s[2] < -th || s[2] > th;
@@ -79,7 +101,13 @@ impl Env for CartPole {
             self.steps_beyond_terminated = Some(0);
             1.0
         };
-        Ok(Step { obs: s.iter().map(|&v| to_f32(v)).collect(), reward, terminated, truncated: false, info: Info::default() })
+        Ok(Step {
+            obs: s.iter().map(|&v| to_f32(v)).collect(),
+            reward,
+            terminated,
+            truncated: false,
+            info: Info::default(),
+        })
     }
     /// Sets `(x, x_dot, theta, theta_dot)` and clears the steps-beyond-terminated counter.
     fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {

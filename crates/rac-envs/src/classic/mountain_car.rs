@@ -2,7 +2,9 @@
 
 use super::nep50::{Kind, Scalar};
 use super::{py_square, to_f32};
-use crate::env::{classic_state, continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step};
+use crate::env::{
+    classic_state, continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step,
+};
 use crate::seeding::Seeder;
 use crate::spaces::{BoxSpace, DType, Space};
 use rand::Rng;
@@ -62,7 +64,9 @@ impl Env for MountainCarContinuous {
         (Self::obs(s), Info::default())
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
-        let [position, velocity] = self.state.ok_or_else(|| EnvError::NotReset(self.id().into()))?;
+        let [position, velocity] = self
+            .state
+            .ok_or_else(|| EnvError::NotReset(self.id().into()))?;
         let a = continuous_action(self.id(), &self.act_space, action)?[0];
         // The step of continuous_mountain_car.py, line by line, with NumPy's scalar types.
         let py = Scalar::py;
@@ -93,7 +97,13 @@ impl Env for MountainCarContinuous {
         let s = [to_f32(position.value), to_f32(velocity.value)];
         self.state = Some(s);
         self.state_kind = Kind::F32;
-        Ok(Step { obs: Self::obs(s), reward, terminated, truncated: false, info: Info::default() })
+        Ok(Step {
+            obs: Self::obs(s),
+            reward,
+            terminated,
+            truncated: false,
+            info: Info::default(),
+        })
     }
     /// Sets `(position, velocity)` as a float64 state, like `env.unwrapped.state = np.array(...)`.
     fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {

@@ -25,12 +25,19 @@ pub struct Scalar {
 
 impl Scalar {
     pub fn new(value: f64, kind: Kind) -> Self {
-        let value = if kind == Kind::F32 { f64::from(value as f32) } else { value };
+        let value = if kind == Kind::F32 {
+            f64::from(value as f32)
+        } else {
+            value
+        };
         Scalar { value, kind }
     }
 
     pub fn py(value: f64) -> Self {
-        Scalar { value, kind: Kind::Py }
+        Scalar {
+            value,
+            kind: Kind::Py,
+        }
     }
 
     /// The result type of a binary operation.
@@ -42,10 +49,21 @@ impl Scalar {
         }
     }
 
-    fn binary(self, other: Scalar, f32_op: fn(f32, f32) -> f32, f64_op: fn(f64, f64) -> f64) -> Scalar {
+    fn binary(
+        self,
+        other: Scalar,
+        f32_op: fn(f32, f32) -> f32,
+        f64_op: fn(f64, f64) -> f64,
+    ) -> Scalar {
         match self.promote(other) {
-            Kind::F32 => Scalar { value: f64::from(f32_op(self.value as f32, other.value as f32)), kind: Kind::F32 },
-            kind => Scalar { value: f64_op(self.value, other.value), kind },
+            Kind::F32 => Scalar {
+                value: f64::from(f32_op(self.value as f32, other.value as f32)),
+                kind: Kind::F32,
+            },
+            kind => Scalar {
+                value: f64_op(self.value, other.value),
+                kind,
+            },
         }
     }
 
@@ -87,12 +105,20 @@ impl Scalar {
 
     /// Python's `max(a, b)`: `b` only if `b > a`, else `a` (keeping `a`'s type).
     pub fn py_max(self, other: Scalar) -> Scalar {
-        if other.gt(self) { other } else { self }
+        if other.gt(self) {
+            other
+        } else {
+            self
+        }
     }
 
     /// Python's `min(a, b)`: `b` only if `b < a`, else `a`.
     pub fn py_min(self, other: Scalar) -> Scalar {
-        if other.lt(self) { other } else { self }
+        if other.lt(self) {
+            other
+        } else {
+            self
+        }
     }
 }
 
@@ -112,6 +138,9 @@ mod tests {
         // max/min return the first argument on ties, as Python's do.
         let a = Scalar::new(1.0, Kind::F64);
         assert_eq!(a.py_min(Scalar::py(1.0)).kind, Kind::F64);
-        assert_eq!(Scalar::new(1.5, Kind::F64).py_min(Scalar::py(1.0)).kind, Kind::Py);
+        assert_eq!(
+            Scalar::new(1.5, Kind::F64).py_min(Scalar::py(1.0)).kind,
+            Kind::Py
+        );
     }
 }

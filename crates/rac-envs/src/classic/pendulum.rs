@@ -1,7 +1,9 @@
 //! `Pendulum-v1` (gymnasium/envs/classic_control/pendulum.py).
 
 use super::{py_square, to_f32};
-use crate::env::{classic_state, continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step};
+use crate::env::{
+    classic_state, continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step,
+};
 use crate::seeding::Seeder;
 use crate::spaces::{BoxSpace, DType, Space};
 use rand::Rng;
@@ -32,8 +34,17 @@ impl Pendulum {
         Pendulum {
             state: None,
             seeder: Seeder::default(),
-            obs_space: Space::Box(BoxSpace::from_bounds(vec![-1.0, -1.0, -MAX_SPEED], vec![1.0, 1.0, MAX_SPEED], DType::Float32)),
-            act_space: Space::Box(BoxSpace::uniform(-MAX_TORQUE, MAX_TORQUE, &[1], DType::Float32)),
+            obs_space: Space::Box(BoxSpace::from_bounds(
+                vec![-1.0, -1.0, -MAX_SPEED],
+                vec![1.0, 1.0, MAX_SPEED],
+                DType::Float32,
+            )),
+            act_space: Space::Box(BoxSpace::uniform(
+                -MAX_TORQUE,
+                MAX_TORQUE,
+                &[1],
+                DType::Float32,
+            )),
         }
     }
 
@@ -56,15 +67,24 @@ impl Env for Pendulum {
         (self.obs(s), Info::default())
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
-        let [th, thdot] = self.state.ok_or_else(|| EnvError::NotReset(self.id().into()))?;
-        let u = continuous_action(self.id(), &self.act_space, action)?[0].clamp(-MAX_TORQUE, MAX_TORQUE);
+        let [th, thdot] = self
+            .state
+            .ok_or_else(|| EnvError::NotReset(self.id().into()))?;
+        let u = continuous_action(self.id(), &self.act_space, action)?[0]
+            .clamp(-MAX_TORQUE, MAX_TORQUE);
         let costs = py_square(angle_normalize(th)) + 0.1 * py_square(thdot) + 0.001 * py_square(u);
         let new_thdot = thdot + (3.0 * G / (2.0 * L) * th.sin() + 3.0 / (M * L * L) * u) * DT;
         let new_thdot = new_thdot.clamp(-MAX_SPEED, MAX_SPEED);
         let new_th = th + new_thdot * DT;
         let s = [new_th, new_thdot];
         self.state = Some(s);
-        Ok(Step { obs: self.obs(s), reward: -costs, terminated: false, truncated: false, info: Info::default() })
+        Ok(Step {
+            obs: self.obs(s),
+            reward: -costs,
+            terminated: false,
+            truncated: false,
+            info: Info::default(),
+        })
     }
     fn set_state(&mut self, state: &EnvState) -> Result<Obs, EnvError> {
         let s = classic_state(self.id(), state, 2)?;

@@ -43,23 +43,41 @@ impl MujocoEnv {
     pub fn new(task: Task) -> Result<Self, EnvError> {
         quiet_log_file();
         let path = model_path(task.xml)?;
-        let model = MjModel::from_xml(&path)
-            .map_err(|e| EnvError::Mujoco(format!("MuJoCo could not load {}: {e}", path.display())))?;
+        let model = MjModel::from_xml(&path).map_err(|e| {
+            EnvError::Mujoco(format!("MuJoCo could not load {}: {e}", path.display()))
+        })?;
         let model = Arc::new(model);
         let ffi = model.ffi();
-        let (nq, nv, nu, nbody) = (ffi.nq as usize, ffi.nv as usize, ffi.nu as usize, ffi.nbody as usize);
+        let (nq, nv, nu, nbody) = (
+            ffi.nq as usize,
+            ffi.nv as usize,
+            ffi.nu as usize,
+            ffi.nbody as usize,
+        );
         let dt = ffi.opt.timestep * task.frame_skip as f64;
         let init_qpos = model.qpos0().to_vec();
         // Gymnasium: Box(low=ctrlrange[:, 0], high=ctrlrange[:, 1], dtype=float32).
         let f32_exact = |x: f64| f64::from(x as f32);
-        let (low, high): (Vec<f64>, Vec<f64>) =
-            model.actuator_ctrlrange().iter().map(|r| (f32_exact(r[0]), f32_exact(r[1]))).unzip();
-        let contact_dim = if task.contact.is_some() { (nbody - 1) * 6 } else { 0 };
+        let (low, high): (Vec<f64>, Vec<f64>) = model
+            .actuator_ctrlrange()
+            .iter()
+            .map(|r| (f32_exact(r[0]), f32_exact(r[1])))
+            .unzip();
+        let contact_dim = if task.contact.is_some() {
+            (nbody - 1) * 6
+        } else {
+            0
+        };
         let obs_dim = nq - task.skipped_qpos + nv + contact_dim;
         debug_assert_eq!(low.len(), nu);
         let data = MjData::new(model);
         Ok(MujocoEnv {
-            obs_space: Space::Box(BoxSpace::uniform(f64::NEG_INFINITY, f64::INFINITY, &[obs_dim], DType::Float64)),
+            obs_space: Space::Box(BoxSpace::uniform(
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                &[obs_dim],
+                DType::Float64,
+            )),
             act_space: Space::Box(BoxSpace::from_bounds(low, high, DType::Float32)),
             task,
             data,
@@ -86,7 +104,8 @@ impl MujocoEnv {
     }
 
     fn observation(&self) -> Obs {
-        self.task.observation(self.data.qpos(), self.data.qvel(), self.data.cfrc_ext())
+        self.task
+            .observation(self.data.qpos(), self.data.qvel(), self.data.cfrc_ext())
     }
 
     /// The x coordinate whose change gives the forward velocity.
@@ -105,7 +124,10 @@ impl MujocoEnv {
     }
 
     fn reset_info(&self) -> Info {
-        Info { x_position: Some(self.data.qpos()[0]), ..Info::default() }
+        Info {
+            x_position: Some(self.data.qpos()[0]),
+            ..Info::default()
+        }
     }
 }
 
@@ -125,13 +147,17 @@ impl Env for MujocoEnv {
         self.data.reset();
         let s = self.task.reset_noise_scale;
         let rng = self.seeder.reset(seed);
-        let qpos: Vec<f64> = self.init_qpos.iter().map(|q| q + rng.random_range(-s..s)).collect();
+        let qpos: Vec<f64> = self
+            .init_qpos
+            .iter()
+            .map(|q| q + rng.random_range(-s..s))
+            .collect();
         let nv = self.data.qvel().len();
         let qvel: Vec<f64> = match self.task.reset_noise {
             ResetNoise::Uniform => (0..nv).map(|_| rng.random_range(-s..s)).collect(),
-            ResetNoise::UniformQposNormalQvel => {
-                (0..nv).map(|_| s * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng)).collect()
-            }
+            ResetNoise::UniformQposNormalQvel => (0..nv)
+                .map(|_| s * <StandardNormal as Distribution<f64>>::sample(&StandardNormal, rng))
+                .collect(),
         };
         self.write_state(&qpos, &qvel);
         self.was_reset = true;
@@ -153,7 +179,9 @@ impl Env for MujocoEnv {
         let x_velocity = (x_after - x_before) / self.dt;
         let obs = self.observation();
         let healthy = self.task.is_healthy(self.data.qpos(), self.data.qvel());
-        let (reward, terms) = self.task.reward(x_velocity, healthy, a, self.data.cfrc_ext());
+        let (reward, terms) = self
+            .task
+            .reward(x_velocity, healthy, a, self.data.cfrc_ext());
         let terminated = !healthy;
         let info = Info {
             x_position: Some(self.data.qpos()[0]),
@@ -161,7 +189,13 @@ impl Env for MujocoEnv {
             reward_terms: Some(terms),
             ..Info::default()
         };
-        Ok(Step { obs, reward, terminated, truncated: false, info })
+        Ok(Step {
+            obs,
+            reward,
+            terminated,
+            truncated: false,
+            info,
+        })
     }
 
     /// Sets `qpos` (length nq) and `qvel` (length nv), then `mj_forward`, as Gymnasium's
@@ -170,7 +204,9 @@ impl Env for MujocoEnv {
         let (nq, nv) = (self.data.qpos().len(), self.data.qvel().len());
         match state {
             EnvState::Mujoco { qpos, qvel }
-                if qpos.len() == nq && qvel.len() == nv && qpos.iter().chain(qvel).all(|v| v.is_finite()) =>
+                if qpos.len() == nq
+                    && qvel.len() == nv
+                    && qpos.iter().chain(qvel).all(|v| v.is_finite()) =>
             {
                 self.write_state(qpos, qvel);
                 self.was_reset = true;
@@ -178,11 +214,18 @@ impl Env for MujocoEnv {
             }
             EnvState::Mujoco { qpos, qvel } => Err(EnvError::InvalidState {
                 env: self.id().into(),
-                reason: format!("expected {nq} finite qpos and {nv} finite qvel values, got {} and {}", qpos.len(), qvel.len()),
+                reason: format!(
+                    "expected {nq} finite qpos and {nv} finite qvel values, got {} and {}",
+                    qpos.len(),
+                    qvel.len()
+                ),
             }),
             EnvState::Classic { .. } => Err(EnvError::InvalidState {
                 env: self.id().into(),
-                reason: format!("{} is a MuJoCo env: give {{\"qpos\": [{nq} values], \"qvel\": [{nv} values]}}", self.id()),
+                reason: format!(
+                    "{} is a MuJoCo env: give {{\"qpos\": [{nq} values], \"qvel\": [{nv} values]}}",
+                    self.id()
+                ),
             }),
         }
     }

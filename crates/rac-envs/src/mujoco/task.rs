@@ -20,7 +20,11 @@ pub enum Health {
     Always,
     /// `z = qpos[1]` and `angle = qpos[2]` strictly inside their ranges and, if given, every
     /// entry of `state_vector()[2:]` strictly inside `state_range` (Hopper, Walker2d).
-    Planar { z_range: (f64, f64), angle_range: (f64, f64), state_range: Option<(f64, f64)> },
+    Planar {
+        z_range: (f64, f64),
+        angle_range: (f64, f64),
+        state_range: Option<(f64, f64)>,
+    },
     /// `state_vector()` finite and `z_range.0 <= qpos[2] <= z_range.1`, inclusive (Ant).
     Upright { z_range: (f64, f64) },
 }
@@ -59,7 +63,11 @@ impl Task {
         forward_reward_weight: 1.0,
         ctrl_cost_weight: 1e-3,
         healthy_reward: Some(1.0),
-        health: Health::Planar { z_range: (0.7, f64::INFINITY), angle_range: (-0.2, 0.2), state_range: Some((-100.0, 100.0)) },
+        health: Health::Planar {
+            z_range: (0.7, f64::INFINITY),
+            angle_range: (-0.2, 0.2),
+            state_range: Some((-100.0, 100.0)),
+        },
         reset_noise: ResetNoise::Uniform,
         reset_noise_scale: 5e-3,
         skipped_qpos: 1,
@@ -72,7 +80,11 @@ impl Task {
     pub const WALKER2D: Task = Task {
         id: "Walker2d-v5",
         xml: "walker2d_v5.xml",
-        health: Health::Planar { z_range: (0.8, 2.0), angle_range: (-1.0, 1.0), state_range: None },
+        health: Health::Planar {
+            z_range: (0.8, 2.0),
+            angle_range: (-1.0, 1.0),
+            state_range: None,
+        },
         reward_threshold: None,
         ..Task::HOPPER
     };
@@ -101,7 +113,9 @@ impl Task {
         forward_reward_weight: 1.0,
         ctrl_cost_weight: 0.5,
         healthy_reward: Some(1.0),
-        health: Health::Upright { z_range: (0.2, 1.0) },
+        health: Health::Upright {
+            z_range: (0.2, 1.0),
+        },
         reset_noise: ResetNoise::UniformQposNormalQvel,
         reset_noise_scale: 0.1,
         skipped_qpos: 2,
@@ -118,15 +132,24 @@ impl Task {
     pub fn is_healthy(&self, qpos: &[f64], qvel: &[f64]) -> bool {
         match self.health {
             Health::Always => true,
-            Health::Planar { z_range, angle_range, state_range } => {
+            Health::Planar {
+                z_range,
+                angle_range,
+                state_range,
+            } => {
                 let (z, angle) = (qpos[1], qpos[2]);
-                let state_ok = state_range.is_none_or(|(lo, hi)| {
-                    qpos[2..].iter().chain(qvel).all(|&v| lo < v && v < hi)
-                });
-                state_ok && z_range.0 < z && z < z_range.1 && angle_range.0 < angle && angle < angle_range.1
+                let state_ok = state_range
+                    .is_none_or(|(lo, hi)| qpos[2..].iter().chain(qvel).all(|&v| lo < v && v < hi));
+                state_ok
+                    && z_range.0 < z
+                    && z < z_range.1
+                    && angle_range.0 < angle
+                    && angle < angle_range.1
             }
             Health::Upright { z_range } => {
-                qpos.iter().chain(qvel).all(|v| v.is_finite()) && z_range.0 <= qpos[2] && qpos[2] <= z_range.1
+                qpos.iter().chain(qvel).all(|v| v.is_finite())
+                    && z_range.0 <= qpos[2]
+                    && qpos[2] <= z_range.1
             }
         }
     }
@@ -149,10 +172,22 @@ impl Task {
     /// `costs = ctrl_cost (+ contact_cost)`, `reward = rewards - costs`, with
     /// `ctrl_cost = w_ctrl * sum(a^2)` on the unclipped action and
     /// `contact_cost = w_contact * sum(clip(cfrc_ext, range)^2)` over all bodies.
-    pub fn reward(&self, x_velocity: f64, healthy: bool, action: &[f64], cfrc_ext: &[[f64; 6]]) -> (f64, RewardTerms) {
+    pub fn reward(
+        &self,
+        x_velocity: f64,
+        healthy: bool,
+        action: &[f64],
+        cfrc_ext: &[[f64; 6]],
+    ) -> (f64, RewardTerms) {
         let forward = self.forward_reward_weight * x_velocity;
-        let survive = self.healthy_reward.map_or(0.0, |h| if healthy { h } else { 0.0 });
-        let rewards = if self.healthy_reward.is_some() { forward + survive } else { forward };
+        let survive = self
+            .healthy_reward
+            .map_or(0.0, |h| if healthy { h } else { 0.0 });
+        let rewards = if self.healthy_reward.is_some() {
+            forward + survive
+        } else {
+            forward
+        };
         let ctrl_cost = self.ctrl_cost_weight * numpy::sum_of_squares(action);
         let contact_cost = self.contact.map(|(w, (lo, hi))| {
             let clipped: Vec<f64> = cfrc_ext.iter().flatten().map(|v| v.clamp(lo, hi)).collect();

@@ -46,7 +46,11 @@ impl<E: Env> AutoReset<E> {
     }
 
     pub fn with_mode(env: E, mode: AutoresetMode) -> Self {
-        AutoReset { env, mode, needs_reset: false }
+        AutoReset {
+            env,
+            mode,
+            needs_reset: false,
+        }
     }
 
     pub fn mode(&self) -> AutoresetMode {
@@ -68,7 +72,13 @@ pub(crate) fn same_step_autoreset<E: Env + ?Sized>(env: &mut E, mut step: Step) 
 }
 
 impl<E: Env> Env for AutoReset<E> {
-    forward_env!(id, observation_space, action_space, set_state, max_episode_steps);
+    forward_env!(
+        id,
+        observation_space,
+        action_space,
+        set_state,
+        max_episode_steps
+    );
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.needs_reset = false;
         self.env.reset(seed)
@@ -82,7 +92,13 @@ impl<E: Env> Env for AutoReset<E> {
             AutoresetMode::NextStep if self.needs_reset => {
                 self.needs_reset = false;
                 let (obs, info) = self.env.reset(None);
-                Ok(Step { obs, reward: 0.0, terminated: false, truncated: false, info })
+                Ok(Step {
+                    obs,
+                    reward: 0.0,
+                    terminated: false,
+                    truncated: false,
+                    info,
+                })
             }
             AutoresetMode::NextStep => {
                 let step = self.env.step(action)?;
@@ -112,16 +128,26 @@ mod tests {
         for episode in 0..3 {
             for t in 1..=3usize {
                 let step = env.step(&act()).expect("valid action");
-                assert!((step.reward - t as f64).abs() <= 1e-12, "reward of step {t}");
+                assert!(
+                    (step.reward - t as f64).abs() <= 1e-12,
+                    "reward of step {t}"
+                );
                 if t < 3 {
-                    assert!(!step.done() && step.info.final_obs.is_none() && step.info.episode.is_none());
+                    assert!(
+                        !step.done()
+                            && step.info.final_obs.is_none()
+                            && step.info.episode.is_none()
+                    );
                     assert_eq!(step.obs[0], t as f64);
                 } else {
                     assert!(step.terminated && !step.truncated, "episode {episode}");
                     // The finished episode's last obs, then the new episode's first.
                     assert_eq!(step.info.final_obs.as_ref().map(|o| o[0]), Some(3.0));
                     assert_eq!(step.obs[0], 0.0);
-                    let stats = step.info.episode.expect("episode stats survive the autoreset");
+                    let stats = step
+                        .info
+                        .episode
+                        .expect("episode stats survive the autoreset");
                     assert!((stats.ret - 6.0).abs() <= 1e-12 && stats.length == 3);
                 }
             }
@@ -143,17 +169,28 @@ mod tests {
 
     #[test]
     fn next_step_resets_on_the_following_step_and_ignores_its_action() {
-        let mut env = AutoReset::with_mode(TimeLimit::new(CounterEnv::new(100), 2), AutoresetMode::NextStep);
+        let mut env = AutoReset::with_mode(
+            TimeLimit::new(CounterEnv::new(100), 2),
+            AutoresetMode::NextStep,
+        );
         env.reset(Some(0));
         let s1 = env.step(&act()).expect("valid action");
         let s2 = env.step(&act()).expect("valid action");
         assert!(!s1.done() && s2.truncated && !s2.terminated);
-        assert_eq!(s2.obs[0], 2.0, "the done step returns the episode's last obs");
+        assert_eq!(
+            s2.obs[0], 2.0,
+            "the done step returns the episode's last obs"
+        );
         assert_eq!(s2.info.final_obs, None);
         // The action is ignored: even an invalid one is not an error here.
-        let s3 = env.step(&Action::Discrete(99)).expect("the reset step ignores the action");
+        let s3 = env
+            .step(&Action::Discrete(99))
+            .expect("the reset step ignores the action");
         assert_eq!(s3.obs[0], 0.0);
-        assert_eq!((s3.reward, s3.terminated, s3.truncated), (0.0, false, false));
+        assert_eq!(
+            (s3.reward, s3.terminated, s3.truncated),
+            (0.0, false, false)
+        );
         let s4 = env.step(&act()).expect("valid action");
         assert_eq!(s4.obs[0], 1.0);
         assert!(!s4.done());
@@ -167,7 +204,10 @@ mod tests {
         assert!(env.step(&act()).expect("valid action").terminated);
         env.reset(Some(1));
         let step = env.step(&act()).expect("valid action");
-        assert!(step.terminated && (step.reward - 1.0).abs() <= 1e-12, "a real step, not a reset step");
+        assert!(
+            step.terminated && (step.reward - 1.0).abs() <= 1e-12,
+            "a real step, not a reset step"
+        );
     }
 
     #[test]

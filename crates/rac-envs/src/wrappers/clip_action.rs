@@ -19,7 +19,12 @@ pub struct ClipAction<E: Env> {
 impl<E: Env> ClipAction<E> {
     pub fn new(env: E) -> Self {
         let space = match env.action_space() {
-            Space::Box(b) => Space::Box(BoxSpace::uniform(f64::NEG_INFINITY, f64::INFINITY, &b.shape, b.dtype)),
+            Space::Box(b) => Space::Box(BoxSpace::uniform(
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                &b.shape,
+                b.dtype,
+            )),
             discrete @ Space::Discrete { .. } => discrete.clone(),
         };
         ClipAction { env, space }
@@ -57,13 +62,27 @@ mod tests {
         let mut env = ClipAction::new(CounterEnv::new(100));
         assert_eq!(
             env.action_space(),
-            &Space::Box(BoxSpace::uniform(f64::NEG_INFINITY, f64::INFINITY, &[2], DType::Float32))
+            &Space::Box(BoxSpace::uniform(
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                &[2],
+                DType::Float32
+            ))
         );
         env.reset(Some(0));
         // Inner box [-2, 3]^2; clipping is exact, so compare with tolerance 0.
-        for (a, want) in [([-5.0, 10.0], [-2.0, 3.0]), ([0.25, -1.5], [0.25, -1.5]), ([3.0, -2.0], [3.0, -2.0])] {
-            env.step(&Action::Continuous(a.to_vec())).expect("valid action");
-            assert_eq!(env.inner().last_action, Some(Action::Continuous(want.to_vec())), "action {a:?}");
+        for (a, want) in [
+            ([-5.0, 10.0], [-2.0, 3.0]),
+            ([0.25, -1.5], [0.25, -1.5]),
+            ([3.0, -2.0], [3.0, -2.0]),
+        ] {
+            env.step(&Action::Continuous(a.to_vec()))
+                .expect("valid action");
+            assert_eq!(
+                env.inner().last_action,
+                Some(Action::Continuous(want.to_vec())),
+                "action {a:?}"
+            );
         }
     }
 

@@ -56,7 +56,13 @@ impl<E: Env> RecordEpisodeStatistics<E> {
 }
 
 impl<E: Env> Env for RecordEpisodeStatistics<E> {
-    forward_env!(id, observation_space, action_space, set_state, max_episode_steps);
+    forward_env!(
+        id,
+        observation_space,
+        action_space,
+        set_state,
+        max_episode_steps
+    );
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let out = self.env.reset(seed);
         self.restart();
@@ -100,7 +106,11 @@ mod tests {
                 assert_eq!(step.info.episode, None, "step {t}");
             } else {
                 let stats = step.info.episode.expect("stats on the done step");
-                assert!((stats.ret - 10.0).abs() <= 1e-12, "return {} != 10 (tol 1e-12)", stats.ret);
+                assert!(
+                    (stats.ret - 10.0).abs() <= 1e-12,
+                    "return {} != 10 (tol 1e-12)",
+                    stats.ret
+                );
                 assert_eq!(stats.length, 4);
                 assert!(stats.time_s >= 0.0 && stats.time_s.is_finite());
             }
@@ -120,8 +130,14 @@ mod tests {
         for _ in 0..3 {
             last = Some(env.step(&act()).expect("valid action"));
         }
-        let stats = last.and_then(|s| s.info.episode).expect("stats on the truncated step");
-        assert!((stats.ret - 6.0).abs() <= 1e-12, "return {} != 6 (tol 1e-12)", stats.ret);
+        let stats = last
+            .and_then(|s| s.info.episode)
+            .expect("stats on the truncated step");
+        assert!(
+            (stats.ret - 6.0).abs() <= 1e-12,
+            "return {} != 6 (tol 1e-12)",
+            stats.ret
+        );
         assert_eq!(stats.length, 3);
         assert_eq!(env.max_episode_steps(), Some(3));
     }

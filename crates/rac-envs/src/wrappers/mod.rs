@@ -93,6 +93,8 @@ pub(crate) use autoreset::same_step_autoreset;
 pub use autoreset::{AutoReset, AutoresetMode};
 pub use clip_action::ClipAction;
 pub use episode_stats::RecordEpisodeStatistics;
-pub use normalize_obs::{NormalizeObservation, RunningMeanStd, NORMALIZE_EPSILON, RMS_INITIAL_COUNT};
+pub use normalize_obs::{
+    NormalizeObservation, RunningMeanStd, NORMALIZE_EPSILON, RMS_INITIAL_COUNT,
+};
 pub use rescale_action::RescaleAction;
 pub use time_limit::TimeLimit;

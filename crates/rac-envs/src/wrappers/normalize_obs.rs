@@ -36,7 +36,11 @@ pub struct RunningMeanStd {
 impl RunningMeanStd {
     /// Mean 0, variance 1, count [`RMS_INITIAL_COUNT`] in each of `dim` coordinates.
     pub fn new(dim: usize) -> Self {
-        RunningMeanStd { mean: vec![0.0; dim], var: vec![1.0; dim], count: RMS_INITIAL_COUNT }
+        RunningMeanStd {
+            mean: vec![0.0; dim],
+            var: vec![1.0; dim],
+            count: RMS_INITIAL_COUNT,
+        }
     }
 
     /// The number of coordinates.
@@ -57,7 +61,9 @@ impl RunningMeanStd {
         let batch = batch_mean.iter().zip(batch_var);
         for ((m, v), (&bm, &bv)) in self.mean.iter_mut().zip(self.var.iter_mut()).zip(batch) {
             let delta = bm - *m;
-            let m2 = *v * self.count + bv * batch_count + delta * delta * self.count * batch_count / total;
+            let m2 = *v * self.count
+                + bv * batch_count
+                + delta * delta * self.count * batch_count / total;
             *m += delta * batch_count / total;
             *v = m2 / total;
         }
@@ -66,7 +72,10 @@ impl RunningMeanStd {
 
     /// `(x - mean) / sqrt(var + epsilon)`, coordinate by coordinate.
     pub fn normalize(&self, x: &[f64], epsilon: f64) -> Vec<f64> {
-        x.iter().zip(self.mean.iter().zip(&self.var)).map(|(&x, (&m, &v))| (x - m) / (v + epsilon).sqrt()).collect()
+        x.iter()
+            .zip(self.mean.iter().zip(&self.var))
+            .map(|(&x, (&m, &v))| (x - m) / (v + epsilon).sqrt())
+            .collect()
     }
 
     /// Whether the statistics are usable: `mean` and `var` of the same length, finite, variances
@@ -79,11 +88,16 @@ impl RunningMeanStd {
                 self.var.len()
             ));
         }
-        if !self.mean.iter().all(|m| m.is_finite()) || !self.var.iter().all(|v| v.is_finite() && *v >= 0.0) {
+        if !self.mean.iter().all(|m| m.is_finite())
+            || !self.var.iter().all(|v| v.is_finite() && *v >= 0.0)
+        {
             return Err("mean must be finite and var finite and non-negative".into());
         }
         if !(self.count.is_finite() && self.count > 0.0) {
-            return Err(format!("count must be positive and finite, got {}", self.count));
+            return Err(format!(
+                "count must be positive and finite, got {}",
+                self.count
+            ));
         }
         Ok(())
     }
@@ -117,9 +131,19 @@ impl<E: Env> NormalizeObservation<E> {
             Space::Box(b) => b.shape.clone(),
             Space::Discrete { .. } => vec![1],
         };
-        let space = Space::Box(BoxSpace::uniform(f64::NEG_INFINITY, f64::INFINITY, &shape, DType::Float64));
+        let space = Space::Box(BoxSpace::uniform(
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            &shape,
+            DType::Float64,
+        ));
         let rms = RunningMeanStd::new(space.flat_dim());
-        NormalizeObservation { env, space, rms, update: true }
+        NormalizeObservation {
+            env,
+            space,
+            rms,
+            update: true,
+        }
     }
 
     /// Turns the update of the statistics on (training, the default) or off (evaluation: the
@@ -139,10 +163,12 @@ impl<E: Env> NormalizeObservation<E> {
     /// Restores saved statistics; an error if their size does not match the observation size or
     /// they are not finite (variances non-negative, count positive).
     pub fn set_stats(&mut self, stats: RunningMeanStd) -> Result<(), EnvError> {
-        stats.check(self.space.flat_dim()).map_err(|reason| EnvError::InvalidState {
-            env: self.env.id().to_string(),
-            reason: format!("observation statistics: {reason}"),
-        })?;
+        stats
+            .check(self.space.flat_dim())
+            .map_err(|reason| EnvError::InvalidState {
+                env: self.env.id().to_string(),
+                reason: format!("observation statistics: {reason}"),
+            })?;
         self.rms = stats;
         Ok(())
     }
@@ -212,7 +238,9 @@ mod tests {
     fn direct(samples: &[Obs]) -> (Vec<f64>, Vec<f64>) {
         let dim = samples[0].len();
         let n = samples.len() as f64 + RMS_INITIAL_COUNT;
-        let mean: Vec<f64> = (0..dim).map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / n).collect();
+        let mean: Vec<f64> = (0..dim)
+            .map(|j| samples.iter().map(|s| s[j]).sum::<f64>() / n)
+            .collect();
         let var = (0..dim)
             .map(|j| {
                 let m = mean[j];
@@ -226,13 +254,19 @@ mod tests {
     /// The last of `samples`, normalized by hand: `(x - mean) / sqrt(var + 1e-8)`.
     fn expected(samples: &[Obs], mean: &[f64], var: &[f64]) -> Vec<f64> {
         let last = &samples[samples.len() - 1];
-        last.iter().zip(mean.iter().zip(var)).map(|(x, (m, v))| (x - m) / (v + 1e-8).sqrt()).collect()
+        last.iter()
+            .zip(mean.iter().zip(var))
+            .map(|(x, (m, v))| (x - m) / (v + 1e-8).sqrt())
+            .collect()
     }
 
     fn assert_close(what: &str, got: &[f64], want: &[f64]) {
         assert_eq!(got.len(), want.len(), "{what}");
         for (i, (g, w)) in got.iter().zip(want).enumerate() {
-            assert!((g - w).abs() <= TOL, "{what}[{i}]: got {g}, want {w} (tol {TOL})");
+            assert!(
+                (g - w).abs() <= TOL,
+                "{what}[{i}]: got {g}, want {w} (tol {TOL})"
+            );
         }
     }
 
@@ -259,7 +293,10 @@ mod tests {
             }
         }
         assert!((env.count() - (15.0 + RMS_INITIAL_COUNT)).abs() <= TOL);
-        let space = env.observation_space().as_box().map(|b| (b.shape.clone(), b.dtype, b.is_bounded()));
+        let space = env
+            .observation_space()
+            .as_box()
+            .map(|b| (b.shape.clone(), b.dtype, b.is_bounded()));
         assert_eq!(space, Some((vec![3], DType::Float64, false)));
     }
 
@@ -279,7 +316,11 @@ mod tests {
         let step = env.step(&act()).expect("valid action");
         let raw_obs = raw.step(&act()).expect("valid action").obs;
         assert_eq!(env.stats(), &frozen, "frozen statistics changed");
-        assert_close("frozen obs", &step.obs, &frozen.normalize(&raw_obs, NORMALIZE_EPSILON));
+        assert_close(
+            "frozen obs",
+            &step.obs,
+            &frozen.normalize(&raw_obs, NORMALIZE_EPSILON),
+        );
 
         let json = serde_json::to_string(&frozen).expect("serializable");
         let restored: RunningMeanStd = serde_json::from_str(&json).expect("deserializable");
@@ -288,8 +329,18 @@ mod tests {
         fresh.set_stats(restored).expect("matching size");
         assert_eq!(fresh.stats(), &frozen);
         assert!(fresh.set_stats(RunningMeanStd::new(2)).is_err());
-        assert!(fresh.set_stats(RunningMeanStd { count: 0.0, ..RunningMeanStd::new(3) }).is_err());
-        assert!(fresh.set_stats(RunningMeanStd { var: vec![1.0, -1.0, 1.0], ..RunningMeanStd::new(3) }).is_err());
+        assert!(fresh
+            .set_stats(RunningMeanStd {
+                count: 0.0,
+                ..RunningMeanStd::new(3)
+            })
+            .is_err());
+        assert!(fresh
+            .set_stats(RunningMeanStd {
+                var: vec![1.0, -1.0, 1.0],
+                ..RunningMeanStd::new(3)
+            })
+            .is_err());
     }
 
     #[test]
@@ -301,10 +352,16 @@ mod tests {
         let before = env.stats().clone();
         let step = env.step(&act()).expect("valid action");
         assert!(step.terminated);
-        assert!((env.count() - (before.count + 1.0)).abs() <= TOL, "only obs updates the stats");
+        assert!(
+            (env.count() - (before.count + 1.0)).abs() <= TOL,
+            "only obs updates the stats"
+        );
         // The episode's last raw obs is [2, seed 0, the draw of the seeded reset].
         let raw_final = vec![2.0, 0.0, raw_first[2]];
-        let final_obs = step.info.final_obs.expect("same-step autoreset sets final_obs");
+        let final_obs = step
+            .info
+            .final_obs
+            .expect("same-step autoreset sets final_obs");
         assert_close("final_obs", &final_obs, &env.normalize(&raw_final));
     }
 }

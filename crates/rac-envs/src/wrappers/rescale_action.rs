@@ -27,7 +27,10 @@ pub struct RescaleAction<E: Env> {
 
 impl<E: Env> RescaleAction<E> {
     pub fn new(env: E, min_action: f64, max_action: f64) -> Result<Self, EnvError> {
-        let unsupported = |what: String| EnvError::Unsupported { env: env.id().to_string(), what };
+        let unsupported = |what: String| EnvError::Unsupported {
+            env: env.id().to_string(),
+            what,
+        };
         let inner_box = match env.action_space() {
             Space::Box(b) if b.is_bounded() => b.clone(),
             Space::Box(_) => {
@@ -48,8 +51,19 @@ impl<E: Env> RescaleAction<E> {
                  give finite bounds with min_action < max_action, e.g. -1 and 1"
             )));
         }
-        let space = Space::Box(BoxSpace::uniform(min_action, max_action, &inner_box.shape, inner_box.dtype));
-        Ok(RescaleAction { env, min_action, max_action, space, inner_box })
+        let space = Space::Box(BoxSpace::uniform(
+            min_action,
+            max_action,
+            &inner_box.shape,
+            inner_box.dtype,
+        ));
+        Ok(RescaleAction {
+            env,
+            min_action,
+            max_action,
+            space,
+            inner_box,
+        })
     }
 
     /// The agent-side bounds `(min_action, max_action)`.
@@ -102,7 +116,10 @@ mod tests {
     fn assert_close(got: &[f64], want: &[f64]) {
         assert_eq!(got.len(), want.len());
         for (i, (g, w)) in got.iter().zip(want).enumerate() {
-            assert!((g - w).abs() <= TOL, "coordinate {i}: got {g}, want {w} (tol {TOL})");
+            assert!(
+                (g - w).abs() <= TOL,
+                "coordinate {i}: got {g}, want {w} (tol {TOL})"
+            );
         }
     }
 
@@ -110,14 +127,19 @@ mod tests {
     fn maps_min_mid_max_to_low_mid_high_and_clips() {
         // Inner box [-2, 3]^2: -1 -> -2, 0 -> 0.5, 1 -> 3.
         let mut env = RescaleAction::new(CounterEnv::new(100), -1.0, 1.0).expect("bounded box");
-        assert_eq!(env.action_space(), &Space::Box(BoxSpace::uniform(-1.0, 1.0, &[2], DType::Float32)));
+        assert_eq!(
+            env.action_space(),
+            &Space::Box(BoxSpace::uniform(-1.0, 1.0, &[2], DType::Float32))
+        );
         env.reset(Some(0));
         for (a, want) in [(-1.0, -2.0), (0.0, 0.5), (1.0, 3.0), (0.5, 1.75)] {
-            env.step(&Action::Continuous(vec![a, a])).expect("valid action");
+            env.step(&Action::Continuous(vec![a, a]))
+                .expect("valid action");
             assert_close(&sent(&env), &[want, want]);
         }
         // Out of [-1, 1]: clipped onto [low, high].
-        env.step(&Action::Continuous(vec![-7.0, 2.5])).expect("valid action");
+        env.step(&Action::Continuous(vec![-7.0, 2.5]))
+            .expect("valid action");
         assert_close(&sent(&env), &[-2.0, 3.0]);
     }
 
@@ -125,18 +147,27 @@ mod tests {
     fn other_agent_bounds() {
         let mut env = RescaleAction::new(CounterEnv::new(100), 0.0, 4.0).expect("bounded box");
         env.reset(Some(0));
-        env.step(&Action::Continuous(vec![0.0, 4.0])).expect("valid action");
+        env.step(&Action::Continuous(vec![0.0, 4.0]))
+            .expect("valid action");
         assert_close(&sent(&env), &[-2.0, 3.0]);
-        env.step(&Action::Continuous(vec![1.0, 3.0])).expect("valid action");
+        env.step(&Action::Continuous(vec![1.0, 3.0]))
+            .expect("valid action");
         assert_close(&sent(&env), &[-0.75, 1.75]);
     }
 
     #[test]
     fn rejects_discrete_unbounded_and_bad_bounds() {
-        assert!(RescaleAction::new(CounterEnv::with_action_space(5, Space::Discrete { n: 3 }), -1.0, 1.0).is_err());
+        assert!(RescaleAction::new(
+            CounterEnv::with_action_space(5, Space::Discrete { n: 3 }),
+            -1.0,
+            1.0
+        )
+        .is_err());
         let low = vec![-1.0, f64::NEG_INFINITY];
         let unbounded = Space::Box(BoxSpace::from_bounds(low, vec![1.0, 1.0], DType::Float32));
-        assert!(RescaleAction::new(CounterEnv::with_action_space(5, unbounded), -1.0, 1.0).is_err());
+        assert!(
+            RescaleAction::new(CounterEnv::with_action_space(5, unbounded), -1.0, 1.0).is_err()
+        );
         assert!(RescaleAction::new(CounterEnv::new(5), 1.0, 1.0).is_err());
         assert!(RescaleAction::new(CounterEnv::new(5), f64::NAN, 1.0).is_err());
     }

@@ -6,7 +6,10 @@
 //! (1-based) is `t`, so an episode of `k` steps returns `k (k + 1) / 2`. It terminates after
 //! `terminate_after` steps and records the last action it received.
 
-use crate::env::{classic_state, continuous_action, discrete_action, Action, Env, EnvError, EnvState, Info, Obs, Step};
+use crate::env::{
+    classic_state, continuous_action, discrete_action, Action, Env, EnvError, EnvState, Info, Obs,
+    Step,
+};
 use crate::seeding::Seeder;
 use crate::spaces::{BoxSpace, DType, Space};
 use rand::Rng;
@@ -31,13 +34,21 @@ pub struct CounterEnv {
 impl CounterEnv {
     /// Box action space `[-2, 3]^2` (`float32`), terminating after `terminate_after` steps.
     pub fn new(terminate_after: usize) -> Self {
-        Self::with_action_space(terminate_after, Space::Box(BoxSpace::uniform(-2.0, 3.0, &[2], DType::Float32)))
+        Self::with_action_space(
+            terminate_after,
+            Space::Box(BoxSpace::uniform(-2.0, 3.0, &[2], DType::Float32)),
+        )
     }
 
     /// The same counter with another action space (`Discrete`, unbounded boxes, ...).
     pub fn with_action_space(terminate_after: usize, act_space: Space) -> Self {
         CounterEnv {
-            obs_space: Space::Box(BoxSpace::uniform(f64::NEG_INFINITY, f64::INFINITY, &[3], DType::Float64)),
+            obs_space: Space::Box(BoxSpace::uniform(
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                &[3],
+                DType::Float64,
+            )),
             act_space,
             terminate_after,
             seeder: Seeder::default(),

@@ -19,7 +19,11 @@ pub struct TimeLimit<E: Env> {
 
 impl<E: Env> TimeLimit<E> {
     pub fn new(env: E, max_episode_steps: usize) -> Self {
-        TimeLimit { env, max_episode_steps, elapsed_steps: 0 }
+        TimeLimit {
+            env,
+            max_episode_steps,
+            elapsed_steps: 0,
+        }
     }
 
     /// Steps taken since the last reset.
@@ -93,6 +97,10 @@ mod tests {
         assert!(env.step(&Action::Discrete(0)).is_err());
         assert_eq!(env.elapsed_steps(), 0);
         assert_eq!(env.id(), crate::wrappers::test_env::ID);
-        assert_eq!(env.set_state(&EnvState::Classic { state: vec![4.0] }).expect("valid state")[0], 4.0);
+        assert_eq!(
+            env.set_state(&EnvState::Classic { state: vec![4.0] })
+                .expect("valid state")[0],
+            4.0
+        );
     }
 }

@@ -7,8 +7,8 @@ pub use random::random_baseline;
 pub use rollout::rollout;
 
 use anyhow::Result;
-use rac_envs::registry::{available, ENV_SPECS};
 use rac_envs::make_unwrapped;
+use rac_envs::registry::{available, ENV_SPECS};
 use serde_json::json;
 
 /// Prints every registered env with its spaces (a table, or JSON lines with `--json`). Envs this
@@ -16,11 +16,16 @@ use serde_json::json;
 /// are listed with the reason.
 pub fn list(as_json: bool) -> Result<()> {
     if !as_json {
-        println!("{:<26} {:<22} {:<48} {:<28} {:>6} {:>9}", "id", "name", "observation space", "action space", "limit", "threshold");
+        println!(
+            "{:<26} {:<22} {:<48} {:<28} {:>6} {:>9}",
+            "id", "name", "observation space", "action space", "limit", "threshold"
+        );
     }
     for spec in ENV_SPECS {
         let made = make_unwrapped(spec.id);
-        let threshold = spec.reward_threshold.map_or("-".to_string(), |t| t.to_string());
+        let threshold = spec
+            .reward_threshold
+            .map_or("-".to_string(), |t| t.to_string());
         match (&made, as_json) {
             (Ok(env), true) => println!(
                 "{}",
@@ -37,7 +42,10 @@ pub fn list(as_json: bool) -> Result<()> {
                 spec.max_episode_steps,
                 threshold
             ),
-            (Err(e), true) => println!("{}", json!({"id": spec.id, "name": spec.name, "unavailable": e.to_string()})),
+            (Err(e), true) => println!(
+                "{}",
+                json!({"id": spec.id, "name": spec.name, "unavailable": e.to_string()})
+            ),
             (Err(e), false) => println!("{:<26} {:<22} unavailable: {e}", spec.id, spec.name),
         }
     }

@@ -2,8 +2,8 @@
 
 use anyhow::{bail, Result};
 use rac_envs::checker::sample_action;
-use rac_envs::seeding::EnvRng;
 use rac_envs::make;
+use rac_envs::seeding::EnvRng;
 use rand::SeedableRng;
 use serde_json::json;
 

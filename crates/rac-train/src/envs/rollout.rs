@@ -31,8 +31,10 @@ fn parse_action(value: &Value, space: &Space, index: usize) -> Result<Action> {
 }
 
 fn read_json(path: &Path, what: &str) -> Result<Value> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read the {what} file {}", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("the {what} file {} is not valid JSON", path.display()))
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the {what} file {}", path.display()))?;
+    serde_json::from_str(&text)
+        .with_context(|| format!("the {what} file {} is not valid JSON", path.display()))
 }
 
 /// `make_unwrapped(env)`, `reset(seed)`, then `set_state(init)` if given, then one JSON line per
@@ -43,9 +45,16 @@ pub fn rollout(env: &str, actions: &Path, init_state: Option<&Path>, seed: u64) 
     let space = env.action_space().clone();
     let list = match read_json(actions, "actions")? {
         Value::Array(list) => list,
-        other => bail!("the actions file {} must hold a JSON list of actions, found {other}", actions.display()),
+        other => bail!(
+            "the actions file {} must hold a JSON list of actions, found {other}",
+            actions.display()
+        ),
     };
-    let actions: Vec<Action> = list.iter().enumerate().map(|(i, v)| parse_action(v, &space, i)).collect::<Result<_>>()
+    let actions: Vec<Action> = list
+        .iter()
+        .enumerate()
+        .map(|(i, v)| parse_action(v, &space, i))
+        .collect::<Result<_>>()
         .with_context(|| format!("in the actions file {}", actions.display()))?;
     env.reset(Some(seed));
     if let Some(path) = init_state {

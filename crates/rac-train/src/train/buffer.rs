@@ -62,13 +62,19 @@ impl ReplayBuffer {
 
     /// The bytes the storage holds.
     pub fn bytes(&self) -> usize {
-        4 * (self.obs.len() + self.next_obs.len() + self.action.len() + self.reward.len() + self.terminated.len())
+        4 * (self.obs.len()
+            + self.next_obs.len()
+            + self.action.len()
+            + self.reward.len()
+            + self.terminated.len())
     }
 
     /// Stores a transition, overwriting the oldest once full.
     pub fn push(&mut self, t: &Transition) {
         let (i, o, a) = (self.next, self.obs_dim, self.act_dim);
-        let put = |dst: &mut [f32], src: &[f64]| dst.iter_mut().zip(src).for_each(|(d, s)| *d = *s as f32);
+        let put = |dst: &mut [f32], src: &[f64]| {
+            dst.iter_mut().zip(src).for_each(|(d, s)| *d = *s as f32)
+        };
         put(&mut self.obs[i * o..(i + 1) * o], t.obs);
         put(&mut self.next_obs[i * o..(i + 1) * o], t.next_obs);
         put(&mut self.action[i * a..(i + 1) * a], t.action);
@@ -93,7 +99,8 @@ impl ReplayBuffer {
         for _ in 0..batch {
             let i = rng.random_range(0..self.len);
             s.obs.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
-            s.next_obs.extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
+            s.next_obs
+                .extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
             s.action.extend_from_slice(&self.action[i * a..(i + 1) * a]);
             s.reward.push(self.reward[i]);
             s.terminated.push(self.terminated[i]);
@@ -112,7 +119,13 @@ mod tests {
         let mut buf = ReplayBuffer::new(3, 1, 1);
         for k in 0..5 {
             let x = [k as f64];
-            buf.push(&Transition { obs: &x, action: &x, reward: k as f64, next_obs: &x, terminated: k % 2 == 0 });
+            buf.push(&Transition {
+                obs: &x,
+                action: &x,
+                reward: k as f64,
+                next_obs: &x,
+                terminated: k % 2 == 0,
+            });
         }
         assert_eq!(buf.len(), 3);
         assert_eq!(buf.bytes(), 4 * 3 * 5);
@@ -122,7 +135,14 @@ mod tests {
         assert!(s.reward.iter().all(|r| [2.0, 3.0, 4.0].contains(r)));
         for i in 0..200 {
             assert_eq!(s.obs[i], s.reward[i]);
-            assert_eq!(s.terminated[i], if s.reward[i] as i32 % 2 == 0 { 1.0 } else { 0.0 });
+            assert_eq!(
+                s.terminated[i],
+                if s.reward[i] as i32 % 2 == 0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            );
         }
         for r in [2.0, 3.0, 4.0] {
             assert!(s.reward.contains(&r), "{r} never sampled in 200 draws");

@@ -6,8 +6,8 @@
 
 use super::learner::Learner;
 use anyhow::{Context, Result};
-use rand_chacha::ChaCha8Rng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -25,13 +25,22 @@ pub struct LoopState {
 
 impl LoopState {
     pub fn capture(step: usize, rng: &ChaCha8Rng) -> Self {
-        LoopState { step, rng_seed: rng.get_seed(), rng_stream: rng.get_stream(), rng_word_pos: rng.get_word_pos().to_string() }
+        LoopState {
+            step,
+            rng_seed: rng.get_seed(),
+            rng_stream: rng.get_stream(),
+            rng_word_pos: rng.get_word_pos().to_string(),
+        }
     }
 
     pub fn rng(&self) -> Result<ChaCha8Rng> {
         let mut rng = ChaCha8Rng::from_seed(self.rng_seed);
         rng.set_stream(self.rng_stream);
-        rng.set_word_pos(self.rng_word_pos.parse().context("state.json: rng_word_pos is not an integer")?);
+        rng.set_word_pos(
+            self.rng_word_pos
+                .parse()
+                .context("state.json: rng_word_pos is not an integer")?,
+        );
         Ok(rng)
     }
 }
@@ -56,9 +65,11 @@ pub fn save(run_dir: &Path, learner: &Learner, state: &LoopState) -> Result<()> 
         if old.exists() {
             std::fs::remove_dir_all(&old)?;
         }
-        std::fs::rename(&dst, &old).with_context(|| format!("cannot move {} aside", dst.display()))?;
+        std::fs::rename(&dst, &old)
+            .with_context(|| format!("cannot move {} aside", dst.display()))?;
     }
-    std::fs::rename(&tmp, &dst).with_context(|| format!("cannot move the new checkpoint to {}", dst.display()))?;
+    std::fs::rename(&tmp, &dst)
+        .with_context(|| format!("cannot move the new checkpoint to {}", dst.display()))?;
     if old.exists() {
         std::fs::remove_dir_all(&old)?;
     }
@@ -69,8 +80,14 @@ pub fn save(run_dir: &Path, learner: &Learner, state: &LoopState) -> Result<()> 
 pub fn load(run_dir: &Path, learner: Learner) -> Result<(Learner, LoopState)> {
     let dir = checkpoint_dir(run_dir);
     let state_path = dir.join("state.json");
-    let text = std::fs::read_to_string(&state_path)
-        .with_context(|| format!("no checkpoint in {} (missing {}): was the run started with this --run-dir?", run_dir.display(), state_path.display()))?;
-    let state: LoopState = serde_json::from_str(&text).with_context(|| format!("{} is not a rac checkpoint state", state_path.display()))?;
+    let text = std::fs::read_to_string(&state_path).with_context(|| {
+        format!(
+            "no checkpoint in {} (missing {}): was the run started with this --run-dir?",
+            run_dir.display(),
+            state_path.display()
+        )
+    })?;
+    let state: LoopState = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a rac checkpoint state", state_path.display()))?;
     Ok((learner.load(&dir)?, state))
 }

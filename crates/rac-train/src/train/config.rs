@@ -20,7 +20,10 @@ impl LambdaArg {
     pub fn parse(text: &str) -> Result<Self, String> {
         match text.trim() {
             "auto" => Ok(LambdaArg::Word("auto".into())),
-            t => t.parse::<f64>().map(LambdaArg::Value).map_err(|_| format!("'{t}' is neither a number nor `auto`")),
+            t => t
+                .parse::<f64>()
+                .map(LambdaArg::Value)
+                .map_err(|_| format!("'{t}' is neither a number nor `auto`")),
         }
     }
 
@@ -29,7 +32,9 @@ impl LambdaArg {
         match self {
             LambdaArg::Value(v) => Ok(Some(*v)),
             LambdaArg::Word(w) if w == "auto" => Ok(None),
-            LambdaArg::Word(w) => anyhow::bail!("lambda = \"{w}\" is neither a number nor \"auto\""),
+            LambdaArg::Word(w) => {
+                anyhow::bail!("lambda = \"{w}\" is neither a number nor \"auto\"")
+            }
         }
     }
 }
@@ -103,16 +108,27 @@ impl Default for RunConfig {
 impl RunConfig {
     /// Reads a TOML file; a misspelled key is an error that lists the valid ones.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read the config file {}", path.display()))?;
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("config file {}: {}", path.display(), e.message()))
-            .with_context(|| "fix the key or value named above (every key is listed in configs/README.md)".to_string())
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read the config file {}", path.display()))?;
+        toml::from_str(&text)
+            .map_err(|e| anyhow::anyhow!("config file {}: {}", path.display(), e.message()))
+            .with_context(|| {
+                "fix the key or value named above (every key is listed in configs/README.md)"
+                    .to_string()
+            })
     }
 
     /// The saved config of a run (`RUN_DIR/config.json`), to resume or evaluate it.
     pub fn from_run_dir(run_dir: &Path) -> Result<Self> {
         let path = run_dir.join("config.json");
-        let text = std::fs::read_to_string(&path).with_context(|| format!("{} is not a rac run directory (no config.json)", run_dir.display()))?;
-        let mut c: RunConfig = serde_json::from_str(&text).with_context(|| format!("{} is not a rac run config", path.display()))?;
+        let text = std::fs::read_to_string(&path).with_context(|| {
+            format!(
+                "{} is not a rac run directory (no config.json)",
+                run_dir.display()
+            )
+        })?;
+        let mut c: RunConfig = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a rac run config", path.display()))?;
         c.run_dir = Some(run_dir.to_path_buf());
         Ok(c)
     }
@@ -120,7 +136,11 @@ impl RunConfig {
     /// The run directory: the configured one or `runs/<env>-<reg>-s<seed>`.
     pub fn resolved_run_dir(&self) -> PathBuf {
         self.run_dir.clone().unwrap_or_else(|| {
-            let reg: String = self.reg.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+            let reg: String = self
+                .reg
+                .chars()
+                .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+                .collect();
             PathBuf::from(format!("runs/{}-{reg}-s{}", self.env, self.seed))
         })
     }
@@ -135,17 +155,35 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("rac-config-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let good = dir.join("good.toml");
-        std::fs::write(&good, "env = \"Hopper\"\nreg = \"tsallis\"\nlambda = 0.1\nhidden = [64, 64]\n").unwrap();
+        std::fs::write(
+            &good,
+            "env = \"Hopper\"\nreg = \"tsallis\"\nlambda = 0.1\nhidden = [64, 64]\n",
+        )
+        .unwrap();
         let c = RunConfig::from_file(&good).unwrap();
-        assert_eq!((c.env.as_str(), c.reg.as_str(), c.lambda.clone(), c.hidden.clone()), ("Hopper", "tsallis", LambdaArg::Value(0.1), vec![64, 64]));
+        assert_eq!(
+            (
+                c.env.as_str(),
+                c.reg.as_str(),
+                c.lambda.clone(),
+                c.hidden.clone()
+            ),
+            ("Hopper", "tsallis", LambdaArg::Value(0.1), vec![64, 64])
+        );
         assert_eq!(c.batch_size, 256, "unset keys keep their defaults");
         let bad = dir.join("bad.toml");
         std::fs::write(&bad, "lamda = 0.1\n").unwrap();
         let msg = format!("{:#}", RunConfig::from_file(&bad).unwrap_err());
-        assert!(msg.contains("unknown field `lamda`") && msg.contains("lambda"), "{msg}");
+        assert!(
+            msg.contains("unknown field `lamda`") && msg.contains("lambda"),
+            "{msg}"
+        );
         let auto = dir.join("auto.toml");
         std::fs::write(&auto, "lambda = \"auto\"\n").unwrap();
-        assert_eq!(RunConfig::from_file(&auto).unwrap().lambda.fixed().unwrap(), None);
+        assert_eq!(
+            RunConfig::from_file(&auto).unwrap().lambda.fixed().unwrap(),
+            None
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -29,7 +29,10 @@ fn obs_tensor(obs: &[f64], dev: &Device) -> Tensor<2> {
 }
 
 fn values(t: Tensor<2>) -> Vec<f64> {
-    t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap_or_default()
+    t.into_data()
+        .convert::<f64>()
+        .try_to_vec::<f64>()
+        .unwrap_or_default()
 }
 
 /// An index drawn from `probs` (which sum to 1 up to rounding).
@@ -47,10 +50,26 @@ fn categorical(probs: &[f64], rng: &mut impl Rng) -> usize {
 
 impl Learner {
     /// The learner for `action_space` (a `Box` in [-1, 1] after `RescaleAction`, or `Discrete`).
-    pub fn new(obs_dim: usize, action_space: &Space, reg: SharedRegularizer, lambda: LambdaSetting, config: RacConfig, dev: &Device) -> Self {
+    pub fn new(
+        obs_dim: usize,
+        action_space: &Space,
+        reg: SharedRegularizer,
+        lambda: LambdaSetting,
+        config: RacConfig,
+        dev: &Device,
+    ) -> Self {
         match action_space {
-            Space::Discrete { n } => Learner::Discrete(DiscreteRac::new(obs_dim, *n, reg, lambda, config, dev)),
-            Space::Box(b) => Learner::Continuous(ContinuousRac::new(obs_dim, b.flat_dim(), reg, lambda, config, dev)),
+            Space::Discrete { n } => {
+                Learner::Discrete(DiscreteRac::new(obs_dim, *n, reg, lambda, config, dev))
+            }
+            Space::Box(b) => Learner::Continuous(ContinuousRac::new(
+                obs_dim,
+                b.flat_dim(),
+                reg,
+                lambda,
+                config,
+                dev,
+            )),
         }
     }
 
@@ -80,7 +99,11 @@ impl Learner {
     pub fn random_action(action_space: &Space, rng: &mut impl Rng) -> Action {
         match action_space {
             Space::Discrete { n } => Action::Discrete(rng.random_range(0..*n)),
-            Space::Box(b) => Action::Continuous((0..b.flat_dim()).map(|_| rng.random_range(-1.0..1.0)).collect()),
+            Space::Box(b) => Action::Continuous(
+                (0..b.flat_dim())
+                    .map(|_| rng.random_range(-1.0..1.0))
+                    .collect(),
+            ),
         }
     }
 
@@ -88,13 +111,22 @@ impl Learner {
     pub fn act(&self, obs: &[f64], mode: Mode, dev: &Device, rng: &mut impl Rng) -> Action {
         let x = obs_tensor(obs, dev);
         match (self, mode) {
-            (Learner::Continuous(rac), Mode::Explore) => Action::Continuous(values(rac.actor.valid_sample(x))),
-            (Learner::Continuous(rac), Mode::Greedy) => Action::Continuous(values(rac.actor.valid_deterministic(x))),
+            (Learner::Continuous(rac), Mode::Explore) => {
+                Action::Continuous(values(rac.actor.valid_sample(x)))
+            }
+            (Learner::Continuous(rac), Mode::Greedy) => {
+                Action::Continuous(values(rac.actor.valid_deterministic(x)))
+            }
             (Learner::Discrete(rac), mode) => {
                 let probs = values(rac.actor.valid_probs(x));
                 let index = match mode {
                     Mode::Explore => categorical(&probs, rng),
-                    Mode::Greedy => probs.iter().enumerate().fold(0, |best, (i, &p)| if p > probs[best] { i } else { best }),
+                    Mode::Greedy => {
+                        probs
+                            .iter()
+                            .enumerate()
+                            .fold(0, |best, (i, &p)| if p > probs[best] { i } else { best })
+                    }
                 };
                 Action::Discrete(index)
             }
@@ -103,7 +135,12 @@ impl Learner {
 
     /// One update from a sampled batch; returns the metrics and, for discrete actions, the
     /// fraction of zero-probability actions on the batch.
-    pub fn update(&mut self, s: Sample, obs_dim: usize, dev: &Device) -> Result<(UpdateMetrics, Option<f64>)> {
+    pub fn update(
+        &mut self,
+        s: Sample,
+        obs_dim: usize,
+        dev: &Device,
+    ) -> Result<(UpdateMetrics, Option<f64>)> {
         let b = s.reward.len() as i32;
         let m = |v: &[f32], d: usize| Tensor::<1>::from_floats(v, dev).reshape([b, d as i32]);
         let (obs, next_obs) = (m(&s.obs, obs_dim), m(&s.next_obs, obs_dim));
@@ -112,13 +149,25 @@ impl Learner {
         match self {
             Learner::Continuous(rac) => {
                 let act_dim = s.action.len() / b as usize;
-                let batch = Batch { obs, action: m(&s.action, act_dim), reward, next_obs, terminated };
+                let batch = Batch {
+                    obs,
+                    action: m(&s.action, act_dim),
+                    reward,
+                    next_obs,
+                    terminated,
+                };
                 Ok((rac.update(&batch)?, None))
             }
             Learner::Discrete(rac) => {
                 let idx: Vec<i64> = s.action.iter().map(|&a| a as i64).collect();
                 let action = Tensor::<1, Int>::from_ints(idx.as_slice(), dev);
-                let batch = DiscreteBatch { obs, action, reward, next_obs, terminated };
+                let batch = DiscreteBatch {
+                    obs,
+                    action,
+                    reward,
+                    next_obs,
+                    terminated,
+                };
                 let (metrics, sparsity) = rac.update(&batch)?;
                 Ok((metrics, Some(sparsity)))
             }

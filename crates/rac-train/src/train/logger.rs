@@ -48,13 +48,20 @@ impl Logger {
     /// truncates, it removes the event files an earlier run left directly in `run_dir`, so that
     /// TensorBoard does not draw two runs' curves on top of each other.
     pub fn new(run_dir: &Path) -> Result<Self> {
-        std::fs::create_dir_all(run_dir).with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
+        std::fs::create_dir_all(run_dir)
+            .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
         let path = run_dir.join("metrics.csv");
-        let file = File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+        let file =
+            File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
         let mut csv = BufWriter::new(file);
-        writeln!(csv, "step,tag,value").with_context(|| format!("cannot write {}", path.display()))?;
+        writeln!(csv, "step,tag,value")
+            .with_context(|| format!("cannot write {}", path.display()))?;
         remove_event_files(run_dir)?;
-        Ok(Logger { run_dir: run_dir.to_path_buf(), csv, tb: SummaryWriter::new(run_dir) })
+        Ok(Logger {
+            run_dir: run_dir.to_path_buf(),
+            csv,
+            tb: SummaryWriter::new(run_dir),
+        })
     }
 
     /// Continues a resumed run: appends to `metrics.csv` (created with its header if missing)
@@ -62,12 +69,21 @@ impl Logger {
     pub fn resume(run_dir: &Path) -> Result<Self> {
         let path = run_dir.join("metrics.csv");
         let fresh = !path.exists();
-        let file = std::fs::OpenOptions::new().create(true).append(true).open(&path).with_context(|| format!("cannot open {}", path.display()))?;
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
         let mut csv = BufWriter::new(file);
         if fresh {
-            writeln!(csv, "step,tag,value").with_context(|| format!("cannot write {}", path.display()))?;
+            writeln!(csv, "step,tag,value")
+                .with_context(|| format!("cannot write {}", path.display()))?;
         }
-        Ok(Logger { run_dir: run_dir.to_path_buf(), csv, tb: SummaryWriter::new(run_dir) })
+        Ok(Logger {
+            run_dir: run_dir.to_path_buf(),
+            csv,
+            tb: SummaryWriter::new(run_dir),
+        })
     }
 
     /// Logs `value` under `tag` at env step `step`: one row of `metrics.csv`, one `f32` event
@@ -75,7 +91,12 @@ impl Logger {
     /// A tag must be non-empty and hold no comma, quote or line break (it is a CSV field).
     pub fn scalar(&mut self, tag: &str, step: usize, value: f64) -> Result<()> {
         check_tag(tag)?;
-        writeln!(self.csv, "{step},{tag},{value}").with_context(|| format!("cannot write {}", self.run_dir.join("metrics.csv").display()))?;
+        writeln!(self.csv, "{step},{tag},{value}").with_context(|| {
+            format!(
+                "cannot write {}",
+                self.run_dir.join("metrics.csv").display()
+            )
+        })?;
         self.tb.add_scalar(tag, value as f32, step);
         Ok(())
     }
@@ -83,7 +104,12 @@ impl Logger {
     /// Writes the buffered rows of `metrics.csv` to disk and asks the TensorBoard writer thread
     /// to flush (it does so asynchronously; dropping the `Logger` waits for it).
     pub fn flush(&mut self) -> Result<()> {
-        self.csv.flush().with_context(|| format!("cannot write {}", self.run_dir.join("metrics.csv").display()))?;
+        self.csv.flush().with_context(|| {
+            format!(
+                "cannot write {}",
+                self.run_dir.join("metrics.csv").display()
+            )
+        })?;
         self.tb.flush();
         Ok(())
     }
@@ -94,7 +120,10 @@ impl Drop for Logger {
     /// handle it); then dropping the `SummaryWriter` stops its thread, which flushes the event file.
     fn drop(&mut self) {
         if let Err(err) = self.csv.flush() {
-            eprintln!("warning: cannot write {}: {err}", self.run_dir.join("metrics.csv").display());
+            eprintln!(
+                "warning: cannot write {}: {err}",
+                self.run_dir.join("metrics.csv").display()
+            );
         }
     }
 }
@@ -109,11 +138,17 @@ fn check_tag(tag: &str) -> Result<()> {
 
 /// Removes the files named `events.out.tfevents.*` directly in `dir`.
 fn remove_event_files(dir: &Path) -> Result<()> {
-    for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list the run directory {}", dir.display()))? {
+    for entry in std::fs::read_dir(dir)
+        .with_context(|| format!("cannot list the run directory {}", dir.display()))?
+    {
         let path = entry?.path();
-        let is_event_file = path.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with(EVENT_FILE_PREFIX));
+        let is_event_file = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.starts_with(EVENT_FILE_PREFIX));
         if is_event_file && path.is_file() {
-            std::fs::remove_file(&path).with_context(|| format!("cannot remove the old event file {}", path.display()))?;
+            std::fs::remove_file(&path)
+                .with_context(|| format!("cannot remove the old event file {}", path.display()))?;
         }
     }
     Ok(())
@@ -136,7 +171,13 @@ mod tests {
         let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap().path())
-            .filter(|p| p.file_name().unwrap().to_str().unwrap().starts_with(EVENT_FILE_PREFIX))
+            .filter(|p| {
+                p.file_name()
+                    .unwrap()
+                    .to_str()
+                    .unwrap()
+                    .starts_with(EVENT_FILE_PREFIX)
+            })
             .collect();
         files.sort();
         files
@@ -151,10 +192,18 @@ mod tests {
             assert!(rest.len() >= 12, "truncated record header");
             let len_bytes = &rest[..8];
             let len = u64::from_le_bytes(len_bytes.try_into().unwrap()) as usize;
-            assert_eq!(u32::from_le_bytes(rest[8..12].try_into().unwrap()), masked_crc32c(len_bytes), "length checksum");
+            assert_eq!(
+                u32::from_le_bytes(rest[8..12].try_into().unwrap()),
+                masked_crc32c(len_bytes),
+                "length checksum"
+            );
             assert!(rest.len() >= 12 + len + 4, "truncated record");
             let data = &rest[12..12 + len];
-            assert_eq!(u32::from_le_bytes(rest[12 + len..16 + len].try_into().unwrap()), masked_crc32c(data), "data checksum");
+            assert_eq!(
+                u32::from_le_bytes(rest[12 + len..16 + len].try_into().unwrap()),
+                masked_crc32c(data),
+                "data checksum"
+            );
             out.push(data);
             rest = &rest[16 + len..];
         }
@@ -185,18 +234,28 @@ mod tests {
                         1000,train/actor_loss,NaN\n\
                         1000,train/q_mean,-inf\n\
                         1000,perf/sps,512.25\n";
-        assert_eq!(std::fs::read_to_string(dir.join("metrics.csv")).unwrap(), expected);
+        assert_eq!(
+            std::fs::read_to_string(dir.join("metrics.csv")).unwrap(),
+            expected
+        );
         // Rows written after the last flush reach the file when the logger is dropped.
         log.scalar("eval/return", 1200, -150.0).unwrap();
         drop(log);
-        assert_eq!(std::fs::read_to_string(dir.join("metrics.csv")).unwrap(), format!("{expected}1200,eval/return,-150\n"));
+        assert_eq!(
+            std::fs::read_to_string(dir.join("metrics.csv")).unwrap(),
+            format!("{expected}1200,eval/return,-150\n")
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
     fn the_event_file_holds_one_valid_record_per_scalar() {
         let dir = scratch_dir("events");
-        let logged: [(&str, usize, f64); 3] = [("eval/return", 600, -812.375), ("perf/sps", 1000, 431.7), ("train/actor_loss", 1000, f64::NAN)];
+        let logged: [(&str, usize, f64); 3] = [
+            ("eval/return", 600, -812.375),
+            ("perf/sps", 1000, 431.7),
+            ("train/actor_loss", 1000, f64::NAN),
+        ];
         {
             let mut log = Logger::new(&dir).unwrap();
             for (tag, step, value) in logged {
@@ -211,10 +270,18 @@ mod tests {
         assert_eq!(recs.len(), 1 + logged.len());
         assert!(contains(recs[0], b"brain.Event:2"));
         for ((tag, _, value), rec) in logged.iter().zip(&recs[1..]) {
-            assert!(contains(rec, tag.as_bytes()), "{tag} missing from its record");
+            assert!(
+                contains(rec, tag.as_bytes()),
+                "{tag} missing from its record"
+            );
             // `simple_value` is field 2 of `Summary.Value`, a fixed32: key byte 0x15, then the f32.
-            let simple_value: Vec<u8> = std::iter::once(0x15).chain((*value as f32).to_le_bytes()).collect();
-            assert!(contains(rec, &simple_value), "{tag}: the f32 {value} is missing from its record");
+            let simple_value: Vec<u8> = std::iter::once(0x15)
+                .chain((*value as f32).to_le_bytes())
+                .collect();
+            assert!(
+                contains(rec, &simple_value),
+                "{tag}: the f32 {value} is missing from its record"
+            );
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -228,9 +295,14 @@ mod tests {
         drop(Logger::new(&dir).unwrap());
         let files = event_files(&dir);
         assert_eq!(files.len(), 2, "{files:?}"); // the new file and the (untouched) directory
-        assert!(files.iter().all(|f| !f.ends_with("events.out.tfevents.1.oldhost.1.0")));
+        assert!(files
+            .iter()
+            .all(|f| !f.ends_with("events.out.tfevents.1.oldhost.1.0")));
         assert!(dir.join("events.out.tfevents.subdir").is_dir());
-        assert_eq!(std::fs::read_to_string(dir.join("eval.csv")).unwrap(), "kept");
+        assert_eq!(
+            std::fs::read_to_string(dir.join("eval.csv")).unwrap(),
+            "kept"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 
@@ -243,7 +315,10 @@ mod tests {
             assert!(err.contains("comma, quote or line break"), "{tag:?}: {err}");
         }
         log.flush().unwrap();
-        assert_eq!(std::fs::read_to_string(dir.join("metrics.csv")).unwrap(), "step,tag,value\n");
+        assert_eq!(
+            std::fs::read_to_string(dir.join("metrics.csv")).unwrap(),
+            "step,tag,value\n"
+        );
         drop(log);
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -253,8 +328,13 @@ mod tests {
         let dir = scratch_dir("unwritable");
         let file = dir.join("a_file");
         std::fs::write(&file, b"").unwrap();
-        let err = Logger::new(&file.join("run")).err().expect("a run directory under a file cannot be created");
-        assert!(err.to_string().contains("cannot create the run directory"), "{err}");
+        let err = Logger::new(&file.join("run"))
+            .err()
+            .expect("a run directory under a file cannot be created");
+        assert!(
+            err.to_string().contains("cannot create the run directory"),
+            "{err}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -2,12 +2,12 @@
 
 use super::buffer::{ReplayBuffer, Transition};
 use super::checkpoint::{self, LoopState};
+use super::config::RunConfig;
 use super::learner::{Learner, Mode};
 use super::Logger;
 use crate::tabular::{check_lambda, parse_regularizer};
 use anyhow::{bail, Context, Result};
 use burn::tensor::Device;
-use super::config::RunConfig;
 use rac_agent::continuous::RacConfig;
 use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
 use rac_envs::wrappers::{RecordEpisodeStatistics, RescaleAction};
@@ -32,7 +32,10 @@ fn make_env(name: &str) -> Result<Box<dyn Env>> {
 fn mean_std(xs: &[f64]) -> (f64, f64) {
     let n = xs.len().max(1) as f64;
     let mean = xs.iter().sum::<f64>() / n;
-    (mean, (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt())
+    (
+        mean,
+        (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt(),
+    )
 }
 
 /// Appends lines to a CSV file of the run directory.
@@ -44,12 +47,16 @@ impl Csv {
         if !(append && path.exists()) {
             return Self::create(path, header);
         }
-        let file = std::fs::OpenOptions::new().append(true).open(&path).with_context(|| format!("cannot open {}", path.display()))?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
         Ok(Csv(std::io::BufWriter::new(file)))
     }
 
     fn create(path: PathBuf, header: &str) -> Result<Self> {
-        let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+        let file = std::fs::File::create(&path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = std::io::BufWriter::new(file);
         writeln!(w, "{header}")?;
         Ok(Csv(w))
@@ -62,7 +69,14 @@ impl Csv {
 
 /// Runs `episodes` episodes with the greedy policy (`tanh(mean)` or the argmax); episode k
 /// resets with `seed + k`.
-fn evaluate(learner: &Learner, env: &mut dyn Env, episodes: usize, seed: u64, dev: &Device, rng: &mut ChaCha8Rng) -> Result<Vec<f64>> {
+fn evaluate(
+    learner: &Learner,
+    env: &mut dyn Env,
+    episodes: usize,
+    seed: u64,
+    dev: &Device,
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<f64>> {
     let mut returns = Vec::with_capacity(episodes);
     for k in 0..episodes {
         let (mut obs, _) = env.reset(Some(seed + k as u64));
@@ -104,7 +118,12 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
         bail!("lambda_init must be > 0 (got {})", opts.lambda_init);
     }
     let reg = parse_regularizer(&opts.reg)?;
-    if opts.total_steps == 0 || opts.eval_every == 0 || opts.eval_episodes == 0 || opts.batch_size == 0 || opts.checkpoint_every == 0 {
+    if opts.total_steps == 0
+        || opts.eval_every == 0
+        || opts.eval_episodes == 0
+        || opts.batch_size == 0
+        || opts.checkpoint_every == 0
+    {
         bail!("--total-steps, --eval-every, --eval-episodes, --checkpoint-every and the batch size must be at least 1");
     }
     let mut env = RecordEpisodeStatistics::new(make_env(&opts.env)?);
@@ -113,11 +132,26 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
     let action_space = env.action_space().clone();
     let act_dim = Learner::stored_action_dim(&action_space);
 
-    std::fs::create_dir_all(&run_dir).with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
-    let resolved = RunConfig { run_dir: Some(run_dir.clone()), ..opts.clone() };
-    std::fs::write(run_dir.join("config.json"), serde_json::to_string_pretty(&resolved)?)?;
-    let mut eval_csv = Csv::open(run_dir.join("eval.csv"), "step,mean_return,std_return", resume)?;
-    let mut log = if resume { Logger::resume(&run_dir)? } else { Logger::new(&run_dir)? };
+    std::fs::create_dir_all(&run_dir)
+        .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
+    let resolved = RunConfig {
+        run_dir: Some(run_dir.clone()),
+        ..opts.clone()
+    };
+    std::fs::write(
+        run_dir.join("config.json"),
+        serde_json::to_string_pretty(&resolved)?,
+    )?;
+    let mut eval_csv = Csv::open(
+        run_dir.join("eval.csv"),
+        "step,mean_return,std_return",
+        resume,
+    )?;
+    let mut log = if resume {
+        Logger::resume(&run_dir)?
+    } else {
+        Logger::new(&run_dir)?
+    };
 
     let base = Device::flex();
     base.seed(opts.seed);
@@ -129,11 +163,30 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
                 Space::Discrete { n } => discrete_target(reg.as_ref(), *n, opts.target_kappa),
                 Space::Box(b) => continuous_target(reg.as_ref(), b.flat_dim()),
             });
-            LambdaSetting::Auto { init: opts.lambda_init, target }
+            LambdaSetting::Auto {
+                init: opts.lambda_init,
+                target,
+            }
         }
     };
-    let mut learner = Learner::new(obs_dim, &action_space, reg, lambda, RacConfig { gamma: opts.gamma, tau: opts.tau, lr: opts.lr, hidden: opts.hidden.clone() }, &learner_dev);
-    let mut buffer = ReplayBuffer::new(opts.buffer_size.min(opts.total_steps).max(1), obs_dim, act_dim);
+    let mut learner = Learner::new(
+        obs_dim,
+        &action_space,
+        reg,
+        lambda,
+        RacConfig {
+            gamma: opts.gamma,
+            tau: opts.tau,
+            lr: opts.lr,
+            hidden: opts.hidden.clone(),
+        },
+        &learner_dev,
+    );
+    let mut buffer = ReplayBuffer::new(
+        opts.buffer_size.min(opts.total_steps).max(1),
+        obs_dim,
+        act_dim,
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let mut first_step = 1;
     if resume {
@@ -143,7 +196,10 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
         first_step = state.step + 1;
         // A new episode and new network noise: the env and device states are not saved.
         base.seed(opts.seed.wrapping_add(state.step as u64));
-        eprintln!("resuming {} at step {first_step} (the replay buffer refills first)", run_dir.display());
+        eprintln!(
+            "resuming {} at step {first_step} (the replay buffer refills first)",
+            run_dir.display()
+        );
     }
     if first_step > opts.total_steps {
         bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", first_step - 1, opts.total_steps);
@@ -155,7 +211,12 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
     let start = Instant::now();
     eprintln!(
         "training {} with {} (lambda {:?}) for {} steps -> {} (replay buffer {:.1} MB)",
-        env.id(), opts.reg, lambda, opts.total_steps, run_dir.display(), buffer.bytes() as f64 / 1e6
+        env.id(),
+        opts.reg,
+        lambda,
+        opts.total_steps,
+        run_dir.display(),
+        buffer.bytes() as f64 / 1e6
     );
     for t in first_step..=opts.total_steps {
         let action = if t <= opts.learning_starts {
@@ -168,12 +229,22 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
             Action::Continuous(a) => a.clone(),
             Action::Discrete(i) => vec![*i as f64],
         };
-        buffer.push(&Transition { obs: &obs, action: &stored, reward: step.reward, next_obs: &step.obs, terminated: step.terminated });
+        buffer.push(&Transition {
+            obs: &obs,
+            action: &stored,
+            reward: step.reward,
+            next_obs: &step.obs,
+            terminated: step.terminated,
+        });
         if let Some(ep) = step.info.episode {
             log.scalar("rollout/ep_return", t, ep.ret)?;
             log.scalar("rollout/ep_length", t, ep.length as f64)?;
         }
-        obs = if step.done() { env.reset(None).0 } else { step.obs };
+        obs = if step.done() {
+            env.reset(None).0
+        } else {
+            step.obs
+        };
 
         if t > opts.learning_starts && buffer.len() >= min_fill {
             let sample = buffer.sample(opts.batch_size, &mut rng);
@@ -203,7 +274,14 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
             log.scalar("perf/sps", t, t as f64 / start.elapsed().as_secs_f64())?;
         }
         if t % opts.eval_every == 0 || t == opts.total_steps {
-            let returns = evaluate(&learner, eval_env.as_mut(), opts.eval_episodes, opts.seed + 1_000_000, &base, &mut rng)?;
+            let returns = evaluate(
+                &learner,
+                eval_env.as_mut(),
+                opts.eval_episodes,
+                opts.seed + 1_000_000,
+                &base,
+                &mut rng,
+            )?;
             let (mean, std) = mean_std(&returns);
             eval_csv.row(format_args!("{t},{mean},{std}"))?;
             log.scalar("eval/return", t, mean)?;
@@ -218,7 +296,10 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
         if STOP.load(Ordering::SeqCst) {
             checkpoint::save(&run_dir, &learner, &LoopState::capture(t, &rng))?;
             log.flush()?;
-            eprintln!("interrupted at step {t}: checkpoint saved; continue with `rac-train --resume {}`", run_dir.display());
+            eprintln!(
+                "interrupted at step {t}: checkpoint saved; continue with `rac-train --resume {}`",
+                run_dir.display()
+            );
             return Ok(());
         }
     }
@@ -231,7 +312,11 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     if episodes == 0 {
         bail!("--episodes must be at least 1");
     }
-    let run_dir = if dir.ends_with("checkpoint") { dir.parent().unwrap_or(dir).to_path_buf() } else { dir.to_path_buf() };
+    let run_dir = if dir.ends_with("checkpoint") {
+        dir.parent().unwrap_or(dir).to_path_buf()
+    } else {
+        dir.to_path_buf()
+    };
     let opts = RunConfig::from_run_dir(&run_dir)?;
     let reg = parse_regularizer(&opts.reg)?;
     let mut env = make_env(&opts.env)?;
@@ -239,13 +324,28 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     let action_space = env.action_space().clone();
     let base = Device::flex();
     base.seed(seed);
-    let config = RacConfig { gamma: opts.gamma, tau: opts.tau, lr: opts.lr, hidden: opts.hidden.clone() };
-    let fresh = Learner::new(obs_dim, &action_space, reg, LambdaSetting::Fixed(1.0), config, &base.clone().autodiff());
+    let config = RacConfig {
+        gamma: opts.gamma,
+        tau: opts.tau,
+        lr: opts.lr,
+        hidden: opts.hidden.clone(),
+    };
+    let fresh = Learner::new(
+        obs_dim,
+        &action_space,
+        reg,
+        LambdaSetting::Fixed(1.0),
+        config,
+        &base.clone().autodiff(),
+    );
     // A fixed-lambda learner ignores the temperature files: acting needs only the networks.
     let learner = checkpoint::load(&run_dir, fresh)?.0;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let returns = evaluate(&learner, env.as_mut(), episodes, seed, &base, &mut rng)?;
     let (mean, std) = mean_std(&returns);
-    println!("{}", serde_json::json!({"mean_return": mean, "std_return": std, "episodes": episodes, "env": opts.env, "reg": opts.reg}));
+    println!(
+        "{}",
+        serde_json::json!({"mean_return": mean, "std_return": std, "episodes": episodes, "env": opts.env, "reg": opts.reg})
+    );
     Ok(())
 }
