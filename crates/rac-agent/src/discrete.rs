@@ -189,32 +189,6 @@ impl DiscreteRac {
         }
     }
 
-    /// Writes networks, target critics, optimizer states and the temperature into `dir`.
-    pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::{save_module, save_optimizer};
-        save_module(&self.actor, dir, "actor")?;
-        save_module(&self.critic, dir, "critic")?;
-        save_module(&self.critic_target, dir, "critic_target")?;
-        save_optimizer(&self.actor_opt, dir, "actor_opt")?;
-        save_optimizer(&self.critic_opt, dir, "critic_opt")?;
-        self.temperature.save(dir)
-    }
-
-    /// Loads what [`Self::save`] wrote (the learner must have the same architecture).
-    pub fn load(
-        mut self,
-        dir: &std::path::Path,
-    ) -> Result<Self, crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::{load_module, load_optimizer};
-        self.actor = load_module(self.actor, dir, "actor")?;
-        self.critic = load_module(self.critic, dir, "critic")?;
-        self.critic_target = load_module(self.critic_target, dir, "critic_target")?;
-        load_optimizer(&mut self.actor_opt, dir, "actor_opt")?;
-        load_optimizer(&mut self.critic_opt, dir, "critic_opt")?;
-        self.temperature = self.temperature.load(dir)?;
-        Ok(self)
-    }
-
     /// One gradient step of the critics and the actor, then the target update. Also reports the
     /// policy's sparsity on the batch (`UpdateMetrics` has no field for it: returned beside).
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<(UpdateMetrics, f64), NonFinite> {
@@ -271,3 +245,5 @@ impl DiscreteRac {
         ))
     }
 }
+
+crate::checkpoint::impl_learner_checkpoint!(DiscreteRac);

@@ -6,6 +6,7 @@
 
 mod cli;
 mod envs;
+mod stats;
 mod tabular;
 mod train;
 

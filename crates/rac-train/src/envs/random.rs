@@ -1,19 +1,12 @@
 //! `rac-train envs random`: the uniform-random-policy baseline that score normalization needs.
 
+use crate::stats::mean_std;
 use anyhow::{bail, Result};
 use rac_envs::checker::sample_action;
 use rac_envs::make;
 use rac_envs::seeding::EnvRng;
 use rand::SeedableRng;
 use serde_json::json;
-
-/// Mean and population standard deviation (NumPy's `np.std`, ddof = 0).
-fn mean_std(xs: &[f64]) -> (f64, f64) {
-    let n = xs.len() as f64;
-    let mean = xs.iter().sum::<f64>() / n;
-    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-    (mean, var.sqrt())
-}
 
 /// Runs `episodes` episodes of `gym.make(env)` (time limit included) with uniformly random
 /// actions. The first reset uses `seed` and later ones continue its stream (Gymnasium's

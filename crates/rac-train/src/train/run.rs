@@ -5,6 +5,7 @@ use super::checkpoint::{self, LoopState};
 use super::config::RunConfig;
 use super::learner::{Learner, Mode};
 use super::Logger;
+use crate::stats::mean_std;
 use crate::tabular::{check_lambda, parse_regularizer};
 use anyhow::{bail, Context, Result};
 use burn::tensor::Device;
@@ -26,16 +27,6 @@ fn make_env(name: &str) -> Result<Box<dyn Env>> {
         Space::Box(_) => Box::new(RescaleAction::new(env, -1.0, 1.0)?),
         Space::Discrete { .. } => env,
     })
-}
-
-/// Mean and population standard deviation.
-fn mean_std(xs: &[f64]) -> (f64, f64) {
-    let n = xs.len().max(1) as f64;
-    let mean = xs.iter().sum::<f64>() / n;
-    (
-        mean,
-        (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt(),
-    )
 }
 
 /// Appends lines to a CSV file of the run directory.
