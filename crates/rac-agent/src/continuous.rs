@@ -26,6 +26,11 @@ pub struct RacConfig {
     pub lr: f64,
     /// Hidden sizes of actor and critics.
     pub hidden: Vec<usize>,
+    /// Adam's epsilon (PyTorch's and SAC's 1e-8; the paper's Atari runs use 1.5e-3).
+    pub adam_eps: f64,
+    /// Update the target critics every this many updates (1 = Polyak every step, SAC; the
+    /// paper's Atari runs copy them, `tau = 1`, every 10000 steps).
+    pub target_update_interval: u64,
 }
 
 impl Default for RacConfig {
@@ -35,7 +40,31 @@ impl Default for RacConfig {
             tau: 0.005,
             lr: 3e-4,
             hidden: vec![256, 256],
+            adam_eps: 1e-8,
+            target_update_interval: 1,
         }
+    }
+}
+
+impl RacConfig {
+    /// Adam with this config's epsilon (Burn's default is 1e-5).
+    pub(crate) fn adam(&self) -> ModuleOptimizer {
+        AdamConfig::new().with_epsilon(self.adam_eps as f32).init()
+    }
+}
+
+/// Counts updates and says when the target critics are due (every `interval` updates).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UpdateCounter {
+    /// Updates done so far.
+    pub done: u64,
+}
+
+impl UpdateCounter {
+    /// Counts one update; true if the target update is due after it.
+    pub fn tick(&mut self, interval: u64) -> bool {
+        self.done += 1;
+        self.done.is_multiple_of(interval.max(1))
     }
 }
 
@@ -97,6 +126,8 @@ pub struct ContinuousRac {
     /// Lambda, fixed or learned.
     pub temperature: Temperature,
     pub config: RacConfig,
+    /// Updates done (restored from the loop state on resume).
+    pub updates: UpdateCounter,
 }
 
 impl ContinuousRac {
@@ -117,11 +148,12 @@ impl ContinuousRac {
             actor,
             critic,
             critic_target,
-            actor_opt: AdamConfig::new().init(),
-            critic_opt: AdamConfig::new().init(),
+            actor_opt: config.adam(),
+            critic_opt: config.adam(),
             reg,
             temperature,
             config,
+            updates: UpdateCounter::default(),
         }
     }
 
@@ -167,8 +199,10 @@ impl ContinuousRac {
         self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
         let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
         self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
-        self.critic_target =
-            polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        if self.updates.tick(self.config.target_update_interval) {
+            self.critic_target =
+                polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        }
         self.temperature.update(h_phi, lr);
         Ok(UpdateMetrics {
             critic_loss: critic_loss_value,

@@ -2,13 +2,13 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateMetrics};
+use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateCounter, UpdateMetrics};
 use crate::losses::critic_loss;
 use crate::mlp::{Mlp, MlpConfig};
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Int, Tensor};
 use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
@@ -16,9 +16,32 @@ use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
 /// Below this total mass the softmax-times-ReLU product is treated as all-zero.
 const ALL_ZERO: f64 = 1e-12;
 
+/// Added to the ReLU branch's pre-activation: the same as starting that layer's bias at 1
+/// instead of around 0 (the bias is learned, so the model class is the paper's). With a bias
+/// near 0 about half of the actions start switched off in every state, and an action whose
+/// ReLU output is 0 gets no gradient, so it can stay off for good before its Q-value is known.
+/// Starting at 1 gives a full-support initial policy, which the sparse head then prunes.
+pub const RELU_BRANCH_BIAS: f64 = 1.0;
+
+/// The slope of the ReLU branch's backward pass below 0. The forward pass is the plain ReLU
+/// (exact zeros, the paper's head), but an action switched off in every state would otherwise
+/// never get a gradient again: measured on CartPole (tsallis, lambda 0.05, lr 1e-4, seed 0),
+/// one action died everywhere in the first 2500 steps and the greedy return stayed at 9 for
+/// 45k steps. With this leak the actor loss can switch an action back on when its Q-value says so.
+pub const RELU_BACKWARD_LEAK: f64 = 0.01;
+
+/// `relu(z)` forward; backward slope 1 above 0 and [`RELU_BACKWARD_LEAK`] below.
+/// (`n - detach(n)` is exactly 0 in the forward pass and has gradient 1.)
+pub fn relu_leaky_backward(z: Tensor<2>) -> Tensor<2> {
+    let neg = z.clone().clamp_max(0.0);
+    relu(z) + (neg.clone() - neg.detach()).mul_scalar(RELU_BACKWARD_LEAK)
+}
+
 /// The policy head. For shannon a softmax (the optimal policy is never sparse, Theorem 2);
 /// for every other regularizer the paper's head: `pi ~ softmax(z_1) * relu(z_2)`, rescaled to
 /// sum 1, so that exact zeros are possible. If every ReLU output is 0 the softmax is used.
+/// The ReLU branch starts at a positive bias ([`RELU_BRANCH_BIAS`]) and lets a small gradient
+/// through below 0 ([`RELU_BACKWARD_LEAK`]).
 #[derive(Module, Debug)]
 pub struct DiscreteActor {
     net: Mlp,
@@ -51,7 +74,8 @@ impl DiscreteActor {
         }
         let n = self.n_actions;
         let soft = softmax(out.clone().narrow(1, 0, n), 1);
-        let gated = soft.clone() * relu(out.narrow(1, n, n)); // [batch, n]
+        let gate = relu_leaky_backward(out.narrow(1, n, n).add_scalar(RELU_BRANCH_BIAS));
+        let gated = soft.clone() * gate; // [batch, n]
         let mass = gated.clone().sum_dim(1); // [batch, 1]
         let empty = mass.clone().lower_elem(ALL_ZERO); // [batch, 1]
         let normalized = gated / mass.clamp_min(ALL_ZERO);
@@ -154,6 +178,8 @@ pub struct DiscreteRac {
     /// Lambda, fixed or learned.
     pub temperature: Temperature,
     pub config: RacConfig,
+    /// Updates done (restored from the loop state on resume).
+    pub updates: UpdateCounter,
 }
 
 impl DiscreteRac {
@@ -181,11 +207,12 @@ impl DiscreteRac {
             actor,
             critic,
             critic_target,
-            actor_opt: AdamConfig::new().init(),
-            critic_opt: AdamConfig::new().init(),
+            actor_opt: config.adam(),
+            critic_opt: config.adam(),
             reg,
             temperature,
             config,
+            updates: UpdateCounter::default(),
         }
     }
 
@@ -231,8 +258,10 @@ impl DiscreteRac {
         self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
         let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
         self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
-        self.critic_target =
-            polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        if self.updates.tick(self.config.target_update_interval) {
+            self.critic_target =
+                polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
+        }
         self.temperature.update(h_phi, lr);
         Ok((
             UpdateMetrics {

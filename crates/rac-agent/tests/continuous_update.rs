@@ -2,6 +2,7 @@
 //! target, and a non-finite reward stops the update with a diagnostic, leaving the networks as
 //! they were.
 
+use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_core::parse_spec;
@@ -63,4 +64,47 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
             "{spec}: the actor changed after a NaN loss"
         );
     }
+}
+
+#[test]
+fn the_target_critics_move_only_every_target_update_interval_updates() {
+    let dev = Device::flex().autodiff();
+    dev.seed(3);
+    let config = RacConfig {
+        hidden: vec![16, 16],
+        lr: 1e-2,
+        tau: 1.0,
+        target_update_interval: 3,
+        ..RacConfig::default()
+    };
+    let mut rac = ContinuousRac::new(3, 1, parse_spec("tsallis").unwrap(), 0.1, config, &dev);
+    let data = batch(&dev, 1.0);
+    let probe = |rac: &ContinuousRac| {
+        values(
+            rac.critic_target
+                .min_q(data.obs.clone().inner(), data.action.clone().inner()),
+        )
+    };
+    let online = |rac: &ContinuousRac| {
+        values(
+            rac.critic
+                .valid()
+                .min_q(data.obs.clone().inner(), data.action.clone().inner()),
+        )
+    };
+    let start = probe(&rac);
+    for k in 1..=6 {
+        rac.update(&data).unwrap();
+        if k % 3 == 0 {
+            // tau = 1: a copy of the online critics, exactly.
+            assert_eq!(probe(&rac), online(&rac), "update {k}");
+        } else if k < 3 {
+            assert_eq!(
+                probe(&rac),
+                start,
+                "update {k}: the targets must not move yet"
+            );
+        }
+    }
+    assert_eq!(rac.updates.done, 6);
 }

@@ -6,7 +6,8 @@
 use burn::tensor::{Device, Tensor};
 use rac_agent::continuous::RacConfig;
 use rac_agent::discrete::{
-    discrete_actor_loss, discrete_critic_target, DiscreteActor, DiscreteBatch, DiscreteRac,
+    discrete_actor_loss, discrete_critic_target, relu_leaky_backward, DiscreteActor, DiscreteBatch,
+    DiscreteRac, RELU_BACKWARD_LEAK,
 };
 use rac_core::parse_spec;
 
@@ -29,7 +30,12 @@ fn the_sparse_head_gives_distributions_with_exact_zeros() {
     let dev = Device::flex();
     dev.seed(3);
     let actor = DiscreteActor::new(4, 6, &[32], true, &dev);
-    let obs = Tensor::<2>::random([256, 4], burn::tensor::Distribution::Normal(0.0, 3.0), &dev);
+    // Large inputs, so that the ReLU branch's pre-activation (bias +1) is often below 0.
+    let obs = Tensor::<2>::random(
+        [256, 4],
+        burn::tensor::Distribution::Normal(0.0, 10.0),
+        &dev,
+    );
     let p = values(actor.probs(obs));
     let mut zeros = 0;
     for row in p.chunks(6) {
@@ -38,8 +44,27 @@ fn the_sparse_head_gives_distributions_with_exact_zeros() {
         assert!(row.iter().all(|&x| (0.0..=1.0).contains(&x)));
         zeros += row.iter().filter(|&&x| x == 0.0).count();
     }
-    // A random ReLU branch is negative about half the time: many exact zeros.
-    assert!(zeros > 256, "only {zeros} zero entries in 256 x 6");
+    assert!(zeros > 100, "only {zeros} zero entries in 256 x 6");
+}
+
+#[test]
+fn the_relu_branch_is_a_relu_forward_with_a_leaky_backward() {
+    let dev = Device::flex().autodiff();
+    let z = Tensor::<1>::from_floats([-2.0, -0.5, 0.5, 3.0], &dev)
+        .reshape([1, 4])
+        .require_grad();
+    let y = relu_leaky_backward(z.clone());
+    assert_eq!(
+        values(y.clone().inner()),
+        vec![0.0, 0.0, 0.5, 3.0],
+        "exact ReLU values"
+    );
+    let grads = y.sum().backward();
+    let g = values(z.grad(&grads).unwrap());
+    let leak = RELU_BACKWARD_LEAK;
+    for (got, want) in g.iter().zip([leak, leak, 1.0, 1.0]) {
+        assert!((got - want).abs() < 1e-7, "gradient {g:?} (tol 1e-7)");
+    }
 }
 
 #[test]

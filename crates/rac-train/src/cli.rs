@@ -93,6 +93,28 @@ pub struct TrainArgs {
     /// Hidden layer sizes, comma separated [256,256].
     #[arg(long, value_delimiter = ',')]
     pub hidden: Option<Vec<usize>>,
+    /// Adam's epsilon [1e-8].
+    #[arg(long)]
+    pub adam_eps: Option<f64>,
+    /// Update the target critics every N gradient steps [1].
+    #[arg(long)]
+    pub target_update_interval: Option<u64>,
+    /// Env steps between rounds of updates [1].
+    #[arg(long)]
+    pub train_freq: Option<usize>,
+    /// Gradient steps per round [1].
+    #[arg(long)]
+    pub gradient_steps: Option<usize>,
+    /// Stop once a greedy evaluation's mean return reaches this [never].
+    #[arg(long, allow_negative_numbers = true)]
+    pub stop_return: Option<f64>,
+    /// Burn backend: flex (CPU, default), ndarray or wgpu (each of the last two needs the cargo
+    /// feature of its name) [flex].
+    #[arg(long, value_enum)]
+    pub device: Option<crate::train::DeviceArg>,
+    /// Save the replay buffer in checkpoints (so --resume continues with it).
+    #[arg(long)]
+    pub save_buffer: bool,
 }
 
 #[derive(Debug, Subcommand)]
@@ -111,6 +133,17 @@ pub enum Command {
         episodes: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
+    },
+    /// Learning curves (PNG and SVG) and a markdown table of every run under RUNS_DIR.
+    Plot {
+        /// A directory holding run directories (each with config.json and eval.csv).
+        runs_dir: PathBuf,
+        /// Where curves.png, curves.svg and summary.md go [RUNS_DIR].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Trailing moving average over this many evaluations before averaging seeds [1].
+        #[arg(long, default_value_t = 1)]
+        smooth: usize,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -270,7 +303,12 @@ fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
         gamma,
         tau,
         lr,
-        hidden
+        hidden,
+        adam_eps,
+        target_update_interval,
+        train_freq,
+        gradient_steps,
+        device
     );
     if a.run_dir.is_some() {
         c.run_dir = a.run_dir;
@@ -280,6 +318,12 @@ fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
     }
     if a.lambda_target.is_some() {
         c.lambda_target = a.lambda_target;
+    }
+    if a.save_buffer {
+        c.save_buffer = true;
+    }
+    if a.stop_return.is_some() {
+        c.stop_return = a.stop_return;
     }
     if c.env.is_empty() {
         anyhow::bail!("no environment: pass --env NAME (or `env = \"...\"` in the --config file); `rac-train envs` lists them");
@@ -303,6 +347,11 @@ pub fn run(cli: Cli) -> Result<()> {
             episodes,
             seed,
         } => crate::train::eval_checkpoint(&checkpoint, episodes, seed),
+        Command::Plot {
+            runs_dir,
+            out,
+            smooth,
+        } => crate::report::plot(&runs_dir, out.as_deref(), smooth),
         Command::Envs { json, command } => match command {
             None => crate::envs::list(json),
             Some(EnvsCommand::Random {

@@ -4,8 +4,10 @@
 //! (`rac-train envs [random|rollout]`), and training (`--env Pendulum --reg tsallis --lambda 0.1`;
 //! continuous actions for now, see `train`).
 
+mod chart;
 mod cli;
 mod envs;
+mod report;
 mod stats;
 mod tabular;
 mod train;

@@ -1,70 +1,77 @@
-//! Learning tests (issue 4): real training runs through the CLI with fixed seeds. They take
-//! minutes on 2 cores, so they are `#[ignore]`d in `cargo test` and run by
-//! `scripts/learning_tests.sh` (`cargo test -p rac-train --test learning -- --ignored`).
-//! Thresholds (final mean evaluation return, 10 episodes): Pendulum >= -300 within 20k steps,
-//! CartPole (discrete agent) >= 400 within 50k steps.
+//! Learning tests (issue 4): real training runs through the CLI with the committed configs and
+//! fixed seeds, stopped as soon as a greedy evaluation (10 episodes) reaches the threshold
+//! (`--stop-return`). Thresholds: Pendulum >= -300 within 20k steps (shannon and tsallis),
+//! CartPole with the discrete agent and tsallis >= 400 within 50k steps. One seed each (seed 0).
 
+use std::path::Path;
 use std::process::Command;
 
-fn final_eval_return(env: &str, reg: &str, lambda: &str, steps: &str, seed: &str) -> f64 {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("learning_{env}_{reg}_{seed}"));
+/// Trains `config` with `extra` flags until an evaluation reaches `goal` or `budget` steps pass;
+/// returns the best evaluation `(step, mean_return)`.
+fn best_eval(config: &str, extra: &[&str], goal: f64, budget: usize) -> (usize, f64) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let name = format!("learning_{config}_{}", extra.join("_"));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name.replace(['/', '.'], "_"));
     let _ = std::fs::remove_dir_all(&dir);
     let out = Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args([
-            "--env",
-            env,
-            "--reg",
-            reg,
-            "--lambda",
-            lambda,
-            "--total-steps",
-            steps,
-            "--seed",
-            seed,
-            "--eval-every",
-            "5000",
-        ])
+        .arg("--config")
+        .arg(root.join("configs").join(config))
+        .args(extra)
+        .args(["--seed", "0", "--stop-return", &goal.to_string()])
+        .args(["--total-steps", &budget.to_string()])
         .arg("--run-dir")
         .arg(&dir)
         .output()
         .expect("rac-train runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
-    let last = eval.lines().last().unwrap();
-    last.split(',').nth(1).unwrap().parse().unwrap()
+    let best = eval
+        .lines()
+        .skip(1)
+        .map(|line| {
+            let mut f = line.split(',');
+            let step: usize = f.next().unwrap().parse().unwrap();
+            (step, f.next().unwrap().parse::<f64>().unwrap())
+        })
+        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+    eprintln!("{config} {extra:?}: best eval {best:?}\n{stderr}");
+    best
 }
 
 #[test]
-#[ignore = "minutes of training; run by scripts/learning_tests.sh"]
 fn pendulum_learns_with_shannon() {
-    let ret = final_eval_return("Pendulum", "shannon", "0.2", "20000", "0");
+    let (step, ret) = best_eval(
+        "pendulum.toml",
+        &["--reg", "shannon", "--lambda", "0.2"],
+        -300.0,
+        20_000,
+    );
     assert!(
         ret >= -300.0,
-        "Pendulum shannon: final eval return {ret} < -300"
+        "Pendulum shannon: best eval return {ret} (step {step}) < -300 within 20k steps"
     );
 }
 
 #[test]
-#[ignore = "minutes of training; run by scripts/learning_tests.sh"]
 fn pendulum_learns_with_tsallis() {
-    let ret = final_eval_return("Pendulum", "tsallis", "0.1", "20000", "0");
+    let (step, ret) = best_eval(
+        "pendulum.toml",
+        &["--reg", "tsallis", "--lambda", "0.1"],
+        -300.0,
+        20_000,
+    );
     assert!(
         ret >= -300.0,
-        "Pendulum tsallis: final eval return {ret} < -300"
+        "Pendulum tsallis: best eval return {ret} (step {step}) < -300 within 20k steps"
     );
 }
 
 #[test]
-#[ignore = "minutes of training; run by scripts/learning_tests.sh"]
 fn cartpole_learns_with_the_discrete_tsallis_agent() {
-    let ret = final_eval_return("CartPole", "tsallis", "0.05", "50000", "0");
+    let (step, ret) = best_eval("cartpole.toml", &["--reg", "tsallis"], 400.0, 50_000);
     assert!(
         ret >= 400.0,
-        "CartPole tsallis: final eval return {ret} < 400"
+        "CartPole tsallis: best eval return {ret} (step {step}) < 400 within 50k steps"
     );
 }

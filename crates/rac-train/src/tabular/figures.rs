@@ -26,7 +26,7 @@ use rac_core::tabular::{
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::plot::{draw, Panel, Series};
+use crate::chart::{draw, Panel, Series};
 use crate::cli::FiguresArgs;
 
 /// One environment of the figures, with the states whose policy is plotted.
@@ -166,6 +166,7 @@ fn curves(out: &Path, regs: &[(&'static str, SharedRegularizer)]) -> Result<()> 
                 // Clip the shannon-like curves' blow-up at 0 so the others stay readable.
                 points: xs.iter().map(|&x| (x, eval(r, x).min(5.0))).collect(),
                 dashed: false,
+                band: Vec::new(),
             })
             .collect();
         let panel = Panel {
@@ -224,11 +225,13 @@ fn write_env(
                 .map(|(l, s)| (*l, s.sparsity))
                 .collect(),
             dashed: false,
+            band: Vec::new(),
         });
         error_series.push(Series {
             name: sweep.reg_name.into(),
             points: errors,
             dashed: false,
+            band: Vec::new(),
         });
         error_series.push(Series {
             name: format!("{} bound (Thm 5)", sweep.reg_name),
@@ -237,6 +240,7 @@ fn write_env(
                 .map(|l| (*l, l * sweep.phi_uniform / (1.0 - gamma)))
                 .collect(),
             dashed: true,
+            band: Vec::new(),
         });
         let sparsities: Vec<f64> = sweep.solutions.iter().map(|s| s.sparsity).collect();
         env_summary.insert(
@@ -297,6 +301,7 @@ fn write_env(
                     name: format!("action {a}"),
                     points: Vec::new(),
                     dashed: false,
+                    band: Vec::new(),
                 })
                 .collect();
             for (l, s) in lambdas.iter().zip(&sweep.solutions) {
@@ -361,6 +366,7 @@ fn convergence(
             name: (*name).into(),
             points,
             dashed: false,
+            band: Vec::new(),
         });
     }
     let name = env.name;

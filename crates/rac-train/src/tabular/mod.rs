@@ -1,7 +1,6 @@
 //! `rac-train tabular ...`: the greedy step, exact solves, and the paper's figures.
 
 pub mod figures;
-mod plot;
 
 use std::path::Path;
 

@@ -5,6 +5,8 @@
 
 use rand::Rng;
 
+mod io;
+
 /// One transition, as the loop stores it.
 pub struct Transition<'a> {
     pub obs: &'a [f64],
@@ -80,6 +82,21 @@ impl ReplayBuffer {
         put(&mut self.action[i * a..(i + 1) * a], t.action);
         self.reward[i] = t.reward as f32;
         self.terminated[i] = f32::from(u8::from(t.terminated));
+        self.advance();
+    }
+
+    /// [`Self::push`] of an already converted row (loading a saved buffer).
+    fn push_raw(&mut self, obs: &[f32], next_obs: &[f32], action: &[f32], reward: f32, term: f32) {
+        let (i, o, a) = (self.next, self.obs_dim, self.act_dim);
+        self.obs[i * o..(i + 1) * o].copy_from_slice(obs);
+        self.next_obs[i * o..(i + 1) * o].copy_from_slice(next_obs);
+        self.action[i * a..(i + 1) * a].copy_from_slice(action);
+        self.reward[i] = reward;
+        self.terminated[i] = term;
+        self.advance();
+    }
+
+    fn advance(&mut self) {
         self.next = (self.next + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
     }

@@ -1,9 +1,11 @@
 //! Run checkpoints: `RUN_DIR/checkpoint/` holds the learner (networks, target networks,
 //! optimizer states, lambda; see `rac_agent::checkpoint`) and `state.json` (the step counter and
 //! the loop's random generator). Written atomically: into `checkpoint.tmp/`, then swapped in by
-//! renames, so a crash mid-write leaves the previous checkpoint intact. The replay buffer is not
-//! saved: a resumed run refills it with the policy's own transitions before updating again.
+//! renames, so a crash mid-write leaves the previous checkpoint intact. The replay buffer is saved
+//! too with `save_buffer = true` (`buffer.json` + `buffer.bin`, its raw bytes); otherwise a resumed
+//! run refills it with the policy's own transitions before updating again.
 
+use super::buffer::ReplayBuffer;
 use super::learner::Learner;
 use anyhow::{Context, Result};
 use rand::SeedableRng;
@@ -16,6 +18,9 @@ use std::path::{Path, PathBuf};
 pub struct LoopState {
     /// The last completed env step.
     pub step: usize,
+    /// Gradient steps done (schedules the target updates).
+    #[serde(default)]
+    pub updates: u64,
     /// The loop generator (sampling, exploration): seed, stream and word position.
     pub rng_seed: [u8; 32],
     pub rng_stream: u64,
@@ -24,9 +29,10 @@ pub struct LoopState {
 }
 
 impl LoopState {
-    pub fn capture(step: usize, rng: &ChaCha8Rng) -> Self {
+    pub fn capture(step: usize, learner: &Learner, rng: &ChaCha8Rng) -> Self {
         LoopState {
             step,
+            updates: learner.updates(),
             rng_seed: rng.get_seed(),
             rng_stream: rng.get_stream(),
             rng_word_pos: rng.get_word_pos().to_string(),
@@ -51,7 +57,12 @@ pub fn checkpoint_dir(run_dir: &Path) -> PathBuf {
 }
 
 /// Writes the learner and `state` atomically into `RUN_DIR/checkpoint/`.
-pub fn save(run_dir: &Path, learner: &Learner, state: &LoopState) -> Result<()> {
+pub fn save(
+    run_dir: &Path,
+    learner: &Learner,
+    state: &LoopState,
+    buffer: Option<&ReplayBuffer>,
+) -> Result<()> {
     let tmp = run_dir.join("checkpoint.tmp");
     let old = run_dir.join("checkpoint.old");
     let dst = checkpoint_dir(run_dir);
@@ -60,6 +71,9 @@ pub fn save(run_dir: &Path, learner: &Learner, state: &LoopState) -> Result<()> 
     }
     std::fs::create_dir_all(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
     learner.save(&tmp)?;
+    if let Some(buffer) = buffer {
+        buffer.save(&tmp)?;
+    }
     std::fs::write(tmp.join("state.json"), serde_json::to_string_pretty(state)?)?;
     if dst.exists() {
         if old.exists() {
@@ -90,4 +104,14 @@ pub fn load(run_dir: &Path, learner: Learner) -> Result<(Learner, LoopState)> {
     let state: LoopState = serde_json::from_str(&text)
         .with_context(|| format!("{} is not a rac checkpoint state", state_path.display()))?;
     Ok((learner.load(&dir)?, state))
+}
+
+/// Fills `buffer` from the checkpoint if it holds one; returns whether it did.
+pub fn load_buffer(run_dir: &Path, buffer: &mut ReplayBuffer) -> Result<bool> {
+    let dir = checkpoint_dir(run_dir);
+    if !dir.join("buffer.json").is_file() {
+        return Ok(false);
+    }
+    buffer.load(&dir)?;
+    Ok(true)
 }

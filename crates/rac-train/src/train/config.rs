@@ -2,6 +2,7 @@
 //! unknown keys rejected), then command-line flags; the resolved config is saved in the run
 //! directory as `config.json`.
 
+use super::device::DeviceArg;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -77,6 +78,23 @@ pub struct RunConfig {
     pub lr: f64,
     /// Hidden layer sizes of actor and critics.
     pub hidden: Vec<usize>,
+    /// Adam's epsilon (1e-8 as in PyTorch and SAC; the paper's Atari runs: 1.5e-3).
+    pub adam_eps: f64,
+    /// Update the target critics every this many gradient steps (with `tau`; the paper's Atari
+    /// runs: `tau = 1` every 10000 steps).
+    pub target_update_interval: u64,
+    /// Env steps between rounds of updates (SB3's `train_freq`; the paper's Atari runs: 4).
+    pub train_freq: usize,
+    /// Gradient steps per round.
+    pub gradient_steps: usize,
+    /// Save the replay buffer in checkpoints too (its raw bytes: ~108 MB for a full 1e6 Hopper
+    /// buffer), so that `--resume` continues with it instead of refilling.
+    pub save_buffer: bool,
+    /// The Burn backend (`flex`, `ndarray`, `wgpu`).
+    pub device: DeviceArg,
+    /// Stop as soon as a greedy evaluation's mean return reaches this (SB3's
+    /// `StopTrainingOnRewardThreshold`); a checkpoint is saved.
+    pub stop_return: Option<f64>,
 }
 
 impl Default for RunConfig {
@@ -101,11 +119,30 @@ impl Default for RunConfig {
             tau: 0.005,
             lr: 3e-4,
             hidden: vec![256, 256],
+            adam_eps: 1e-8,
+            target_update_interval: 1,
+            train_freq: 1,
+            gradient_steps: 1,
+            stop_return: None,
+            device: DeviceArg::Flex,
+            save_buffer: false,
         }
     }
 }
 
 impl RunConfig {
+    /// The learner's part of the config.
+    pub fn rac_config(&self) -> rac_agent::continuous::RacConfig {
+        rac_agent::continuous::RacConfig {
+            gamma: self.gamma,
+            tau: self.tau,
+            lr: self.lr,
+            hidden: self.hidden.clone(),
+            adam_eps: self.adam_eps,
+            target_update_interval: self.target_update_interval,
+        }
+    }
+
     /// Reads a TOML file; a misspelled key is an error that lists the valid ones.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)

@@ -95,6 +95,22 @@ impl Learner {
         })
     }
 
+    /// Gradient steps done so far.
+    pub fn updates(&self) -> u64 {
+        match self {
+            Learner::Continuous(rac) => rac.updates.done,
+            Learner::Discrete(rac) => rac.updates.done,
+        }
+    }
+
+    /// Restores the gradient-step count (resume).
+    pub fn set_updates(&mut self, done: u64) {
+        match self {
+            Learner::Continuous(rac) => rac.updates.done = done,
+            Learner::Discrete(rac) => rac.updates.done = done,
+        }
+    }
+
     /// A uniformly random action (the warm-up before learning starts).
     pub fn random_action(action_space: &Space, rng: &mut impl Rng) -> Action {
         match action_space {

@@ -9,16 +9,24 @@
 //! options), `eval.csv` (`step,mean_return,std_return`), `metrics.csv` (`step,tag,value`) and the same scalars in a TensorBoard event file
 //! (`events.out.tfevents.*`, tensorboard-rs).
 //!
-//! Status (issue 4, in progress): continuous and discrete actions with a fixed lambda on the CPU
-//! (`flex`), lambda fixed or `auto`, checkpoints (`--resume`, Ctrl-C, NaN).
+//! Also: `train_freq` env steps between rounds of `gradient_steps` updates, target updates every
+//! `target_update_interval` gradient steps, `stop_return` (stop once an evaluation reaches it),
+//! `--device`, checkpoints (`--resume`, Ctrl-C, NaN), a progress bar on a terminal.
 
 mod buffer;
 mod checkpoint;
 mod config;
+mod csv;
+mod device;
+mod env;
+mod eval;
 mod learner;
 mod logger;
 use logger::Logger;
+mod progress;
 mod run;
 
 pub use config::{LambdaArg, RunConfig};
-pub use run::{eval_checkpoint, train};
+pub use device::DeviceArg;
+pub use eval::eval_checkpoint;
+pub use run::train;

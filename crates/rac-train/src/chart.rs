@@ -1,4 +1,5 @@
-//! PNG line charts with plotters: titled panels, labelled axes, legends, optional log axes.
+//! Line charts with plotters (PNG, or SVG when the path ends in `.svg`): titled panels, labelled
+//! axes, legends, optional log axes, optional shaded bands (mean +- std).
 
 use std::path::Path;
 
@@ -10,6 +11,8 @@ pub struct Series {
     pub name: String,
     pub points: Vec<(f64, f64)>,
     pub dashed: bool,
+    /// A shaded band `(x, low, high)` in the curve's colour (empty: none).
+    pub band: Vec<(f64, f64, f64)>,
 }
 
 /// One chart: a title, axis labels, log axes if asked, and its curves.
@@ -27,8 +30,23 @@ pub struct Panel {
 pub fn draw(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Result<()> {
     let cols = cols.max(1).min(panels.len().max(1));
     let rows = panels.len().div_ceil(cols);
-    let (w, h) = (520 * cols as u32, 400 * rows as u32 + 40);
-    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    let size = (520 * cols as u32, 400 * rows as u32 + 40);
+    if path.extension().is_some_and(|e| e == "svg") {
+        let root = SVGBackend::new(path, size).into_drawing_area();
+        draw_on(root, path, title, panels, (rows, cols))
+    } else {
+        let root = BitMapBackend::new(path, size).into_drawing_area();
+        draw_on(root, path, title, panels, (rows, cols))
+    }
+}
+
+fn draw_on<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    path: &Path,
+    title: &str,
+    panels: &[Panel],
+    (rows, cols): (usize, usize),
+) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root
@@ -62,10 +80,10 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_panel(
+fn draw_panel<'a, DB: DrawingBackend + 'a>(
     panel: &Panel,
-    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
-) -> Result<(), Box<dyn std::error::Error>> {
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), Box<dyn std::error::Error + 'a>> {
     let curves: Vec<Vec<(f64, f64)>> = panel
         .series
         .iter()
@@ -78,8 +96,29 @@ fn draw_panel(
                 .collect()
         })
         .collect();
-    let (x0, x1) = bounds(curves.iter().flatten().map(|p| p.0));
-    let (y0, y1) = bounds(curves.iter().flatten().map(|p| p.1));
+    let bands: Vec<Vec<(f64, f64, f64)>> = panel
+        .series
+        .iter()
+        .map(|s| {
+            s.band
+                .iter()
+                .filter_map(|&(x, lo, hi)| {
+                    Some((
+                        transform(x, panel.x_log)?,
+                        transform(lo, panel.y_log)?,
+                        transform(hi, panel.y_log)?,
+                    ))
+                })
+                .collect()
+        })
+        .collect();
+    let band_points = bands
+        .iter()
+        .flatten()
+        .flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
+    let all = || curves.iter().flatten().copied().chain(band_points.clone());
+    let (x0, x1) = bounds(all().map(|p| p.0));
+    let (y0, y1) = bounds(all().map(|p| p.1));
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 18))
         .margin(10)
@@ -102,6 +141,17 @@ fn draw_panel(
         .x_label_formatter(&fmt(panel.x_log))
         .y_label_formatter(&fmt(panel.y_log))
         .draw()?;
+    for (i, band) in bands.iter().enumerate().filter(|(_, b)| !b.is_empty()) {
+        let outline: Vec<(f64, f64)> = band
+            .iter()
+            .map(|&(x, _, hi)| (x, hi))
+            .chain(band.iter().rev().map(|&(x, lo, _)| (x, lo)))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(
+            outline,
+            Palette99::pick(i).mix(0.2).filled(),
+        )))?;
+    }
     for (i, (series, points)) in panel.series.iter().zip(curves).enumerate() {
         let color = Palette99::pick(i).to_rgba();
         let style = ShapeStyle::from(color).stroke_width(2);

@@ -1,0 +1,117 @@
+//! Runs grouped by (env, regularizer, lambda), their curves averaged over seeds.
+
+use super::runs::Run;
+use crate::stats::mean_std;
+use std::collections::BTreeMap;
+
+/// The runs of one (env, reg, lambda) setting, one per seed.
+pub struct Group<'a> {
+    pub env: String,
+    pub reg: String,
+    pub lambda: String,
+    pub runs: Vec<&'a Run>,
+}
+
+impl Group<'_> {
+    /// `(step, mean, std)` over seeds at the steps every run has evaluated, after a trailing
+    /// moving average of `smooth` evaluations within each run (1 = none).
+    pub fn curve(&self, smooth: usize) -> Vec<(f64, f64, f64)> {
+        let smoothed: Vec<BTreeMap<usize, f64>> = self
+            .runs
+            .iter()
+            .map(|r| moving_average(&r.eval, smooth).into_iter().collect())
+            .collect();
+        let Some(first) = smoothed.first() else {
+            return Vec::new();
+        };
+        first
+            .keys()
+            .filter(|s| smoothed.iter().all(|m| m.contains_key(s)))
+            .map(|&s| {
+                let values: Vec<f64> = smoothed.iter().map(|m| m[&s]).collect();
+                let (mean, std) = mean_std(&values);
+                (s as f64, mean, std)
+            })
+            .collect()
+    }
+
+    /// Final evaluation return of each run (unsmoothed).
+    pub fn finals(&self) -> Vec<f64> {
+        self.runs
+            .iter()
+            .filter_map(|r| r.eval.last().map(|e| e.1))
+            .collect()
+    }
+
+    /// Area under the evaluation curve of each run, divided by its step span (so: the average
+    /// return over training, trapezoids between evaluations).
+    pub fn mean_over_training(&self) -> Vec<f64> {
+        self.runs
+            .iter()
+            .filter_map(|r| {
+                let (first, last) = (r.eval.first()?, r.eval.last()?);
+                if r.eval.len() < 2 {
+                    return Some(first.1);
+                }
+                let area: f64 = r
+                    .eval
+                    .windows(2)
+                    .map(|w| (w[1].0 - w[0].0) as f64 * (w[0].1 + w[1].1) / 2.0)
+                    .sum();
+                Some(area / (last.0 - first.0) as f64)
+            })
+            .collect()
+    }
+
+    /// The loop's steps/s of each run that logged it.
+    pub fn sps(&self) -> Vec<f64> {
+        self.runs.iter().filter_map(|r| r.sps).collect()
+    }
+}
+
+/// Trailing moving average over `k` points (`k <= 1`: the points themselves).
+pub fn moving_average(points: &[(usize, f64)], k: usize) -> Vec<(usize, f64)> {
+    let k = k.max(1);
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, &(step, _))| {
+            let window = &points[i + 1 - k.min(i + 1)..=i];
+            let mean = window.iter().map(|p| p.1).sum::<f64>() / window.len() as f64;
+            (step, mean)
+        })
+        .collect()
+}
+
+/// Groups `runs` by (env, reg, lambda), in a stable order (env, then reg, then lambda).
+pub fn group(runs: &[Run]) -> Vec<Group<'_>> {
+    let mut map: BTreeMap<(String, String, String), Vec<&Run>> = BTreeMap::new();
+    for run in runs {
+        let key = (
+            run.config.env.clone(),
+            run.config.reg.clone(),
+            run.lambda_label(),
+        );
+        map.entry(key).or_default().push(run);
+    }
+    map.into_iter()
+        .map(|((env, reg, lambda), runs)| Group {
+            env,
+            reg,
+            lambda,
+            runs,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_average_is_trailing() {
+        let pts = [(1, 1.0), (2, 3.0), (3, 5.0)];
+        assert_eq!(moving_average(&pts, 2), vec![(1, 1.0), (2, 2.0), (3, 4.0)]);
+        assert_eq!(moving_average(&pts, 1), pts.to_vec());
+    }
+}

@@ -1,0 +1,166 @@
+//! Saving the replay buffer into a checkpoint (`save_buffer = true`): `buffer.json` (shape and
+//! ring position) and `buffer.bin` (the stored rows of each field, little-endian `f32`, in the
+//! order obs, next_obs, action, reward, terminated).
+
+use super::ReplayBuffer;
+use anyhow::{bail, Context, Result};
+use serde::{Deserialize, Serialize};
+use std::io::{Read, Write};
+use std::path::Path;
+
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+struct Meta {
+    obs_dim: usize,
+    act_dim: usize,
+    capacity: usize,
+    len: usize,
+    next: usize,
+}
+
+impl ReplayBuffer {
+    fn meta(&self) -> Meta {
+        Meta {
+            obs_dim: self.obs_dim,
+            act_dim: self.act_dim,
+            capacity: self.capacity,
+            len: self.len,
+            next: self.next,
+        }
+    }
+
+    /// Writes the stored transitions into `dir`.
+    pub fn save(&self, dir: &Path) -> Result<()> {
+        std::fs::write(
+            dir.join("buffer.json"),
+            serde_json::to_string(&self.meta())?,
+        )?;
+        let path = dir.join("buffer.bin");
+        let file = std::fs::File::create(&path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = std::io::BufWriter::new(file);
+        let (o, a, n) = (self.obs_dim, self.act_dim, self.len);
+        for (field, width) in [
+            (&self.obs, o),
+            (&self.next_obs, o),
+            (&self.action, a),
+            (&self.reward, 1),
+            (&self.terminated, 1),
+        ] {
+            for v in &field[..n * width] {
+                w.write_all(&v.to_le_bytes())?;
+            }
+        }
+        w.flush()?;
+        Ok(())
+    }
+
+    /// Reads what [`Self::save`] wrote into this empty buffer with the same field widths. Its
+    /// capacity may differ (a resumed run with a larger `--total-steps`): the saved transitions
+    /// are replayed oldest first (with the same capacity the layout is kept as it was), so the newest ones are kept if it is smaller.
+    pub fn load(&mut self, dir: &Path) -> Result<()> {
+        let meta_path = dir.join("buffer.json");
+        let meta: Meta = serde_json::from_str(
+            &std::fs::read_to_string(&meta_path)
+                .with_context(|| format!("cannot read {}", meta_path.display()))?,
+        )
+        .with_context(|| format!("{} is not a replay buffer header", meta_path.display()))?;
+        let mine = self.meta();
+        if (meta.obs_dim, meta.act_dim) != (mine.obs_dim, mine.act_dim)
+            || meta.len > meta.capacity
+            || (meta.len > 0 && meta.next >= meta.capacity)
+        {
+            bail!(
+                "the saved replay buffer {meta:?} does not fit this run's {mine:?} (another env?)"
+            );
+        }
+        let path = dir.join("buffer.bin");
+        let file = std::fs::File::open(&path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        let mut r = std::io::BufReader::new(file);
+        let (o, a, n) = (meta.obs_dim, meta.act_dim, meta.len);
+        let mut fields: Vec<Vec<f32>> = Vec::new();
+        for width in [o, o, a, 1, 1] {
+            let mut bytes = vec![0u8; 4 * n * width];
+            r.read_exact(&mut bytes)
+                .with_context(|| format!("{} is truncated", path.display()))?;
+            fields.push(
+                bytes
+                    .chunks_exact(4)
+                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                    .collect(),
+            );
+        }
+        if meta.capacity == self.capacity {
+            // The same layout, so that sampling continues exactly as before.
+            self.obs[..n * o].copy_from_slice(&fields[0]);
+            self.next_obs[..n * o].copy_from_slice(&fields[1]);
+            self.action[..n * a].copy_from_slice(&fields[2]);
+            self.reward[..n].copy_from_slice(&fields[3]);
+            self.terminated[..n].copy_from_slice(&fields[4]);
+            (self.len, self.next) = (n, meta.next);
+            return Ok(());
+        }
+        // Oldest first: a full ring starts at `next`.
+        let oldest = if n == meta.capacity { meta.next } else { 0 };
+        for k in 0..n {
+            let i = (oldest + k) % n.max(1);
+            self.push_raw(
+                &fields[0][i * o..(i + 1) * o],
+                &fields[1][i * o..(i + 1) * o],
+                &fields[2][i * a..(i + 1) * a],
+                fields[3][i],
+                fields[4][i],
+            );
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Transition;
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn a_saved_buffer_loads_back_identically() {
+        let mut buf = ReplayBuffer::new(4, 2, 1);
+        for k in 0..6 {
+            let x = [k as f64, -(k as f64)];
+            buf.push(&Transition {
+                obs: &x,
+                action: &[0.5 * k as f64],
+                reward: k as f64,
+                next_obs: &x,
+                terminated: k == 3,
+            });
+        }
+        let dir = std::env::temp_dir().join(format!("rac-buffer-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        buf.save(&dir).unwrap();
+        let mut back = ReplayBuffer::new(4, 2, 1);
+        back.load(&dir).unwrap();
+        assert_eq!(back.meta(), buf.meta());
+        let mut r1 = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut r2 = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let (a, b) = (buf.sample(50, &mut r1), back.sample(50, &mut r2));
+        assert_eq!((a.obs, a.action, a.reward), (b.obs, b.action, b.reward));
+        assert_eq!((a.next_obs, a.terminated), (b.next_obs, b.terminated));
+        // A smaller buffer keeps the newest transitions (rewards 4 and 5), a larger one all four.
+        let mut small = ReplayBuffer::new(2, 2, 1);
+        small.load(&dir).unwrap();
+        let s = small.sample(40, &mut r1);
+        assert!(
+            s.reward.iter().all(|r| [4.0, 5.0].contains(r)),
+            "{:?}",
+            s.reward
+        );
+        let mut large = ReplayBuffer::new(10, 2, 1);
+        large.load(&dir).unwrap();
+        assert_eq!((large.len(), large.meta().next), (4, 4));
+        let mut other = ReplayBuffer::new(4, 3, 1);
+        let msg = other.load(&dir).unwrap_err().to_string();
+        assert!(msg.contains("does not fit"), "{msg}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

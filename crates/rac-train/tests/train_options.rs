@@ -1,0 +1,181 @@
+//! Training options beyond the basics: the update schedule (`--train-freq`,
+//! `--gradient-steps`), the replay buffer in checkpoints (`--save-buffer`), `--device`, their
+//! bad values, and `rac-train plot` on hand-made run directories.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn rac(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args(args)
+        .output()
+        .expect("rac-train runs")
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn state(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+        .unwrap()
+}
+
+fn ok(out: &Output) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(out.status.success(), "{err}");
+    err
+}
+
+#[test]
+fn train_freq_and_gradient_steps_set_the_number_of_updates() {
+    let dir = fresh_dir("options_schedule");
+    let out = rac(&[
+        "--env",
+        "Pendulum",
+        "--total-steps",
+        "300",
+        "--learning-starts",
+        "100",
+        "--train-freq",
+        "4",
+        "--gradient-steps",
+        "2",
+        "--target-update-interval",
+        "3",
+        "--batch-size",
+        "16",
+        "--hidden",
+        "16,16",
+        "--eval-every",
+        "300",
+        "--eval-episodes",
+        "1",
+        "--run-dir",
+        dir.to_str().unwrap(),
+    ]);
+    ok(&out);
+    // Steps 101..=300 that are multiples of 4: 104, 108, ..., 300 = 50 rounds of 2.
+    assert_eq!(state(&dir)["updates"], 100);
+    let config: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
+    assert_eq!(
+        (
+            &config["train_freq"],
+            &config["gradient_steps"],
+            &config["target_update_interval"]
+        ),
+        (&4.into(), &2.into(), &3.into())
+    );
+}
+
+#[test]
+fn save_buffer_puts_the_replay_buffer_in_the_checkpoint_and_resume_restores_it() {
+    let dir = fresh_dir("options_buffer");
+    let d = dir.to_str().unwrap();
+    let common = [
+        "--learning-starts",
+        "100",
+        "--batch-size",
+        "16",
+        "--hidden",
+        "16,16",
+        "--eval-every",
+        "200",
+        "--eval-episodes",
+        "1",
+    ];
+    let mut first = vec![
+        "--env",
+        "CartPole",
+        "--total-steps",
+        "400",
+        "--save-buffer",
+        "--run-dir",
+        d,
+    ];
+    first.extend(common);
+    ok(&rac(&first));
+    // CartPole: 4 obs + 4 next obs + 1 action + reward + terminated, f32, 400 transitions;
+    // the resumed run's buffer holds 600 (min(buffer_size, total_steps)), so they are copied.
+    let bin = std::fs::metadata(dir.join("checkpoint/buffer.bin")).unwrap();
+    assert_eq!(bin.len(), 400 * 4 * (4 + 4 + 1 + 1 + 1));
+    let err = ok(&rac(&["--resume", d, "--total-steps", "600"]));
+    assert!(err.contains("400 transitions restored"), "{err}");
+    assert_eq!(state(&dir)["step"], 600);
+}
+
+#[test]
+fn bad_options_and_missing_backends_are_one_line_errors() {
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["--env", "CartPole", "--train-freq", "0"],
+            "train_freq must be at least 1",
+        ),
+        (
+            &["--env", "CartPole", "--tau", "0"],
+            "tau must be in (0, 1]",
+        ),
+        (
+            &["--env", "CartPole", "--adam-eps", "0"],
+            "adam_eps must be > 0",
+        ),
+        (
+            &["--env", "CartPole", "--device", "wgpu"],
+            "built without the wgpu backend",
+        ),
+        (
+            &["--env", "CartPole", "--device", "tpu"],
+            "possible values: flex, ndarray, wgpu",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = rac(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(needle) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn plot_averages_seeds_and_writes_curves_and_a_table() {
+    let root = fresh_dir("options_plot");
+    let runs = [("a", 0, "0.0", "100.0"), ("b", 1, "100.0", "200.0")];
+    for (name, seed, r1, r2) in runs {
+        let dir = root.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("config.json"),
+            format!(r#"{{"env": "Hopper", "reg": "tsallis", "lambda": 0.1, "seed": {seed}}}"#),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("eval.csv"),
+            format!("step,mean_return,std_return\n1000,{r1},1\n2000,{r2},1\n"),
+        )
+        .unwrap();
+    }
+    let out = rac(&["plot", root.to_str().unwrap()]);
+    ok(&out);
+    let table = std::fs::read_to_string(root.join("summary.md")).unwrap();
+    // Finals 100 and 200: 150 +- 50 (population std); mean over training: 50 and 150.
+    assert!(
+        table.contains("| Hopper | tsallis | 0.1 | 2 | 2000 | 150.0 ± 50.0 | 100.0 ± 50.0 | - |"),
+        "{table}"
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout), table);
+    let png = std::fs::read(root.join("curves.png")).unwrap();
+    assert_eq!(&png[..4], b"\x89PNG");
+    let svg = std::fs::read_to_string(root.join("curves.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("tsallis lambda=0.1"));
+    let empty = fresh_dir("options_plot_empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = rac(&["plot", empty.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no runs under"));
+}
