@@ -8,25 +8,13 @@
 //! Run: `cargo run -p rac-core --example custom_regularizer`
 
 use anyhow::Result;
+use rac_core::greedy_step;
 use rac_core::regularizer::{Regularizer, RegularizerExt};
 use rac_core::tabular::{gridworld, optimal_values, regularized_policy_iteration, RpiOptions};
-use rac_core::{greedy_step, Tensor};
 
-#[derive(Debug)]
-struct HalfSquare;
-
-impl Regularizer for HalfSquare {
-    fn name(&self) -> String {
-        "half-square".into()
-    }
-    fn phi(&self, x: f64) -> f64 {
-        0.5 * (1.0 - x).powi(2) + (1.0 - x)
-    }
-    fn phi_tensor(&self, x: Tensor<1>) -> Tensor<1> {
-        let one_minus = x.neg().add_scalar(1.0);
-        one_minus.clone().square().mul_scalar(0.5) + one_minus
-    }
-}
+#[path = "half_square.rs"]
+mod half_square;
+use half_square::HalfSquare;
 
 pub fn main() -> Result<()> {
     let reg = HalfSquare;

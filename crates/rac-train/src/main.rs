@@ -1,20 +1,9 @@
-//! `rac-train`: the rac command line.
-//!
-//! Today it holds the tabular tools (`rac-train tabular greedy|solve|figures`) and the env tools
-//! (`rac-train envs [random|rollout]`), and training (`--env Pendulum --reg tsallis --lambda 0.1`;
-//! continuous actions for now, see `train`).
-
-mod chart;
-mod cli;
-mod envs;
-mod report;
-mod stats;
-mod tabular;
-mod train;
+//! `rac-train`: the rac command line (see the library's doc).
 
 use std::process::ExitCode;
 
 use clap::Parser;
+use rac_train::cli;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();

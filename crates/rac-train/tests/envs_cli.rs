@@ -7,12 +7,9 @@ use reference_python::{python_or_skip, repo_root, scratch};
 use serde_json::Value;
 use std::process::{Command, Output};
 
-fn rac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args(args)
-        .output()
-        .expect("rac-train runs")
-}
+#[path = "../../../tests/support/cli.rs"]
+mod cli;
+use cli::rac;
 
 fn stdout(out: &Output) -> String {
     assert!(

@@ -2,16 +2,13 @@
 //! the errors bad input gets.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
+
+#[path = "../../../tests/support/cli.rs"]
+mod cli;
+use cli::{assert_one_line_error, rac};
 
 use serde_json::Value;
-
-fn rac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 fn json_of(out: &Output) -> Value {
     assert!(
@@ -211,14 +208,7 @@ fn bad_input_gets_a_clear_error_and_exit_code_2() {
         ),
     ];
     for (args, needle) in cases {
-        let out = rac(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
-        assert!(
-            !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-            "{err}"
-        );
+        assert_one_line_error(&args, needle);
     }
 }
 

@@ -1,14 +1,11 @@
 //! `rac-train --env ...`: a short real training run writes its run directory, and bad input is a
 //! one-line error with exit code 2.
 
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn rac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args(args)
-        .output()
-        .expect("rac-train runs")
-}
+#[path = "../../../tests/support/cli.rs"]
+mod cli;
+use cli::{assert_one_line_error, rac};
 
 #[test]
 fn a_short_pendulum_run_writes_config_eval_and_metrics() {
@@ -85,13 +82,7 @@ fn bad_training_input_is_a_one_line_error() {
         (&["--env", "CartPole", "--total-steps", "0"], "at least 1"),
     ];
     for (args, needle) in cases {
-        let out = rac(args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.contains(needle) && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
+        assert_one_line_error(args, needle);
     }
 }
 

@@ -3,14 +3,11 @@
 //! bad values, and `rac-train plot` on hand-made run directories.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn rac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args(args)
-        .output()
-        .expect("rac-train runs")
-}
+#[path = "../../../tests/support/cli.rs"]
+mod cli;
+use cli::{assert_one_line_error, rac};
 
 fn fresh_dir(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -132,13 +129,7 @@ fn bad_options_and_missing_backends_are_one_line_errors() {
         ),
     ];
     for (args, needle) in cases {
-        let out = rac(args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.contains(needle) && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
+        assert_one_line_error(args, needle);
     }
 }
 

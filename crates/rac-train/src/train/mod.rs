@@ -29,4 +29,4 @@ mod run;
 pub use config::{LambdaArg, RunConfig};
 pub use device::DeviceArg;
 pub use eval::eval_checkpoint;
-pub use run::train;
+pub use run::{train, train_with};

@@ -8,6 +8,7 @@ pub struct Progress {
     bar: ProgressBar,
     last_episode: Option<f64>,
     last_eval: Option<f64>,
+    sps: f64,
 }
 
 impl Progress {
@@ -16,7 +17,7 @@ impl Progress {
         let bar = ProgressBar::new(total as u64);
         bar.set_style(
             ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:30}] {pos}/{len} {per_sec:>12} eta {eta} {msg}",
+                "{elapsed_precise} [{bar:30}] {pos}/{len} eta {eta} {msg}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
@@ -27,6 +28,7 @@ impl Progress {
             bar,
             last_episode: None,
             last_eval: None,
+            sps: 0.0,
         }
     }
 
@@ -43,10 +45,12 @@ impl Progress {
         self.println(line);
     }
 
-    /// The loop finished step `t`.
-    pub fn step(&self, t: usize) {
+    /// The loop finished step `t`, running at `sps` steps/s.
+    pub fn step(&mut self, t: usize, sps: f64) {
         if t.is_multiple_of(64) {
+            self.sps = sps;
             self.bar.set_position(t as u64);
+            self.refresh();
         }
     }
 
@@ -66,7 +70,8 @@ impl Progress {
     fn refresh(&self) {
         let show = |v: Option<f64>| v.map_or("-".to_string(), |r| format!("{r:.1}"));
         self.bar.set_message(format!(
-            "episode {} | eval {}",
+            "{:.0} steps/s | episode {} | eval {}",
+            self.sps,
             show(self.last_episode),
             show(self.last_eval)
         ));

@@ -13,6 +13,7 @@ use crate::stats::mean_std;
 use crate::tabular::{check_lambda, parse_regularizer};
 use anyhow::{bail, Context, Result};
 use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
+use rac_core::{RegularizerExt, SharedRegularizer};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Action, Env, Space};
 use rand::SeedableRng;
@@ -67,11 +68,18 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
 }
 
 /// Runs one training job as `opts` says (see the module doc of `train`); with `resume`, continues
-/// from `RUN_DIR/checkpoint/`.
+/// from `RUN_DIR/checkpoint/`. The regularizer is parsed from `opts.reg`.
 pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
+    train_with(opts, parse_regularizer(&opts.reg)?, resume)
+}
+
+/// [`train`] with a given regularizer (a user's own `Regularizer`, say); `opts.reg` is only
+/// recorded in `config.json` (set it to the regularizer's name). The regularizer is checked
+/// against Assumption 1 first.
+pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Result<()> {
+    reg.validate()?;
     let run_dir = opts.resolved_run_dir();
     let fixed_lambda = validate(opts)?;
-    let reg = parse_regularizer(&opts.reg)?;
     let mut env = RecordEpisodeStatistics::new(make_env(&opts.env)?);
     let mut eval_env = make_env(&opts.env)?;
     let obs_dim = env.observation_space().flat_dim();
@@ -236,7 +244,7 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
         if t % 1000 == 0 {
             log.scalar("perf/sps", t, sps)?;
         }
-        progress.step(t);
+        progress.step(t, sps);
         let mut reached = false;
         if t % opts.eval_every == 0 || t == opts.total_steps {
             let returns = evaluate(

@@ -1,0 +1,14 @@
+//! `rac-train`, the rac command line, also usable as a library: [`train::train_with`] trains
+//! with any `Regularizer` (a user's own included; see `examples/train_custom_regularizer.rs`).
+//!
+//! The command line: the tabular tools (`rac-train tabular greedy|solve|figures`), the env tools
+//! (`rac-train envs [random|rollout]`), training (`--env Hopper --reg tsallis --lambda 0.1`,
+//! see [`train`]), `rac-train eval --checkpoint DIR` and `rac-train plot RUNS_DIR`.
+
+pub mod chart;
+pub mod cli;
+pub mod envs;
+pub mod report;
+pub mod stats;
+pub mod tabular;
+pub mod train;
