@@ -3,8 +3,8 @@
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
 use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateCounter, UpdateMetrics};
+use crate::encoder::Network;
 use crate::losses::critic_loss;
-use crate::mlp::{Mlp, MlpConfig};
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
 use burn::module::Module;
@@ -44,15 +44,16 @@ pub fn relu_leaky_backward(z: Tensor<2>) -> Tensor<2> {
 /// through below 0 ([`RELU_BACKWARD_LEAK`]).
 #[derive(Module, Debug)]
 pub struct DiscreteActor {
-    net: Mlp,
+    net: Network,
     n_actions: usize,
     sparse: bool,
 }
 
 impl DiscreteActor {
-    /// `sparse = false` gives the plain softmax head.
+    /// `sparse = false` gives the plain softmax head. `obs_shape` `[H, W, C]` gets the CNN
+    /// encoder, any other shape an MLP (see [`Network`]).
     pub fn new(
-        obs_dim: usize,
+        obs_shape: &[usize],
         n_actions: usize,
         hidden: &[usize],
         sparse: bool,
@@ -60,7 +61,7 @@ impl DiscreteActor {
     ) -> Self {
         let out = if sparse { 2 * n_actions } else { n_actions };
         DiscreteActor {
-            net: MlpConfig::new(obs_dim, hidden, out).init(device),
+            net: Network::new(obs_shape, hidden, out, device),
             n_actions,
             sparse,
         }
@@ -96,16 +97,16 @@ impl DiscreteActor {
 /// Twin Q networks with one output per action.
 #[derive(Module, Debug)]
 pub struct DiscreteTwinQ {
-    q1: Mlp,
-    q2: Mlp,
+    q1: Network,
+    q2: Network,
 }
 
 impl DiscreteTwinQ {
-    pub fn new(obs_dim: usize, n_actions: usize, hidden: &[usize], device: &Device) -> Self {
-        let config = MlpConfig::new(obs_dim, hidden, n_actions);
+    /// Two independent networks (CNN for `[H, W, C]` observations, MLP otherwise).
+    pub fn new(obs_shape: &[usize], n_actions: usize, hidden: &[usize], device: &Device) -> Self {
         DiscreteTwinQ {
-            q1: config.init(device),
-            q2: config.init(device),
+            q1: Network::new(obs_shape, hidden, n_actions, device),
+            q2: Network::new(obs_shape, hidden, n_actions, device),
         }
     }
 
@@ -184,9 +185,10 @@ pub struct DiscreteRac {
 
 impl DiscreteRac {
     /// The head is a softmax for regularizers that cannot be sparse (shannon, mix), the paper's
-    /// softmax-times-ReLU head otherwise.
+    /// softmax-times-ReLU head otherwise. `obs_shape` is `[obs_dim]` for vectors, `[H, W, C]`
+    /// for grids (MinAtar's CNN).
     pub fn new(
-        obs_dim: usize,
+        obs_shape: &[usize],
         n_actions: usize,
         reg: SharedRegularizer,
         lambda: impl Into<LambdaSetting>,
@@ -195,13 +197,13 @@ impl DiscreteRac {
     ) -> Self {
         let temperature = Temperature::new(lambda.into(), device);
         let actor = DiscreteActor::new(
-            obs_dim,
+            obs_shape,
             n_actions,
             &config.hidden,
             reg.can_be_sparse(),
             device,
         );
-        let critic = DiscreteTwinQ::new(obs_dim, n_actions, &config.hidden, device);
+        let critic = DiscreteTwinQ::new(obs_shape, n_actions, &config.hidden, device);
         let critic_target = critic.valid();
         DiscreteRac {
             actor,

@@ -15,6 +15,7 @@ pub mod checkpoint;
 pub mod continuous;
 pub mod critic;
 pub mod discrete;
+pub mod encoder;
 pub mod losses;
 pub mod mlp;
 pub mod polyak;

@@ -29,7 +29,7 @@ fn t1(xs: &[f64], dev: &Device) -> Tensor<1> {
 fn the_sparse_head_gives_distributions_with_exact_zeros() {
     let dev = Device::flex();
     dev.seed(3);
-    let actor = DiscreteActor::new(4, 6, &[32], true, &dev);
+    let actor = DiscreteActor::new(&[4], 6, &[32], true, &dev);
     // Large inputs, so that the ReLU branch's pre-activation (bias +1) is often below 0.
     let obs = Tensor::<2>::random(
         [256, 4],
@@ -130,7 +130,7 @@ fn the_discrete_learner_fits_terminal_rewards() {
             lr: 3e-3,
             ..RacConfig::default()
         };
-        let mut rac = DiscreteRac::new(4, 3, reg, 0.1, config, &dev);
+        let mut rac = DiscreteRac::new(&[4], 3, reg, 0.1, config, &dev);
         let b = 64;
         let batch = DiscreteBatch {
             obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-1.0, 1.0), &dev),
@@ -159,4 +159,54 @@ fn the_discrete_learner_fits_terminal_rewards() {
             last.critic_loss
         );
     }
+}
+
+#[test]
+fn the_discrete_learner_on_minatar_sized_grids_uses_the_cnn_and_fits_a_target() {
+    let dev = Device::flex().autodiff();
+    dev.seed(2);
+    let config = RacConfig {
+        hidden: vec![128],
+        lr: 1e-3,
+        ..RacConfig::default()
+    };
+    let mut rac = DiscreteRac::new(
+        &[10, 10, 4],
+        6,
+        parse_spec("tsallis").unwrap(),
+        0.1,
+        config,
+        &dev,
+    );
+    let b = 32;
+    let grid = || {
+        Tensor::<2>::random(
+            [b, 400],
+            burn::tensor::Distribution::Uniform(0.0, 1.0),
+            &dev,
+        )
+        .greater_elem(0.8)
+        .float()
+    };
+    let batch = DiscreteBatch {
+        obs: grid(),
+        action: Tensor::from_ints(
+            (0..b as i64).map(|i| i % 6).collect::<Vec<_>>().as_slice(),
+            &dev,
+        ),
+        reward: Tensor::ones([b], &dev),
+        next_obs: grid(),
+        terminated: Tensor::ones([b], &dev),
+    };
+    let probs = values(rac.actor.probs(batch.obs.clone()).inner());
+    assert_eq!(probs.len(), b * 6);
+    let mut last = rac.update(&batch).unwrap().0;
+    for _ in 0..150 {
+        last = rac.update(&batch).unwrap().0;
+    }
+    assert!(
+        (last.q_mean - 1.0).abs() < 0.1,
+        "Q mean {} (want 1 +- 0.1)",
+        last.q_mean
+    );
 }

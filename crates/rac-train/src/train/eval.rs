@@ -53,12 +53,11 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     let opts = RunConfig::from_run_dir(&run_dir)?;
     let reg = parse_regularizer(&opts.reg)?;
     let mut env = make_env(&opts.env)?;
-    let obs_dim = env.observation_space().flat_dim();
     let action_space = env.action_space().clone();
     let base = opts.device.device()?;
     base.seed(seed);
     let fresh = Learner::new(
-        obs_dim,
+        env.observation_space(),
         &action_space,
         reg,
         LambdaSetting::Fixed(1.0),

@@ -19,8 +19,8 @@ pub enum Mode {
 }
 
 pub enum Learner {
-    Continuous(ContinuousRac),
-    Discrete(DiscreteRac),
+    Continuous(Box<ContinuousRac>),
+    Discrete(Box<DiscreteRac>),
 }
 
 fn obs_tensor(obs: &[f64], dev: &Device) -> Tensor<2> {
@@ -49,27 +49,32 @@ fn categorical(probs: &[f64], rng: &mut impl Rng) -> usize {
 }
 
 impl Learner {
-    /// The learner for `action_space` (a `Box` in [-1, 1] after `RescaleAction`, or `Discrete`).
+    /// The learner for `action_space` (a `Box` in [-1, 1] after `RescaleAction`, or `Discrete`);
+    /// a discrete agent on `[H, W, C]` grid observations gets MinAtar's CNN.
     pub fn new(
-        obs_dim: usize,
+        obs_space: &Space,
         action_space: &Space,
         reg: SharedRegularizer,
         lambda: LambdaSetting,
         config: RacConfig,
         dev: &Device,
     ) -> Self {
+        let obs_shape = match obs_space {
+            Space::Box(b) => b.shape.clone(),
+            Space::Discrete { .. } => vec![1],
+        };
         match action_space {
-            Space::Discrete { n } => {
-                Learner::Discrete(DiscreteRac::new(obs_dim, *n, reg, lambda, config, dev))
-            }
-            Space::Box(b) => Learner::Continuous(ContinuousRac::new(
-                obs_dim,
+            Space::Discrete { n } => Learner::Discrete(Box::new(DiscreteRac::new(
+                &obs_shape, *n, reg, lambda, config, dev,
+            ))),
+            Space::Box(b) => Learner::Continuous(Box::new(ContinuousRac::new(
+                obs_space.flat_dim(),
                 b.flat_dim(),
                 reg,
                 lambda,
                 config,
                 dev,
-            )),
+            ))),
         }
     }
 
@@ -90,8 +95,8 @@ impl Learner {
     /// Loads what [`Self::save`] wrote.
     pub fn load(self, dir: &std::path::Path) -> Result<Self> {
         Ok(match self {
-            Learner::Continuous(rac) => Learner::Continuous(rac.load(dir)?),
-            Learner::Discrete(rac) => Learner::Discrete(rac.load(dir)?),
+            Learner::Continuous(rac) => Learner::Continuous(Box::new(rac.load(dir)?)),
+            Learner::Discrete(rac) => Learner::Discrete(Box::new(rac.load(dir)?)),
         })
     }
 

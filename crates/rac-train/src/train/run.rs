@@ -124,7 +124,7 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
         }
     };
     let mut learner = Learner::new(
-        obs_dim,
+        env.observation_space(),
         &action_space,
         reg,
         lambda,
