@@ -28,6 +28,9 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r tests/reference/requirements.txt
+# The MinAtar reference (its rules; tests compare random-policy statistics). --no-deps: the games
+# need only NumPy; matplotlib/seaborn/pandas/scipy are for its display and are imported optionally.
+.venv/bin/python -m pip install -q --disable-pip-version-check --no-deps minatar==1.0.15
 
 # MuJoCo for rac-envs: copy (not link) the library so that the binaries' rpath does not depend on
 # the venv, and give it the unversioned name mujoco-rs's build script looks for.

@@ -127,12 +127,13 @@ pub fn check_env(
             "reset(Some({seed})) on a used env did not reproduce the seeded trajectory"
         ));
     }
-    // Another seed gives another start (every registered env has a random initial state).
-    let (obs_other, _) = b.reset(Some(seed.wrapping_add(1)));
-    if obs_other == first[0].0 {
+    // Other seeds give other starts (every registered env has a random initial state; MinAtar
+    // Breakout has only two, so one of eight seeds must differ).
+    let differs = (1..=8).any(|k| b.reset(Some(seed.wrapping_add(k))).0 != first[0].0);
+    if !differs {
         report.problems.push(format!(
-            "seeds {seed} and {} gave the same initial observation",
-            seed.wrapping_add(1)
+            "seeds {seed} to {} all gave the same initial observation (is the seed used?)",
+            seed.wrapping_add(8)
         ));
     }
 

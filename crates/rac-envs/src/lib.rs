@@ -7,11 +7,13 @@
 //! - [`mujoco`] (cargo feature `mujoco`, on by default): Hopper, Walker2d, HalfCheetah and Ant v5
 //!   on the real MuJoCo 3.17.0 library, matching Gymnasium step for step.
 //! - [`classic`]: Pendulum-v1, CartPole-v1, MountainCarContinuous-v0 in pure Rust.
+//! - [`minatar`]: MinAtar games (Breakout so far) with the `minatar` package's rules.
 //! - [`wrappers`], [`vec_env`], and [`checker`] (Gymnasium's env checker).
 
 pub mod checker;
 pub mod classic;
 pub mod env;
+pub mod minatar;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
 pub mod numpy;

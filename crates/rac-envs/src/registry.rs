@@ -4,6 +4,7 @@
 
 use crate::classic::{CartPole, MountainCarContinuous, Pendulum};
 use crate::env::{Env, EnvError};
+use crate::minatar::{Breakout, MinAtar};
 use crate::wrappers::TimeLimit;
 
 /// What builds an env.
@@ -16,6 +17,17 @@ pub enum EnvKind {
     Pendulum,
     CartPole,
     MountainCarContinuous,
+    /// A MinAtar game; `minimal`: the minimal action set (`-v1`).
+    MinAtar {
+        game: MinAtarGame,
+        minimal: bool,
+    },
+}
+
+/// The MinAtar games.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MinAtarGame {
+    Breakout,
 }
 
 /// A registered environment (Gymnasium's `EnvSpec`).
@@ -26,8 +38,8 @@ pub struct EnvSpec {
     /// The short name, e.g. `Hopper`.
     pub name: &'static str,
     pub kind: EnvKind,
-    /// The `TimeLimit` that [`make`] applies.
-    pub max_episode_steps: usize,
+    /// The `TimeLimit` that [`make`] applies (`None`: none, as for MinAtar).
+    pub max_episode_steps: Option<usize>,
     /// Gymnasium's `reward_threshold` ("solved"), where it defines one.
     pub reward_threshold: Option<f64>,
     /// Whether the env needs the `mujoco` feature and libmujoco.
@@ -46,13 +58,31 @@ const fn spec(
         id,
         name,
         kind,
-        max_episode_steps: steps,
+        max_episode_steps: Some(steps),
         reward_threshold: threshold,
         needs_mujoco: mj,
     }
 }
 
-/// Every registered environment.
+/// A MinAtar game as the `minatar` package registers it: no time limit, no reward threshold.
+const fn minatar(
+    id: &'static str,
+    name: &'static str,
+    game: MinAtarGame,
+    minimal: bool,
+) -> EnvSpec {
+    EnvSpec {
+        id,
+        name,
+        kind: EnvKind::MinAtar { game, minimal },
+        max_episode_steps: None,
+        reward_threshold: None,
+        needs_mujoco: false,
+    }
+}
+
+/// Every registered environment. Where two versions share a short name, the later one is listed
+/// first, so that the short name finds it (`gym.make` resolves an unversioned id to the latest).
 pub const ENV_SPECS: &[EnvSpec] = &[
     spec(
         "Hopper-v5",
@@ -101,6 +131,18 @@ pub const ENV_SPECS: &[EnvSpec] = &[
         EnvKind::MountainCarContinuous,
         999,
         Some(90.0),
+        false,
+    ),
+    minatar(
+        "MinAtar/Breakout-v1",
+        "MinAtar/Breakout",
+        MinAtarGame::Breakout,
+        true,
+    ),
+    minatar(
+        "MinAtar/Breakout-v0",
+        "MinAtar/Breakout",
+        MinAtarGame::Breakout,
         false,
     ),
 ];
@@ -169,6 +211,9 @@ pub fn make_unwrapped(name: &str) -> Result<Box<dyn Env>, EnvError> {
         EnvKind::Hopper | EnvKind::Walker2d | EnvKind::HalfCheetah | EnvKind::Ant => {
             make_mujoco(spec)?
         }
+        EnvKind::MinAtar { game, minimal } => match game {
+            MinAtarGame::Breakout => Box::new(MinAtar::new(Breakout::default(), minimal)),
+        },
     })
 }
 
@@ -194,13 +239,15 @@ fn make_mujoco(spec: &EnvSpec) -> Result<Box<dyn Env>, EnvError> {
     })
 }
 
-/// The env as `gym.make` gives it: wrapped in `TimeLimit(max_episode_steps)`.
+/// The env as `gym.make` gives it: wrapped in `TimeLimit(max_episode_steps)` where the spec has
+/// one.
 pub fn make(name: &str) -> Result<Box<dyn Env>, EnvError> {
     let spec = find(name)?;
-    Ok(Box::new(TimeLimit::new(
-        make_unwrapped(spec.id)?,
-        spec.max_episode_steps,
-    )))
+    let env = make_unwrapped(spec.id)?;
+    Ok(match spec.max_episode_steps {
+        Some(steps) => Box::new(TimeLimit::new(env, steps)),
+        None => env,
+    })
 }
 
 /// The envs this build can make (all but the MuJoCo ones without the `mujoco` feature).
@@ -224,6 +271,11 @@ mod tests {
         assert!(msg.contains("Walker2d (Walker2d-v5)"), "{msg}");
         let msg = find("Walker2d-v4").unwrap_err().to_string();
         assert!(msg.contains("did you mean 'Walker2d-v5'"), "{msg}");
+        assert_eq!(find("minatar/breakout").unwrap().id, "MinAtar/Breakout-v1");
+        assert_eq!(
+            find("MinAtar/Breakout-v0").unwrap().id,
+            "MinAtar/Breakout-v0"
+        );
         let msg = find("Breakout-v9999").unwrap_err().to_string();
         assert!(!msg.contains("did you mean"), "{msg}");
     }

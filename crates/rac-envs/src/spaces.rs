@@ -11,6 +11,8 @@ use serde::Serialize;
 pub enum DType {
     Float32,
     Float64,
+    /// Values 0 and 1 only (MinAtar's boolean grids; Gymnasium's `Box(..., dtype=bool)`).
+    Bool,
 }
 
 /// A box `[low, high]` (bounds may be infinite) of the given shape, row-major.
@@ -65,7 +67,13 @@ impl BoxSpace {
             && x.iter()
                 .zip(self.low.iter().zip(&self.high))
                 .all(|(&v, (&lo, &hi))| {
-                    v >= lo && v <= hi && (self.dtype == DType::Float64 || f64::from(v as f32) == v)
+                    v >= lo
+                        && v <= hi
+                        && match self.dtype {
+                            DType::Float64 => true,
+                            DType::Float32 => f64::from(v as f32) == v,
+                            DType::Bool => v == 0.0 || v == 1.0,
+                        }
                 })
     }
 
@@ -91,6 +99,7 @@ impl BoxSpace {
                     .map(|&v| f64::from(v as f32))
                     .collect::<Vec<_>>(),
             ),
+            DType::Bool => values.iter().map(|&v| v.round().clamp(0.0, 1.0)).collect(),
         }
     }
 
@@ -145,6 +154,7 @@ impl Space {
                 let num = |x: f64| match b.dtype {
                     DType::Float32 => format!("{}", x as f32),
                     DType::Float64 => format!("{x}"),
+                    DType::Bool => format!("{}", x != 0.0).replace('t', "T").replace('f', "F"),
                 };
                 let bound = |v: &[f64]| {
                     if v.windows(2).all(|w| w[0] == w[1]) {
@@ -165,6 +175,7 @@ impl Space {
                 let dtype = match b.dtype {
                     DType::Float32 => "float32",
                     DType::Float64 => "float64",
+                    DType::Bool => "bool",
                 };
                 format!(
                     "Box({}, {}, {shape}, {dtype})",

@@ -92,7 +92,7 @@ fn make_applies_the_time_limit_and_unwrapped_does_not() {
     assert_eq!(env.max_episode_steps(), Some(200));
     env.reset(Some(0));
     let action = rac_envs::Action::Continuous(vec![0.0]);
-    for t in 1..=spec.max_episode_steps {
+    for t in 1..=spec.max_episode_steps.unwrap() {
         let step = env.step(&action).unwrap();
         assert_eq!(step.truncated, t == 200, "step {t}");
         assert!(!step.terminated);

@@ -170,3 +170,32 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no runs under"));
 }
+
+#[test]
+fn a_minatar_game_trains_with_the_cnn_through_the_cli() {
+    let dir = fresh_dir("options_minatar");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let out = rac(&[
+        "--config",
+        root.join("configs/minatar-breakout.toml").to_str().unwrap(),
+        "--total-steps",
+        "400",
+        "--learning-starts",
+        "200",
+        "--eval-every",
+        "400",
+        "--eval-episodes",
+        "2",
+        "--run-dir",
+        dir.to_str().unwrap(),
+    ]);
+    let err = ok(&out);
+    assert!(err.contains("MinAtar/Breakout-v1"), "{err}");
+    // Steps 201..=400 with train_freq 4: 50 gradient steps.
+    assert_eq!(state(&dir)["updates"], 50);
+    let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    assert!(
+        eval.lines().nth(1).is_some_and(|l| l.starts_with("400,")),
+        "{eval}"
+    );
+}

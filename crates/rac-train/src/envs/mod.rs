@@ -39,7 +39,8 @@ pub fn list(as_json: bool) -> Result<()> {
                 spec.name,
                 env.observation_space().describe(),
                 env.action_space().describe(),
-                spec.max_episode_steps,
+                spec.max_episode_steps
+                    .map_or("-".to_string(), |n| n.to_string()),
                 threshold
             ),
             (Err(e), true) => println!(
