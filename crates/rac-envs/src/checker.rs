@@ -127,12 +127,24 @@ pub fn check_env(
             "reset(Some({seed})) on a used env did not reproduce the seeded trajectory"
         ));
     }
-    // Other seeds give other starts (every registered env has a random initial state; MinAtar
-    // Breakout has only two, so one of eight seeds must differ).
-    let differs = (1..=8).any(|k| b.reset(Some(seed.wrapping_add(k))).0 != first[0].0);
-    if !differs {
+    // Other seeds give other episodes under the same actions (every registered env is random:
+    // its start state, its dynamics or, for MinAtar, its sticky actions).
+    let opening = |env: &mut dyn Env, env_seed: u64| {
+        let mut actions = EnvRng::seed_from_u64(seed ^ 0xac7);
+        let space = env.action_space().clone();
+        let mut obs = vec![env.reset(Some(env_seed)).0];
+        for _ in 0..50 {
+            match env.step(&sample_action(&space, &mut actions)) {
+                Ok(step) if !step.done() => obs.push(step.obs),
+                _ => break,
+            }
+        }
+        obs
+    };
+    let base = opening(b.as_mut(), seed);
+    if (1..=8).all(|k| opening(b.as_mut(), seed.wrapping_add(k)) == base) {
         report.problems.push(format!(
-            "seeds {seed} to {} all gave the same initial observation (is the seed used?)",
+            "seeds {seed} to {} all gave the same episode under the same actions (is the seed used?)",
             seed.wrapping_add(8)
         ));
     }

@@ -4,7 +4,7 @@
 
 use crate::classic::{CartPole, MountainCarContinuous, Pendulum};
 use crate::env::{Env, EnvError};
-use crate::minatar::{Breakout, MinAtar};
+use crate::minatar::{Asterix, Breakout, Freeway, MinAtar};
 use crate::wrappers::TimeLimit;
 
 /// What builds an env.
@@ -27,7 +27,9 @@ pub enum EnvKind {
 /// The MinAtar games.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MinAtarGame {
+    Asterix,
     Breakout,
+    Freeway,
 }
 
 /// A registered environment (Gymnasium's `EnvSpec`).
@@ -145,6 +147,30 @@ pub const ENV_SPECS: &[EnvSpec] = &[
         MinAtarGame::Breakout,
         false,
     ),
+    minatar(
+        "MinAtar/Asterix-v1",
+        "MinAtar/Asterix",
+        MinAtarGame::Asterix,
+        true,
+    ),
+    minatar(
+        "MinAtar/Asterix-v0",
+        "MinAtar/Asterix",
+        MinAtarGame::Asterix,
+        false,
+    ),
+    minatar(
+        "MinAtar/Freeway-v1",
+        "MinAtar/Freeway",
+        MinAtarGame::Freeway,
+        true,
+    ),
+    minatar(
+        "MinAtar/Freeway-v0",
+        "MinAtar/Freeway",
+        MinAtarGame::Freeway,
+        false,
+    ),
 ];
 
 /// Finds a registered env by id or short name (case-insensitive).
@@ -212,7 +238,9 @@ pub fn make_unwrapped(name: &str) -> Result<Box<dyn Env>, EnvError> {
             make_mujoco(spec)?
         }
         EnvKind::MinAtar { game, minimal } => match game {
+            MinAtarGame::Asterix => Box::new(MinAtar::new(Asterix::default(), minimal)),
             MinAtarGame::Breakout => Box::new(MinAtar::new(Breakout::default(), minimal)),
+            MinAtarGame::Freeway => Box::new(MinAtar::new(Freeway::default(), minimal)),
         },
     })
 }

@@ -9,9 +9,9 @@ use rac_envs::{make, make_unwrapped, DType, Env, Space};
 fn every_registered_env_passes_the_checker() {
     for spec in available() {
         let make_env = || make(spec.id);
-        // Enough random steps for several episodes of the short ones and one time-limit
-        // truncation of the 200-step Pendulum.
-        let report = check_env(&make_env, 7, 1200).unwrap_or_else(|e| panic!("{}: {e}", spec.id));
+        // Enough random steps for several episodes of the short ones, one time-limit
+        // truncation of the 200-step Pendulum and one 2501-frame MinAtar Freeway episode.
+        let report = check_env(&make_env, 7, 2600).unwrap_or_else(|e| panic!("{}: {e}", spec.id));
         assert!(
             report.problems.is_empty(),
             "{}: {:#?}",

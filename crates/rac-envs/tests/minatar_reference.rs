@@ -1,5 +1,6 @@
 //! MinAtar games against the `minatar` package 1.0.15 (tests/reference/minatar_stats.py):
-//! random-policy statistics over 1000 seeded episodes. Required: the mean return and the mean
+//! random-policy statistics over 1000 seeded episodes (500 for Freeway, whose episodes are
+//! 2501 frames). Required: the mean return and the mean
 //! length each agree within 3 combined standard errors (`|m1 - m2| <= 3 sqrt(se1^2 + se2^2)`).
 
 #[path = "../../../tests/support/reference_python.rs"]
@@ -10,8 +11,6 @@ use rand::{Rng, SeedableRng};
 use reference_python::{python_or_skip, repo_root};
 use serde::Deserialize;
 use std::process::Command;
-
-const EPISODES: usize = 1000;
 
 #[derive(Debug, Deserialize)]
 struct Stats {
@@ -28,14 +27,14 @@ fn mean_se(xs: &[f64]) -> (f64, f64) {
     (mean, (var / n).sqrt())
 }
 
-fn rac_stats(id: &str) -> Stats {
+fn rac_stats(id: &str, episodes: usize) -> Stats {
     let mut env = make(id).unwrap();
     let Space::Discrete { n } = *env.action_space() else {
         panic!("{id}: discrete actions expected")
     };
     let mut policy = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let (mut returns, mut lengths) = (Vec::new(), Vec::new());
-    for k in 0..EPISODES {
+    for k in 0..episodes {
         env.reset(Some(1_000 + k as u64));
         let (mut ret, mut len) = (0.0, 0.0);
         loop {
@@ -61,13 +60,13 @@ fn rac_stats(id: &str) -> Stats {
     }
 }
 
-fn compare(id: &str, package_game: &str, minimal: bool) {
+fn compare(id: &str, package_game: &str, minimal: bool, episodes: usize) {
     let Some(python) = python_or_skip(&format!("MinAtar reference {id}")) else {
         return;
     };
     let mut cmd = Command::new(python);
     cmd.arg(repo_root().join("tests/reference/minatar_stats.py"))
-        .args(["--game", package_game, "--episodes", &EPISODES.to_string()]);
+        .args(["--game", package_game, "--episodes", &episodes.to_string()]);
     if minimal {
         cmd.arg("--minimal");
     }
@@ -78,7 +77,7 @@ fn compare(id: &str, package_game: &str, minimal: bool) {
         String::from_utf8_lossy(&out.stderr)
     );
     let reference: Stats = serde_json::from_slice(&out.stdout).unwrap();
-    let ours = rac_stats(id);
+    let ours = rac_stats(id, episodes);
     eprintln!("{id}: rac {ours:?}\n{id}: minatar {reference:?}");
     let within =
         |a: f64, sa: f64, b: f64, sb: f64| (a - b).abs() <= 3.0 * (sa * sa + sb * sb).sqrt();
@@ -108,6 +107,18 @@ fn compare(id: &str, package_game: &str, minimal: bool) {
 
 #[test]
 fn breakout_matches_the_package() {
-    compare("MinAtar/Breakout-v0", "breakout", false);
-    compare("MinAtar/Breakout-v1", "breakout", true);
+    compare("MinAtar/Breakout-v0", "breakout", false, 1000);
+    compare("MinAtar/Breakout-v1", "breakout", true, 1000);
+}
+
+#[test]
+fn asterix_matches_the_package() {
+    compare("MinAtar/Asterix-v0", "asterix", false, 1000);
+    compare("MinAtar/Asterix-v1", "asterix", true, 1000);
+}
+
+#[test]
+fn freeway_matches_the_package() {
+    compare("MinAtar/Freeway-v0", "freeway", false, 500);
+    compare("MinAtar/Freeway-v1", "freeway", true, 500);
 }

@@ -9,9 +9,13 @@
 //! previous action is repeated; the previous action is kept across resets, as there) and
 //! difficulty ramping where the game has it.
 
+mod asterix;
 mod breakout;
+mod freeway;
 
+pub use asterix::Asterix;
 pub use breakout::Breakout;
+pub use freeway::Freeway;
 
 use crate::env::{discrete_action, Action, Env, EnvError, Info, Obs, Step};
 use crate::seeding::{EnvRng, Seeder};
