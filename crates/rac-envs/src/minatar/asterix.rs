@@ -204,8 +204,10 @@ mod tests {
 
     #[test]
     fn entities_move_every_move_speed_frames_and_leave_the_screen() {
-        let mut g = Asterix::default();
-        g.spawn_timer = 1000;
+        let mut g = Asterix {
+            spawn_timer: 1000,
+            ..Asterix::default()
+        };
         g.entities[0] = Some(Entity {
             x: 9,
             y: 1,
@@ -240,8 +242,10 @@ mod tests {
         let full = g.entities;
         g.spawn(&mut r);
         assert_eq!(g.entities, full, "no free row: no spawn");
-        let mut g = Asterix::default();
-        g.player_y = 1;
+        let mut g = Asterix {
+            player_y: 1,
+            ..Asterix::default()
+        };
         for _ in 0..(RAMP_INTERVAL + 2) {
             g.entities = [None; 8]; // keep the player safe
             g.act(NOOP, &mut r);
