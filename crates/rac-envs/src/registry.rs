@@ -4,7 +4,7 @@
 
 use crate::classic::{CartPole, MountainCarContinuous, Pendulum};
 use crate::env::{Env, EnvError};
-use crate::minatar::{Asterix, Breakout, Freeway, MinAtar};
+use crate::minatar::{Asterix, Breakout, Freeway, MinAtar, Seaquest, SpaceInvaders};
 use crate::wrappers::TimeLimit;
 
 /// What builds an env.
@@ -30,6 +30,8 @@ pub enum MinAtarGame {
     Asterix,
     Breakout,
     Freeway,
+    Seaquest,
+    SpaceInvaders,
 }
 
 /// A registered environment (Gymnasium's `EnvSpec`).
@@ -171,6 +173,30 @@ pub const ENV_SPECS: &[EnvSpec] = &[
         MinAtarGame::Freeway,
         false,
     ),
+    minatar(
+        "MinAtar/Seaquest-v1",
+        "MinAtar/Seaquest",
+        MinAtarGame::Seaquest,
+        true,
+    ),
+    minatar(
+        "MinAtar/Seaquest-v0",
+        "MinAtar/Seaquest",
+        MinAtarGame::Seaquest,
+        false,
+    ),
+    minatar(
+        "MinAtar/SpaceInvaders-v1",
+        "MinAtar/SpaceInvaders",
+        MinAtarGame::SpaceInvaders,
+        true,
+    ),
+    minatar(
+        "MinAtar/SpaceInvaders-v0",
+        "MinAtar/SpaceInvaders",
+        MinAtarGame::SpaceInvaders,
+        false,
+    ),
 ];
 
 /// Finds a registered env by id or short name (case-insensitive).
@@ -241,6 +267,8 @@ pub fn make_unwrapped(name: &str) -> Result<Box<dyn Env>, EnvError> {
             MinAtarGame::Asterix => Box::new(MinAtar::new(Asterix::default(), minimal)),
             MinAtarGame::Breakout => Box::new(MinAtar::new(Breakout::default(), minimal)),
             MinAtarGame::Freeway => Box::new(MinAtar::new(Freeway::default(), minimal)),
+            MinAtarGame::Seaquest => Box::new(MinAtar::new(Seaquest::default(), minimal)),
+            MinAtarGame::SpaceInvaders => Box::new(MinAtar::new(SpaceInvaders::default(), minimal)),
         },
     })
 }

@@ -122,3 +122,15 @@ fn freeway_matches_the_package() {
     compare("MinAtar/Freeway-v0", "freeway", false, 500);
     compare("MinAtar/Freeway-v1", "freeway", true, 500);
 }
+
+#[test]
+fn seaquest_matches_the_package() {
+    compare("MinAtar/Seaquest-v0", "seaquest", false, 1000);
+    compare("MinAtar/Seaquest-v1", "seaquest", true, 1000);
+}
+
+#[test]
+fn space_invaders_matches_the_package() {
+    compare("MinAtar/SpaceInvaders-v0", "space_invaders", false, 1000);
+    compare("MinAtar/SpaceInvaders-v1", "space_invaders", true, 1000);
+}

@@ -12,10 +12,14 @@
 mod asterix;
 mod breakout;
 mod freeway;
+mod seaquest;
+mod space_invaders;
 
 pub use asterix::Asterix;
 pub use breakout::Breakout;
 pub use freeway::Freeway;
+pub use seaquest::Seaquest;
+pub use space_invaders::SpaceInvaders;
 
 use crate::env::{discrete_action, Action, Env, EnvError, Info, Obs, Step};
 use crate::seeding::{EnvRng, Seeder};
