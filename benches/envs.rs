@@ -4,10 +4,11 @@
 //! Sampling the action is part of the timed loop, as `env.action_space.sample()` is in
 //! `tests/reference/bench_gym.py`, its Gymnasium counterpart (same loop, steps, repeats, JSON).
 //!
-//! Each env is warmed up, then a fixed number of steps (20k for MuJoCo, 200k for classic control)
+//! Each env is warmed up, then a fixed number of steps (20k for MuJoCo and MinAtar, 200k for
+//! classic control)
 //! is timed `--repeats` times; the table gives the median and the best rate.
 //!
-//! Run: `cargo bench -p rac-envs --bench envs -- [--json PATH] [--repeats N] [--quick]`
+//! Run: `cargo bench -p rac-envs --bench envs -- [--json PATH] [--repeats N] [--quick] [--only ID_PART]`
 //! (`--quick`: 10x fewer steps; unknown flags such as cargo's `--bench` are ignored). Relative
 //! paths are relative to the bench's cwd, which cargo sets to `crates/rac-envs`.
 //! `scripts/bench_envs.sh` runs both benches and prints the comparison.
@@ -27,6 +28,8 @@ struct Args {
     json: Option<PathBuf>,
     repeats: usize,
     quick: bool,
+    /// Only envs whose id contains this.
+    only: Option<String>,
 }
 
 fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
@@ -34,6 +37,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
         json: None,
         repeats: 5,
         quick: false,
+        only: None,
     };
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -50,15 +54,21 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
                 };
             }
             "--quick" => parsed.quick = true,
+            "--only" => parsed.only = Some(args.next().ok_or("--only needs a part of an env id")?),
             _ => {} // cargo's `--bench`, filters, ...
         }
     }
     Ok(parsed)
 }
 
-/// Timed steps per repeat: ~1-2 s per env in a release build.
+/// Timed steps per repeat: ~1-2 s per env in a release build (MinAtar: as many as the Python
+/// side can time in a few seconds).
 fn steps_for(spec: &EnvSpec, quick: bool) -> usize {
-    let steps = if spec.needs_mujoco { 20_000 } else { 200_000 };
+    let steps = if spec.needs_mujoco || spec.id.starts_with("MinAtar/") {
+        20_000
+    } else {
+        200_000
+    };
     if quick {
         steps / 10
     } else {
@@ -144,7 +154,8 @@ fn run() -> Result<(), String> {
         "env", "steps", "median step/s", "best step/s"
     );
     let mut results = Vec::new();
-    for spec in available() {
+    for spec in available().filter(|s| args.only.as_ref().is_none_or(|o| s.id.contains(o.as_str())))
+    {
         let r = bench_env(spec, steps_for(spec, args.quick), args.repeats)?;
         println!(
             "{:<26} {:>8} {:>14.0} {:>14.0}",

@@ -3,8 +3,8 @@ gym.make(id) builds them, under env.action_space.sample() actions (seeded), rese
 an episode is terminated or truncated. Sampling the action is part of the timed loop. It is the
 same loop, step counts, repeats and JSON format as rac's `benches/envs.rs`:
 
-  each env is warmed up (a tenth of the steps), then 20k steps (MuJoCo) or 200k steps (classic
-  control) are timed --repeats times (default 5); --quick takes 10x fewer steps.
+  each env is warmed up (a tenth of the steps), then 20k steps (MuJoCo, MinAtar) or 200k steps
+  (classic control) are timed --repeats times (default 5); --quick takes 10x fewer steps.
   JSON: [{"env", "steps_per_s_median", "steps_per_s_best", "repeats", "steps"}]
 
 usage: .venv/bin/python tests/reference/bench_gym.py [--json PATH] [--repeats N] [--quick]
@@ -22,6 +22,9 @@ import gymnasium as gym
 SEED = 0
 MUJOCO = ["Hopper-v5", "Walker2d-v5", "HalfCheetah-v5", "Ant-v5"]
 CLASSIC = ["Pendulum-v1", "CartPole-v1", "MountainCarContinuous-v0"]
+# The minatar package's own Gymnasium registration (MinAtar/<Game>-v0: 6 actions, -v1: minimal).
+MINATAR = [f"MinAtar/{g}-v{v}" for g in ["Breakout", "Asterix", "Freeway", "Seaquest", "SpaceInvaders"]
+           for v in (1, 0)]
 
 
 def bench_env(env_id, steps, repeats):
@@ -66,8 +69,12 @@ def main():
     print(f"Gymnasium {gym.__version__} env bench: {args.repeats} repeat(s){', quick' if args.quick else ''}")
     print(f"{'env':<26} {'steps':>8} {'median step/s':>14} {'best step/s':>14}")
     results = []
-    for env_id in MUJOCO + CLASSIC:
-        steps = 20_000 if env_id in MUJOCO else 200_000
+    import logging
+    logging.disable(logging.WARNING)  # minatar: "Cannot import matplotlib" (not needed)
+    from minatar.gym import register_envs
+    register_envs()
+    for env_id in MUJOCO + CLASSIC + MINATAR:
+        steps = 200_000 if env_id in CLASSIC else 20_000
         r = bench_env(env_id, steps // 10 if args.quick else steps, args.repeats)
         print(f"{r['env']:<26} {r['steps']:>8} {r['steps_per_s_median']:>14.0f} {r['steps_per_s_best']:>14.0f}")
         results.append(r)

@@ -42,33 +42,34 @@ pub mod actions {
 /// The package's default sticky-action probability.
 pub const STICKY_ACTION_PROB: f64 = 0.1;
 
-/// A `10 x 10 x C` boolean grid, row-major `(row, column, channel)` (NumPy's layout).
+/// A `10 x 10 x C` boolean grid, row-major `(row, column, channel)` (NumPy's layout), stored
+/// as the observation vector itself (0.0 / 1.0), so that drawing a frame is one allocation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
     channels: usize,
-    cells: Vec<bool>,
+    cells: Obs,
 }
 
 impl Grid {
     pub fn new(channels: usize) -> Self {
         Grid {
             channels,
-            cells: vec![false; SIZE * SIZE * channels],
+            cells: vec![0.0; SIZE * SIZE * channels],
         }
     }
 
     /// Sets cell `(row, col)` of `channel`.
     pub fn set(&mut self, row: usize, col: usize, channel: usize) {
-        self.cells[(row * SIZE + col) * self.channels + channel] = true;
+        self.cells[(row * SIZE + col) * self.channels + channel] = 1.0;
     }
 
     pub fn get(&self, row: usize, col: usize, channel: usize) -> bool {
-        self.cells[(row * SIZE + col) * self.channels + channel]
+        self.cells[(row * SIZE + col) * self.channels + channel] != 0.0
     }
 
-    /// The grid as the observation vector (0.0 / 1.0).
-    pub fn to_obs(&self) -> Obs {
-        self.cells.iter().map(|&b| f64::from(u8::from(b))).collect()
+    /// The grid as the observation vector.
+    pub fn into_obs(self) -> Obs {
+        self.cells
     }
 }
 
@@ -147,7 +148,7 @@ impl<G: Game> MinAtar<G> {
     pub fn obs(&self) -> Obs {
         let mut grid = Grid::new(G::CHANNELS);
         self.game.draw(&mut grid);
-        grid.to_obs()
+        grid.into_obs()
     }
 }
 
