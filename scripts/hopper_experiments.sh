@@ -30,4 +30,4 @@ done | xargs -P "$JOBS" -L 1 bash -c '
   '"$BIN"' "${args[@]}" --total-steps '"$STEPS"' > "$dir.log" 2>&1 || { echo "$dir failed: see $dir.log"; exit 1; }
   echo "$dir: $(tail -n 1 "$dir/eval.csv")"
 '
-"$BIN" plot "$OUT"
+"$BIN" plot "$OUT" --min-steps "$STEPS"

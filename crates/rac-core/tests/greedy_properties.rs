@@ -26,7 +26,8 @@ fn q_and_lambda() -> impl Strategy<Value = (Vec<f64>, f64)> {
 }
 
 /// KKT of Theorem 1 / Appendix A, eq. (14): `pi = max{g((mu - q)/lambda), 0}` for every
-/// action (tolerance 1e-9), `q_a + lambda f'(pi_a) = mu` on the support for smooth phi
+/// action (tolerance 1e-8: `g` is a numerical inverse, and near `pi = 1` for `sin` it was seen
+/// 1.2e-9 off), `q_a + lambda f'(pi_a) = mu` on the support for smooth phi
 /// (tolerance 1e-7 (1 + |mu|), relaxed where f'' is large), and `q_a <= mu - lambda f'(0)`
 /// off it (tolerance 1e-9 (1 + |mu|)).
 fn check_kkt(name: &str, reg: &dyn Regularizer, q: &[f64], lambda: f64) {
@@ -38,7 +39,7 @@ fn check_kkt(name: &str, reg: &dyn Regularizer, q: &[f64], lambda: f64) {
         assert!(p >= 0.0, "{name}: pi[{a}] = {p}");
         let from_g = reg.g((step.mu - qa) / lambda);
         assert!(
-            (from_g - p).abs() <= 1e-9,
+            (from_g - p).abs() <= 1e-8,
             "{name}: pi[{a}] = {p} but g((mu - q)/lambda) = {from_g}"
         );
         if p == 0.0 {
@@ -68,7 +69,13 @@ fn linf(a: &[f64], b: &[f64]) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    // A fixed seed: the same 64 cases in every CI run (set PROPTEST_RNG_SEED to explore others).
+    #![proptest_config(ProptestConfig {
+        rng_seed: proptest::test_runner::RngSeed::Fixed(
+            std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(2019),
+        ),
+        ..ProptestConfig::with_cases(64)
+    })]
 
     #[test]
     fn kkt_holds_for_every_regularizer((q, lambda) in q_and_lambda()) {

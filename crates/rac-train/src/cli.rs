@@ -144,6 +144,9 @@ pub enum Command {
         /// Trailing moving average over this many evaluations before averaging seeds [1].
         #[arg(long, default_value_t = 1)]
         smooth: usize,
+        /// Leave out runs whose last evaluation is before this step (unfinished runs) [0].
+        #[arg(long, default_value_t = 0)]
+        min_steps: usize,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -351,7 +354,8 @@ pub fn run(cli: Cli) -> Result<()> {
             runs_dir,
             out,
             smooth,
-        } => crate::report::plot(&runs_dir, out.as_deref(), smooth),
+            min_steps,
+        } => crate::report::plot(&runs_dir, out.as_deref(), smooth, min_steps),
         Command::Envs { json, command } => match command {
             None => crate::envs::list(json),
             Some(EnvsCommand::Random {

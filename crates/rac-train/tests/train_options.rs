@@ -164,6 +164,14 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     assert_eq!(&png[..4], b"\x89PNG");
     let svg = std::fs::read_to_string(root.join("curves.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("tsallis lambda=0.1"));
+    // --min-steps leaves out runs that stopped early.
+    let out = rac(&["plot", root.to_str().unwrap(), "--min-steps", "3000"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("left out (evaluated up to step 2000") && err.contains("2 left out"),
+        "{err}"
+    );
     let empty = fresh_dir("options_plot_empty");
     std::fs::create_dir_all(&empty).unwrap();
     let out = rac(&["plot", empty.to_str().unwrap()]);

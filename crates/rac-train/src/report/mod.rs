@@ -13,13 +13,27 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// Writes `curves.png`, `curves.svg` and `summary.md` into `out` (default: `runs_dir`) and prints
-/// the table.
-pub fn plot(runs_dir: &Path, out: Option<&Path>, smooth: usize) -> Result<()> {
-    let runs = runs::find_runs(runs_dir)?;
+/// the table. Runs whose last evaluation is before `min_steps` (unfinished ones) are left out
+/// and named on stderr.
+pub fn plot(runs_dir: &Path, out: Option<&Path>, smooth: usize, min_steps: usize) -> Result<()> {
+    let (runs, unfinished): (Vec<_>, Vec<_>) = runs::find_runs(runs_dir)?
+        .into_iter()
+        .partition(|r| r.eval.last().is_some_and(|e| e.0 >= min_steps));
+    for r in &unfinished {
+        eprintln!(
+            "left out (evaluated up to step {} < --min-steps {min_steps}): {} {} lambda={} seed {}",
+            r.eval.last().map_or(0, |e| e.0),
+            r.config.env,
+            r.config.reg,
+            r.lambda_label(),
+            r.config.seed
+        );
+    }
     if runs.is_empty() {
         bail!(
-            "no runs under {} (a run directory holds config.json and eval.csv; pass the --run-dir parent)",
-            runs_dir.display()
+            "no runs under {} (a run directory holds config.json and eval.csv; pass the --run-dir parent; {} left out by --min-steps)",
+            runs_dir.display(),
+            unfinished.len()
         );
     }
     let out = out.unwrap_or(runs_dir);
