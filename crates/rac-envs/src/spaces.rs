@@ -154,7 +154,9 @@ impl Space {
                 let num = |x: f64| match b.dtype {
                     DType::Float32 => format!("{}", x as f32),
                     DType::Float64 => format!("{x}"),
-                    DType::Bool => format!("{}", x != 0.0).replace('t', "T").replace('f', "F"),
+                    // NumPy's repr of a bool box: Box(False, True, ...).
+                    DType::Bool if x != 0.0 => "True".to_string(),
+                    DType::Bool => "False".to_string(),
                 };
                 let bound = |v: &[f64]| {
                     if v.windows(2).all(|w| w[0] == w[1]) {
