@@ -2,17 +2,20 @@
 //! a critic step on `L_Q = sum_i E[(Q_i(s, a) - y)^2]`, an actor step on
 //! `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]`, then Polyak averaging of the target critics.
 //! The learner lives on an autodiff device; target critics and acting use `valid()` copies.
+//! The parts both learners share (the optimizers, the order of an update) are in [`crate::rac`].
 
 use crate::actor::TanhGaussianActor;
 use crate::critic::TwinQ;
 use crate::losses::{actor_loss, critic_loss, critic_target};
-use crate::polyak::polyak_update;
-use crate::temperature::{LambdaSetting, Temperature};
+use crate::rac::{finite, ActorHalf, CriticHalf, Rac};
+use crate::temperature::LambdaSetting;
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor};
+use burn::optim::GradientsParams;
+use burn::tensor::{Device, Distribution, Tensor};
 use rac_core::{RegularizerExt, SharedRegularizer};
 use serde::{Deserialize, Serialize};
+
+pub use crate::rac::NonFinite;
 
 /// Hyperparameters of the learner (SAC's published defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -43,13 +46,6 @@ impl Default for RacConfig {
             adam_eps: 1e-8,
             target_update_interval: 1,
         }
-    }
-}
-
-impl RacConfig {
-    /// Adam with this config's epsilon (Burn's default is 1e-5).
-    pub(crate) fn adam(&self) -> ModuleOptimizer {
-        AdamConfig::new().with_epsilon(self.adam_eps as f32).init()
     }
 }
 
@@ -88,14 +84,6 @@ pub struct UpdateMetrics {
     pub lambda: f64,
 }
 
-/// A loss or value that is not finite: training must stop.
-#[derive(Debug, thiserror::Error)]
-#[error("{what} is not finite ({value}); the last finite parameters are kept")]
-pub struct NonFinite {
-    pub what: &'static str,
-    pub value: f64,
-}
-
 /// The first value of a tensor as `f64` (NaN if it cannot be read).
 pub(crate) fn scalar(t: Tensor<1>) -> f64 {
     t.into_data()
@@ -106,29 +94,8 @@ pub(crate) fn scalar(t: Tensor<1>) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// `value`, or the error naming `what` if it is not finite.
-pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(NonFinite { what, value })
-    }
-}
-
 /// The continuous-action RAC learner.
-pub struct ContinuousRac {
-    pub actor: TanhGaussianActor,
-    pub critic: TwinQ,
-    pub critic_target: TwinQ,
-    actor_opt: ModuleOptimizer,
-    critic_opt: ModuleOptimizer,
-    pub reg: SharedRegularizer,
-    /// Lambda, fixed or learned.
-    pub temperature: Temperature,
-    pub config: RacConfig,
-    /// Updates done (restored from the loop state on resume).
-    pub updates: UpdateCounter,
-}
+pub type ContinuousRac = Rac<TanhGaussianActor, TwinQ>;
 
 impl ContinuousRac {
     /// Builds the networks on `device` (an autodiff device, e.g. `Device::flex().autodiff()`).
@@ -140,77 +107,68 @@ impl ContinuousRac {
         config: RacConfig,
         device: &Device,
     ) -> Self {
-        let temperature = Temperature::new(lambda.into(), device);
         let actor = TanhGaussianActor::new(obs_dim, act_dim, &config.hidden, device);
         let critic = TwinQ::new(obs_dim, act_dim, &config.hidden, device);
-        let critic_target = critic.valid();
-        ContinuousRac {
-            actor,
-            critic,
-            critic_target,
-            actor_opt: config.adam(),
-            critic_opt: config.adam(),
-            reg,
-            temperature,
-            config,
-            updates: UpdateCounter::default(),
-        }
+        Rac::assemble(actor, critic, reg, lambda.into(), config, device)
     }
 
     /// One gradient step of the critics and the actor, then the target update and, if lambda is
-    /// learned, its step.
-    /// On a non-finite loss nothing is changed and the error says which loss.
+    /// learned, its step (see [`crate::rac`]). On a non-finite loss nothing is changed and the
+    /// error says which loss.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda, lr) = (self.config.gamma, self.temperature.value(), self.config.lr);
-        // Critic target from the target critics and a fresh a' ~ pi(.|s') (no gradients).
-        let actor_now = self.actor.valid();
-        let next_obs = batch.next_obs.clone().inner();
-        let next = actor_now.sample(next_obs.clone());
-        let next_q_min = self.critic_target.min_q(next_obs, next.action);
-        let y = critic_target(
-            batch.reward.clone().inner(),
-            batch.terminated.clone().inner(),
-            next_q_min,
-            next.log_prob,
-            self.reg.as_ref(),
-            lambda,
-            gamma,
-        );
-        let (q1, q2) = self.critic.forward(batch.obs.clone(), batch.action.clone());
-        let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
-        let loss_q = critic_loss(q1, q2, y.autodiff());
-        let critic_loss_value = finite("critic loss", scalar(loss_q.clone().inner()))?;
-
-        // Actor loss through the current critics as constants.
-        let sample = self.actor.sample(batch.obs.clone());
-        let q_min = self
-            .critic
-            .valid()
-            .min_q(batch.obs.clone().inner(), sample.action.clone());
-        let h_phi = scalar(
-            self.reg
-                .phi_from_log_prob_t(sample.log_prob.clone().inner())
-                .mean(),
-        );
-        let loss_pi = actor_loss(sample.log_prob, q_min, self.reg.as_ref(), lambda);
-        let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
-
-        let grads = GradientsParams::from_grads(loss_q.backward(), &self.critic);
-        self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
-        let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
-        self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
-        if self.updates.tick(self.config.target_update_interval) {
-            self.critic_target =
-                polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
-        }
-        self.temperature.update(h_phi, lr);
-        Ok(UpdateMetrics {
-            critic_loss: critic_loss_value,
-            actor_loss: actor_loss_value,
-            q_mean,
-            lambda,
-        })
+        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let reg = self.reg.clone();
+        let reg = reg.as_ref();
+        // The noise of both samples is drawn here, in a fixed order, so that a seed gives the
+        // same run although the two halves run on two threads.
+        let [b, act_dim] = batch.action.dims();
+        let plain = batch.obs.device().inner();
+        let normal = || Tensor::random([b, act_dim], Distribution::Normal(0.0, 1.0), &plain);
+        let (eps_next, eps_pi) = (normal(), normal());
+        let critic_half = |critic: &TwinQ, target: &TwinQ, actor: &TanhGaussianActor| {
+            // Critic target from the target critics and a fresh a' ~ pi(.|s') (no gradients).
+            let next_obs = batch.next_obs.clone().inner();
+            let next = actor.valid().sample_with(next_obs.clone(), eps_next);
+            let y = critic_target(
+                batch.reward.clone().inner(),
+                batch.terminated.clone().inner(),
+                target.min_q(next_obs, next.action),
+                next.log_prob,
+                reg,
+                lambda,
+                gamma,
+            );
+            let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
+            let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
+            let loss_q = critic_loss(q1, q2, y.autodiff());
+            let loss = finite("critic loss", scalar(loss_q.clone().inner()))?;
+            let grads = GradientsParams::from_grads(loss_q.backward(), critic);
+            Ok(CriticHalf {
+                grads,
+                loss,
+                q_mean,
+            })
+        };
+        let actor_half = |actor: &TanhGaussianActor, critic: &TwinQ| {
+            // Actor loss through the current critics as constants.
+            let sample = actor.sample_with(batch.obs.clone(), eps_pi.autodiff());
+            let q_min = critic
+                .valid()
+                .min_q(batch.obs.clone().inner(), sample.action.clone());
+            let h_phi = scalar(
+                reg.phi_from_log_prob_t(sample.log_prob.clone().inner())
+                    .mean(),
+            );
+            let loss_pi = actor_loss(sample.log_prob, q_min, reg, lambda);
+            let loss = finite("actor loss", scalar(loss_pi.clone().inner()))?;
+            let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
+            Ok(ActorHalf {
+                grads,
+                loss,
+                h_phi,
+                sparsity: None,
+            })
+        };
+        self.update_with(critic_half, actor_half).map(|(m, _)| m)
     }
 }
-
-crate::checkpoint::impl_learner_checkpoint!(ContinuousRac);

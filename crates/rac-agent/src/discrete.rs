@@ -2,13 +2,13 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::continuous::{finite, scalar, NonFinite, RacConfig, UpdateCounter, UpdateMetrics};
+use crate::continuous::{scalar, NonFinite, RacConfig, UpdateMetrics};
 use crate::encoder::Network;
 use crate::losses::critic_loss;
-use crate::polyak::polyak_update;
-use crate::temperature::{LambdaSetting, Temperature};
+use crate::rac::{finite, ActorHalf, CriticHalf, Rac};
+use crate::temperature::LambdaSetting;
 use burn::module::Module;
-use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::optim::GradientsParams;
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Int, Tensor};
 use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
@@ -169,19 +169,7 @@ pub struct DiscreteBatch {
 }
 
 /// The discrete-action RAC learner.
-pub struct DiscreteRac {
-    pub actor: DiscreteActor,
-    pub critic: DiscreteTwinQ,
-    pub critic_target: DiscreteTwinQ,
-    actor_opt: ModuleOptimizer,
-    critic_opt: ModuleOptimizer,
-    pub reg: SharedRegularizer,
-    /// Lambda, fixed or learned.
-    pub temperature: Temperature,
-    pub config: RacConfig,
-    /// Updates done (restored from the loop state on resume).
-    pub updates: UpdateCounter,
-}
+pub type DiscreteRac = Rac<DiscreteActor, DiscreteTwinQ>;
 
 impl DiscreteRac {
     /// The head is a softmax for regularizers that cannot be sparse (shannon, mix), the paper's
@@ -195,7 +183,6 @@ impl DiscreteRac {
         config: RacConfig,
         device: &Device,
     ) -> Self {
-        let temperature = Temperature::new(lambda.into(), device);
         let actor = DiscreteActor::new(
             obs_shape,
             n_actions,
@@ -204,77 +191,63 @@ impl DiscreteRac {
             device,
         );
         let critic = DiscreteTwinQ::new(obs_shape, n_actions, &config.hidden, device);
-        let critic_target = critic.valid();
-        DiscreteRac {
-            actor,
-            critic,
-            critic_target,
-            actor_opt: config.adam(),
-            critic_opt: config.adam(),
-            reg,
-            temperature,
-            config,
-            updates: UpdateCounter::default(),
-        }
+        Rac::assemble(actor, critic, reg, lambda.into(), config, device)
     }
 
     /// One gradient step of the critics and the actor, then the target update. Also reports the
     /// policy's sparsity on the batch (`UpdateMetrics` has no field for it: returned beside).
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<(UpdateMetrics, f64), NonFinite> {
-        let (gamma, lambda, lr) = (self.config.gamma, self.temperature.value(), self.config.lr);
-        let next_obs = batch.next_obs.clone().inner();
-        let next_probs = self.actor.valid().probs(next_obs.clone());
-        let next_q_min = self.critic_target.min_q(next_obs);
-        let y = discrete_critic_target(
-            batch.reward.clone().inner(),
-            batch.terminated.clone().inner(),
-            next_probs,
-            next_q_min,
-            self.reg.as_ref(),
-            lambda,
-            gamma,
-        );
-        let (q1_all, q2_all) = self.critic.forward(batch.obs.clone());
-        let [b] = batch.action.dims();
-        let idx = batch.action.clone().reshape([b as i32, 1]);
-        let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
-        let q2 = q2_all.gather(1, idx).squeeze_dim(1);
-        let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
-        let loss_q = critic_loss(q1, q2, y.autodiff());
-        let critic_loss_value = finite("critic loss", scalar(loss_q.clone().inner()))?;
-
-        let probs = self.actor.probs(batch.obs.clone());
-        let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
-        let q_min = self.critic.valid().min_q(batch.obs.clone().inner());
-        let h_phi = scalar(
-            self.reg
-                .f_t(probs.clone().inner())
-                .sum_dim(1)
-                .squeeze_dim::<1>(1)
-                .mean(),
-        );
-        let loss_pi = discrete_actor_loss(probs, q_min, self.reg.as_ref(), lambda);
-        let actor_loss_value = finite("actor loss", scalar(loss_pi.clone().inner()))?;
-
-        let grads = GradientsParams::from_grads(loss_q.backward(), &self.critic);
-        self.critic = self.critic_opt.step(lr, self.critic.clone(), grads);
-        let grads = GradientsParams::from_grads(loss_pi.backward(), &self.actor);
-        self.actor = self.actor_opt.step(lr, self.actor.clone(), grads);
-        if self.updates.tick(self.config.target_update_interval) {
-            self.critic_target =
-                polyak_update(self.critic_target.clone(), &self.critic, self.config.tau);
-        }
-        self.temperature.update(h_phi, lr);
-        Ok((
-            UpdateMetrics {
-                critic_loss: critic_loss_value,
-                actor_loss: actor_loss_value,
-                q_mean,
-                lambda,
-            },
-            sparsity,
-        ))
+        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let reg = self.reg.clone();
+        let reg = reg.as_ref();
+        let critic_half =
+            |critic: &DiscreteTwinQ, target: &DiscreteTwinQ, actor: &DiscreteActor| {
+                let next_obs = batch.next_obs.clone().inner();
+                let y = discrete_critic_target(
+                    batch.reward.clone().inner(),
+                    batch.terminated.clone().inner(),
+                    actor.valid().probs(next_obs.clone()),
+                    target.min_q(next_obs),
+                    reg,
+                    lambda,
+                    gamma,
+                );
+                let (q1_all, q2_all) = critic.forward(batch.obs.clone());
+                let [b] = batch.action.dims();
+                let idx = batch.action.clone().reshape([b as i32, 1]);
+                let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
+                let q2 = q2_all.gather(1, idx).squeeze_dim(1);
+                let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
+                let loss_q = critic_loss(q1, q2, y.autodiff());
+                let loss = finite("critic loss", scalar(loss_q.clone().inner()))?;
+                let grads = GradientsParams::from_grads(loss_q.backward(), critic);
+                Ok(CriticHalf {
+                    grads,
+                    loss,
+                    q_mean,
+                })
+            };
+        let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
+            let probs = actor.probs(batch.obs.clone());
+            let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
+            let q_min = critic.valid().min_q(batch.obs.clone().inner());
+            let h_phi = scalar(
+                reg.f_t(probs.clone().inner())
+                    .sum_dim(1)
+                    .squeeze_dim::<1>(1)
+                    .mean(),
+            );
+            let loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
+            let loss = finite("actor loss", scalar(loss_pi.clone().inner()))?;
+            let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
+            Ok(ActorHalf {
+                grads,
+                loss,
+                h_phi,
+                sparsity: Some(sparsity),
+            })
+        };
+        let (metrics, sparsity) = self.update_with(critic_half, actor_half)?;
+        Ok((metrics, sparsity.unwrap_or(0.0)))
     }
 }
-
-crate::checkpoint::impl_learner_checkpoint!(DiscreteRac);

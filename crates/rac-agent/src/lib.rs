@@ -6,11 +6,15 @@
 //! - [`critic`]: twin Q networks (the caller takes the min).
 //! - [`losses`]: the critic target and the two losses as pure functions of tensors.
 //! - [`polyak`]: Polyak averaging of target networks.
+//! - [`adam`]: Adam fused into one host pass per parameter.
 //!
+//! - [`rac`]: what both learners share (state, the order of an update), [`threads`]: its two
+//!   halves side by side.
 //! - [`continuous`] and [`discrete`]: the learners (Algorithm 1), [`temperature`]: lambda,
 //!   fixed or learned, [`checkpoint`]: saving and loading their state.
 
 pub mod actor;
+pub mod adam;
 pub mod checkpoint;
 pub mod continuous;
 pub mod critic;
@@ -19,4 +23,6 @@ pub mod encoder;
 pub mod losses;
 pub mod mlp;
 pub mod polyak;
+pub mod rac;
 pub mod temperature;
+pub mod threads;

@@ -11,8 +11,10 @@
 //! `kappa * phi(1/|A|)`, a fraction of the largest possible `H_phi` (uniform policy; the proof
 //! of Theorem 4), which is `kappa * log|A|` for shannon.
 
+use crate::adam::{AdamConstants, FusedAdam};
+use crate::continuous::scalar;
 use burn::module::{Module, Param};
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
 use rac_core::Regularizer;
 use serde::{Deserialize, Serialize};
@@ -42,7 +44,7 @@ impl From<f64> for LambdaSetting {
 
 /// Lambda and, when learned, its parameter and optimizer.
 pub struct Temperature {
-    learned: Option<(LogLambda, ModuleOptimizer, f64)>,
+    learned: Option<(LogLambda, FusedAdam, f64)>,
     value: f64,
 }
 
@@ -55,8 +57,11 @@ impl Temperature {
             },
             LambdaSetting::Auto { init, target } => {
                 let value = Param::from_tensor(Tensor::from_floats([init.ln() as f32], device));
+                let log_lambda = LogLambda { value };
+                // SAC's temperature Adam: PyTorch's defaults (eps 1e-8).
+                let opt = FusedAdam::new(&log_lambda, AdamConstants::new(1e-8));
                 Temperature {
-                    learned: Some((LogLambda { value }, AdamConfig::new().init(), target)),
+                    learned: Some((log_lambda, opt, target)),
                     value: init,
                 }
             }
@@ -78,7 +83,7 @@ impl Temperature {
         })?;
         if let Some((param, opt, _)) = &self.learned {
             crate::checkpoint::save_module(param, dir, "log_lambda")?;
-            crate::checkpoint::save_optimizer(opt, dir, "lambda_opt")?;
+            opt.save(dir, "lambda_opt")?;
         }
         Ok(())
     }
@@ -91,17 +96,8 @@ impl Temperature {
         if let Some((param, opt, target)) = self.learned.take() {
             let param = crate::checkpoint::load_module(param, dir, "log_lambda")?;
             let mut opt = opt;
-            crate::checkpoint::load_optimizer(&mut opt, dir, "lambda_opt")?;
-            self.value = param
-                .value
-                .val()
-                .exp()
-                .into_data()
-                .convert::<f64>()
-                .try_to_vec::<f64>()
-                .ok()
-                .and_then(|v| v.first().copied())
-                .unwrap_or(self.value);
+            opt.load(dir, "lambda_opt")?;
+            self.value = finite_or(scalar(param.value.val().exp()), self.value);
             self.learned = Some((param, opt, target));
         }
         Ok(self)
@@ -126,16 +122,7 @@ impl Temperature {
         let loss = lambda.mul_scalar(h_phi - *target).sum();
         let grads = GradientsParams::from_grads(loss.backward(), &*param);
         let updated = opt.step(lr, param.clone(), grads);
-        self.value = updated
-            .value
-            .val()
-            .exp()
-            .into_data()
-            .convert::<f64>()
-            .try_to_vec::<f64>()
-            .ok()
-            .and_then(|v| v.first().copied())
-            .unwrap_or(self.value);
+        self.value = finite_or(scalar(updated.value.val().exp()), self.value);
         *param = updated;
     }
 }
@@ -162,13 +149,16 @@ pub fn continuous_target(reg: &dyn Regularizer, act_dim: usize) -> f64 {
         .collect();
     let dev = Device::flex();
     let phi = reg.phi_from_log_prob(Tensor::from_floats(log_p.as_slice(), &dev));
-    phi.mean()
-        .into_data()
-        .convert::<f64>()
-        .try_to_vec::<f64>()
-        .ok()
-        .and_then(|v| v.first().copied())
-        .unwrap_or(f64::NAN)
+    scalar(phi.mean())
+}
+
+/// `value` unless it is NaN (a value that cannot be read back), else `fallback`.
+fn finite_or(value: f64, fallback: f64) -> f64 {
+    if value.is_nan() {
+        fallback
+    } else {
+        value
+    }
 }
 
 /// The discrete target `kappa * phi(1/|A|)`: a fraction of the largest `H_phi` (the uniform

@@ -148,6 +148,25 @@ pub enum Command {
         #[arg(long, default_value_t = 0)]
         min_steps: usize,
     },
+    /// A grid of training runs from a sweep file (see configs/sweep-*.toml): local parallel
+    /// jobs, resumable (finished runs skipped, killed ones resumed), or a Slurm job array.
+    Sweep {
+        /// The sweep file (out, base, [run], [grid]).
+        #[arg(long)]
+        config: PathBuf,
+        /// Runs at a time (local), or the array's concurrency limit (--emit slurm) [1].
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Write a job script (OUT/sweep.slurm) instead of running.
+        #[arg(long, value_enum, conflicts_with_all = ["index", "list"])]
+        emit: Option<Emit>,
+        /// Run only grid point I (0-based, as --list numbers them) in this process.
+        #[arg(long, conflicts_with = "list")]
+        index: Option<usize>,
+        /// List the runs and their status; run nothing.
+        #[arg(long)]
+        list: bool,
+    },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
         /// Print the list as JSON lines.
@@ -156,6 +175,13 @@ pub enum Command {
         #[command(subcommand)]
         command: Option<EnvsCommand>,
     },
+}
+
+/// What `sweep --emit` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Emit {
+    /// A Slurm job-array script.
+    Slurm,
 }
 
 #[derive(Debug, Subcommand)]
@@ -356,6 +382,34 @@ pub fn run(cli: Cli) -> Result<()> {
             smooth,
             min_steps,
         } => crate::report::plot(&runs_dir, out.as_deref(), smooth, min_steps),
+        Command::Sweep {
+            config,
+            jobs,
+            emit,
+            index,
+            list,
+        } => {
+            let sweep = crate::sweep::Sweep::load(&config)?;
+            if list {
+                for (i, p) in sweep.points.iter().enumerate() {
+                    println!("{i}\t{:?}\t{}", p.status(), p.dir.display());
+                }
+                Ok(())
+            } else if let Some(Emit::Slurm) = emit {
+                let path = crate::sweep::emit_slurm(&sweep, jobs)?;
+                println!(
+                    "wrote {} ({} runs): sbatch {}",
+                    path.display(),
+                    sweep.points.len(),
+                    path.display()
+                );
+                Ok(())
+            } else if let Some(i) = index {
+                crate::sweep::run_one(&sweep, i)
+            } else {
+                crate::sweep::run_local(&sweep, jobs)
+            }
+        }
         Command::Envs { json, command } => match command {
             None => crate::envs::list(json),
             Some(EnvsCommand::Random {

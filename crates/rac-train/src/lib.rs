@@ -3,12 +3,14 @@
 //!
 //! The command line: the tabular tools (`rac-train tabular greedy|solve|figures`), the env tools
 //! (`rac-train envs [random|rollout]`), training (`--env Hopper --reg tsallis --lambda 0.1`,
-//! see [`train`]), `rac-train eval --checkpoint DIR` and `rac-train plot RUNS_DIR`.
+//! see [`train`]), `rac-train eval --checkpoint DIR`, `rac-train sweep --config FILE` and `rac-train plot
+//! RUNS_DIR`.
 
 pub mod chart;
 pub mod cli;
 pub mod envs;
 pub mod report;
 pub mod stats;
+pub mod sweep;
 pub mod tabular;
 pub mod train;

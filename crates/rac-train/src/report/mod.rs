@@ -1,8 +1,11 @@
 //! `rac-train plot RUNS_DIR`: learning curves (mean over seeds, one standard deviation shaded)
-//! per env, and a markdown table of the runs (final return, mean return over training, steps/s),
-//! from the `config.json` and `eval.csv` of every run directory under `RUNS_DIR`.
+//! per env, a lambda-sensitivity plot (final return vs lambda per regularizer, when several
+//! lambdas were run), and markdown tables: per run setting (final return, area under the curve
+//! as the mean return over training, steps/s) and the best lambda per regularizer; from the
+//! `config.json` and `eval.csv` of every run directory under `RUNS_DIR`.
 
 mod group;
+mod lambda;
 mod runs;
 
 use crate::chart::{draw, Panel, Series};
@@ -68,12 +71,21 @@ pub fn plot(runs_dir: &Path, out: Option<&Path>, smooth: usize, min_steps: usize
     for ext in ["png", "svg"] {
         draw(&out.join(format!("curves.{ext}")), &title, &panels, 2)?;
     }
-    let table = table(&groups);
+    let mut wrote = vec!["curves.png", "curves.svg"];
+    if let Some(panels) = lambda::panels(&groups) {
+        let title = format!("lambda sensitivity ({})", runs_dir.display());
+        for ext in ["png", "svg"] {
+            draw(&out.join(format!("lambda.{ext}")), &title, &panels, 2)?;
+        }
+        wrote.extend(["lambda.png", "lambda.svg"]);
+    }
+    let table = format!("{}\n{}", table(&groups), lambda::best_table(&groups));
     std::fs::write(out.join("summary.md"), &table)?;
     print!("{table}");
     eprintln!(
-        "wrote {}/curves.png, curves.svg and summary.md ({} runs)",
+        "wrote {}/{} and summary.md ({} runs)",
         out.display(),
+        wrote.join(", "),
         runs.len()
     );
     Ok(())
@@ -91,7 +103,7 @@ fn pm(xs: &[f64], digits: usize) -> String {
 /// The markdown table, one row per (env, reg, lambda).
 fn table(groups: &[Group]) -> String {
     let mut t = String::from(
-        "| env | regularizer | lambda | seeds | steps | final eval return | mean eval return over training | steps/s |\n|---|---|---|---|---|---|---|---|\n",
+        "| env | regularizer | lambda | seeds | steps | final eval return | mean eval return over training (area under the curve / steps) | steps/s |\n|---|---|---|---|---|---|---|---|\n",
     );
     for g in groups {
         let steps = g

@@ -11,7 +11,8 @@
 //!
 //! Also: `train_freq` env steps between rounds of `gradient_steps` updates, target updates every
 //! `target_update_interval` gradient steps, `stop_return` (stop once an evaluation reaches it),
-//! `--device`, checkpoints (`--resume`, Ctrl-C, NaN), a progress bar on a terminal.
+//! `--device`, checkpoints (`--resume`, Ctrl-C, NaN), a progress bar on a terminal, and
+//! `finished.json` (`{"step": N, "reason": "total_steps" | "stop_return"}`) once a run is over.
 
 mod buffer;
 mod checkpoint;
@@ -29,4 +30,4 @@ mod run;
 pub use config::{LambdaArg, RunConfig};
 pub use device::DeviceArg;
 pub use eval::eval_checkpoint;
-pub use run::{train, train_with};
+pub use run::{check_config, train, train_with};

@@ -67,6 +67,25 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     Ok(fixed_lambda)
 }
 
+/// Everything [`train`] checks before it builds anything: the regularizer (parsed, Assumption
+/// 1), lambda and the other settings, the env name.
+pub fn check_config(opts: &RunConfig) -> Result<()> {
+    parse_regularizer(&opts.reg)?.validate()?;
+    validate(opts)?;
+    make_env(&opts.env)?;
+    Ok(())
+}
+
+/// `RUN_DIR/finished.json`: the run is over (sweeps skip it).
+fn write_finished(run_dir: &std::path::Path, step: usize, reason: &str) -> Result<()> {
+    let path = run_dir.join("finished.json");
+    std::fs::write(
+        &path,
+        format!("{{\"step\": {step}, \"reason\": \"{reason}\"}}\n"),
+    )
+    .with_context(|| format!("cannot write {}", path.display()))
+}
+
 /// Runs one training job as `opts` says (see the module doc of `train`); with `resume`, continues
 /// from `RUN_DIR/checkpoint/`. The regularizer is parsed from `opts.reg`.
 pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
@@ -89,6 +108,8 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
 
     std::fs::create_dir_all(&run_dir)
         .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
+    // Written again when this run is over (a resumed run with more steps is not finished).
+    let _ = std::fs::remove_file(run_dir.join("finished.json"));
     let resolved = RunConfig {
         run_dir: Some(run_dir.clone()),
         ..opts.clone()
@@ -270,7 +291,9 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
                 "step {t}: the eval return reached stop_return = {}; stopping (checkpoint saved)",
                 opts.stop_return.unwrap_or_default()
             ));
-            break;
+            progress.finish();
+            log.flush()?;
+            return write_finished(&run_dir, t, "stop_return");
         }
         if STOP.load(Ordering::SeqCst) {
             save(&learner, &buffer, t, &rng)?;
@@ -285,5 +308,5 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
     }
     progress.finish();
     log.flush()?;
-    Ok(())
+    write_finished(&run_dir, opts.total_steps, "total_steps")
 }

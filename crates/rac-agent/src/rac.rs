@@ -1,0 +1,170 @@
+//! What the continuous and the discrete RAC learners share: the networks and their optimizers,
+//! lambda, the update counter, and the shape of one update (Algorithm 1's inner loop):
+//!
+//! 1. the critic half (`L_Q = sum_i E[(Q_i(s, a) - y)^2]`, its gradients) and the actor half
+//!    (`J_pi`, its gradients through constant critics) computed side by side on two threads
+//!    ([`crate::threads::side_by_side`]): both read the networks as they were before the update,
+//!    as in SAC's reference implementation, so they are independent;
+//! 2. only if both losses are finite: one Adam step of each network (again side by side), the
+//!    target critics moved (Polyak, every `target_update_interval` updates), one step of a
+//!    learned lambda.
+//!
+//! On a non-finite loss nothing is changed and the error names the loss.
+
+use crate::adam::{AdamConstants, FusedAdam};
+use crate::continuous::{RacConfig, UpdateCounter, UpdateMetrics};
+use crate::polyak::polyak_update;
+use crate::temperature::{LambdaSetting, Temperature};
+use crate::threads::side_by_side;
+use burn::module::Module;
+use burn::optim::GradientsParams;
+use burn::tensor::Device;
+use rac_core::SharedRegularizer;
+
+/// A RAC learner: actor `A`, twin critics `C` and their target copy.
+pub struct Rac<A, C> {
+    pub actor: A,
+    pub critic: C,
+    pub critic_target: C,
+    pub(crate) actor_opt: FusedAdam,
+    pub(crate) critic_opt: FusedAdam,
+    pub reg: SharedRegularizer,
+    /// Lambda, fixed or learned.
+    pub temperature: Temperature,
+    pub config: RacConfig,
+    /// Updates done (restored from the loop state on resume).
+    pub updates: UpdateCounter,
+}
+
+/// The critic half of an update: the gradients of `L_Q`, its value and the batch's mean Q.
+pub(crate) struct CriticHalf {
+    pub grads: GradientsParams,
+    pub loss: f64,
+    pub q_mean: f64,
+}
+
+/// The actor half: the gradients of `J_pi`, its value, `H_phi` on the batch (for a learned
+/// lambda) and, for discrete actions, the fraction of zero-probability actions.
+pub(crate) struct ActorHalf {
+    pub grads: GradientsParams,
+    pub loss: f64,
+    pub h_phi: f64,
+    pub sparsity: Option<f64>,
+}
+
+/// A loss or value that is not finite: training must stop.
+#[derive(Debug, thiserror::Error)]
+#[error("{what} is not finite ({value}); the last finite parameters are kept")]
+pub struct NonFinite {
+    pub what: &'static str,
+    pub value: f64,
+}
+
+/// `value`, or the error naming `what` if it is not finite.
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(NonFinite { what, value })
+    }
+}
+
+impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
+    /// A learner from freshly built networks (the target critics start as a copy).
+    pub(crate) fn assemble(
+        actor: A,
+        critic: C,
+        reg: SharedRegularizer,
+        lambda: LambdaSetting,
+        config: RacConfig,
+        device: &Device,
+    ) -> Self {
+        let adam = AdamConstants::new(config.adam_eps);
+        Rac {
+            actor_opt: FusedAdam::new(&actor, adam),
+            critic_opt: FusedAdam::new(&critic, adam),
+            critic_target: critic.valid(),
+            actor,
+            critic,
+            reg,
+            temperature: Temperature::new(lambda, device),
+            config,
+            updates: UpdateCounter::default(),
+        }
+    }
+
+    /// One update from the two halves (see the module doc).
+    pub(crate) fn update_with<FC, FA>(
+        &mut self,
+        critic_half: FC,
+        actor_half: FA,
+    ) -> Result<(UpdateMetrics, Option<f64>), NonFinite>
+    where
+        FC: FnOnce(&C, &C, &A) -> Result<CriticHalf, NonFinite> + Send,
+        FA: FnOnce(&A, &C) -> Result<ActorHalf, NonFinite> + Send,
+    {
+        let lambda = self.temperature.value();
+        let lr = self.config.lr;
+        let (critic, critic_target, actor) = (&self.critic, &self.critic_target, &self.actor);
+        let (c, a) = side_by_side(
+            || critic_half(critic, critic_target, actor),
+            || actor_half(actor, critic),
+        );
+        let (c, a) = (c?, a?);
+        let (polyak_due, tau) = (
+            self.updates.tick(self.config.target_update_interval),
+            self.config.tau,
+        );
+        let Rac {
+            actor,
+            critic,
+            critic_target,
+            actor_opt,
+            critic_opt,
+            ..
+        } = self;
+        side_by_side(
+            || {
+                *critic = critic_opt.step(lr, critic.clone(), c.grads);
+                if polyak_due {
+                    *critic_target = polyak_update(critic_target.clone(), critic, tau);
+                }
+            },
+            || *actor = actor_opt.step(lr, actor.clone(), a.grads),
+        );
+        self.temperature.update(a.h_phi, lr);
+        let metrics = UpdateMetrics {
+            critic_loss: c.loss,
+            actor_loss: a.loss,
+            q_mean: c.q_mean,
+            lambda,
+        };
+        Ok((metrics, a.sparsity))
+    }
+
+    /// Writes networks, target critics, optimizer states and the temperature into `dir`.
+    pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
+        use crate::checkpoint::save_module;
+        save_module(&self.actor, dir, "actor")?;
+        save_module(&self.critic, dir, "critic")?;
+        save_module(&self.critic_target, dir, "critic_target")?;
+        self.actor_opt.save(dir, "actor_opt")?;
+        self.critic_opt.save(dir, "critic_opt")?;
+        self.temperature.save(dir)
+    }
+
+    /// Loads what [`Self::save`] wrote (the learner must have the same architecture).
+    pub fn load(
+        mut self,
+        dir: &std::path::Path,
+    ) -> Result<Self, crate::checkpoint::CheckpointError> {
+        use crate::checkpoint::load_module;
+        self.actor = load_module(self.actor, dir, "actor")?;
+        self.critic = load_module(self.critic, dir, "critic")?;
+        self.critic_target = load_module(self.critic_target, dir, "critic_target")?;
+        self.actor_opt.load(dir, "actor_opt")?;
+        self.critic_opt.load(dir, "critic_opt")?;
+        self.temperature = self.temperature.load(dir)?;
+        Ok(self)
+    }
+}

@@ -1,0 +1,42 @@
+//! Two jobs side by side on two threads, each in its own single-thread rayon pool.
+//!
+//! RAC's critic step and actor step read the same snapshot of the networks (the actor loss uses
+//! the critics before their step, Section 4), so they are independent and can run at once. Each
+//! runs inside a one-thread pool so that Burn's matmuls run inline on that thread: gemm splits a
+//! matmul over `rayon::current_num_threads()` threads, and on this 2-core machine its 2-thread
+//! split was slower than one thread (one update 12.7 ms with it, 8.6 ms without, measured with
+//! benches/update.rs); two independent halves use the two cores without that synchronization.
+
+use rayon::{ThreadPool, ThreadPoolBuilder};
+use std::sync::OnceLock;
+
+fn pools() -> &'static [ThreadPool; 2] {
+    static POOLS: OnceLock<[ThreadPool; 2]> = OnceLock::new();
+    POOLS.get_or_init(|| {
+        let pool = |i: usize| {
+            ThreadPoolBuilder::new()
+                .num_threads(1)
+                .thread_name(move |_| format!("rac-learner-{i}"))
+                .build()
+                .expect("a one-thread rayon pool can be built")
+        };
+        [pool(0), pool(1)]
+    })
+}
+
+/// Runs `a` and `b` at the same time, each on its own thread with matmuls kept single-threaded,
+/// and returns both results. A panic in either is passed on.
+pub fn side_by_side<RA: Send, RB: Send>(
+    a: impl FnOnce() -> RA + Send,
+    b: impl FnOnce() -> RB + Send,
+) -> (RA, RB) {
+    let [pa, pb] = pools();
+    std::thread::scope(|s| {
+        let hb = s.spawn(|| pb.install(b));
+        let ra = pa.install(a);
+        match hb.join() {
+            Ok(rb) => (ra, rb),
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    })
+}

@@ -1,0 +1,90 @@
+//! Lambda sensitivity: the final return against lambda, one line per (env, regularizer), and
+//! the best lambda of each (the highest mean final return over seeds).
+
+use super::group::Group;
+use crate::chart::{Panel, Series};
+use crate::stats::mean_std;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// `(lambda, mean final return, its std over seeds)`.
+type LambdaPoint = (f64, f64, f64);
+
+/// The points of each (env, reg), lambdas in increasing order; `auto` and other non-numeric
+/// lambdas are left out.
+fn by_reg<'a>(groups: &'a [Group]) -> BTreeMap<(&'a str, &'a str), Vec<LambdaPoint>> {
+    let mut map: BTreeMap<(&str, &str), Vec<LambdaPoint>> = BTreeMap::new();
+    for g in groups {
+        let (Ok(lambda), finals) = (g.lambda.parse::<f64>(), g.finals()) else {
+            continue;
+        };
+        if finals.is_empty() {
+            continue;
+        }
+        let (m, s) = mean_std(&finals);
+        map.entry((g.env.as_str(), g.reg.as_str()))
+            .or_default()
+            .push((lambda, m, s));
+    }
+    for points in map.values_mut() {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    map
+}
+
+/// One panel per env: final return (mean, std band over seeds) against lambda on a log axis.
+/// `None` if no (env, reg) has two lambdas or more (nothing to compare).
+pub fn panels(groups: &[Group]) -> Option<Vec<Panel>> {
+    let map = by_reg(groups);
+    if !map.values().any(|p| p.len() >= 2) {
+        return None;
+    }
+    let mut envs: Vec<&str> = map.keys().map(|(e, _)| *e).collect();
+    envs.dedup();
+    Some(
+        envs.iter()
+            .map(|env| Panel {
+                title: format!("{env}: final return vs lambda"),
+                x_label: "lambda".into(),
+                y_label: "final greedy eval return".into(),
+                x_log: true,
+                y_log: false,
+                series: map
+                    .iter()
+                    .filter(|((e, _), _)| e == env)
+                    .map(|((_, reg), pts)| Series {
+                        name: reg.to_string(),
+                        points: pts.iter().map(|&(l, m, _)| (l, m)).collect(),
+                        dashed: false,
+                        band: pts.iter().map(|&(l, m, s)| (l, m - s, m + s)).collect(),
+                    })
+                    .collect(),
+            })
+            .collect(),
+    )
+}
+
+/// The markdown table of the best lambda per (env, regularizer), with the spread of the mean
+/// final return over the lambdas tried (max - min: how sensitive the regularizer is to lambda).
+pub fn best_table(groups: &[Group]) -> String {
+    let mut t = String::from(
+        "| env | regularizer | best lambda | final return at best | lambdas tried | range of mean final return over lambdas |\n|---|---|---|---|---|---|\n",
+    );
+    for ((env, reg), pts) in by_reg(groups) {
+        let Some(best) = pts.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+            continue;
+        };
+        let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        let tried: Vec<String> = pts.iter().map(|p| format!("{}", p.0)).collect();
+        let _ = writeln!(
+            t,
+            "| {env} | {reg} | {} | {:.1} ± {:.1} | {} | {:.1} |",
+            best.0,
+            best.1,
+            best.2,
+            tried.join(", "),
+            best.1 - lo
+        );
+    }
+    t
+}

@@ -1,0 +1,154 @@
+//! Running a sweep's points: all of them as local child processes, `jobs` at a time, or one of
+//! them in this process (what a Slurm array task does).
+
+use super::{Point, Status, Sweep};
+use anyhow::{bail, Context, Result};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Set by Ctrl-C: no new run starts; running ones get SIGINT (they save a checkpoint).
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// The command line that runs (or continues) `point` with this binary.
+fn command(point: &Point) -> Result<Command> {
+    let exe = std::env::current_exe().context("cannot find the rac-train binary")?;
+    let mut cmd = Command::new(exe);
+    match point.status() {
+        Status::Resume => cmd
+            .arg("--resume")
+            .arg(&point.dir)
+            .arg("--total-steps")
+            .arg(point.config.total_steps.to_string()),
+        _ => cmd
+            .arg("--config")
+            .arg(point.dir.join("run.toml"))
+            .arg("--run-dir")
+            .arg(&point.dir),
+    };
+    Ok(cmd)
+}
+
+fn interrupt(child: &Child) {
+    // rac-train saves a checkpoint on SIGINT; `kill` avoids a libc dependency.
+    let _ = Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status();
+}
+
+/// Runs one point as a child process, its output appended to `DIR/train.log`.
+fn spawn_and_wait(point: &Point) -> Result<()> {
+    let log_path = point.dir.join("train.log");
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&log_path)
+        .with_context(|| format!("cannot open {}", log_path.display()))?;
+    let mut child = command(point)?
+        .stdin(Stdio::null())
+        .stdout(log.try_clone()?)
+        .stderr(log)
+        .spawn()
+        .context("cannot start rac-train")?;
+    let mut signalled = false;
+    loop {
+        if let Some(status) = child.try_wait()? {
+            if status.success() {
+                return Ok(());
+            }
+            bail!("exited with {status}; see {}", log_path.display());
+        }
+        if STOP.load(Ordering::SeqCst) && !signalled {
+            interrupt(&child);
+            signalled = true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+}
+
+/// Runs every point not done yet, `jobs` at a time; prints a line per run and a summary.
+/// Fails (after all runs) if any run failed.
+pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
+    sweep.write_run_files()?;
+    let todo: Vec<&Point> = sweep
+        .points
+        .iter()
+        .filter(|p| p.status() != Status::Done)
+        .collect();
+    eprintln!(
+        "sweep {}: {} runs, {} done already, {} to run, {} at a time",
+        sweep.file.display(),
+        sweep.points.len(),
+        sweep.points.len() - todo.len(),
+        todo.len(),
+        jobs.max(1)
+    );
+    if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
+        eprintln!("warning: Ctrl-C will not stop the sweep cleanly ({e})");
+    }
+    let next = AtomicUsize::new(0);
+    let failed = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..jobs.max(1).min(todo.len().max(1)) {
+            s.spawn(|| loop {
+                if STOP.load(Ordering::SeqCst) {
+                    return;
+                }
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(point) = todo.get(i) else { return };
+                let how = match point.status() {
+                    Status::Resume => "resuming",
+                    _ => "starting",
+                };
+                eprintln!("[{}/{}] {how} {}", i + 1, todo.len(), point.label());
+                match spawn_and_wait(point) {
+                    Ok(()) if STOP.load(Ordering::SeqCst) => {
+                        eprintln!("interrupted {} (checkpoint saved)", point.label())
+                    }
+                    Ok(()) => eprintln!("done {}", point.label()),
+                    Err(e) => {
+                        eprintln!("FAILED {}: {e:#}", point.label());
+                        failed.lock().unwrap().push(point.label());
+                    }
+                }
+            });
+        }
+    });
+    let failed = failed.into_inner().unwrap();
+    if STOP.load(Ordering::SeqCst) {
+        bail!(
+            "sweep interrupted: run the same command again to continue (finished runs are skipped, the others resume)"
+        );
+    }
+    if !failed.is_empty() {
+        bail!("{} runs failed: {}", failed.len(), failed.join(", "));
+    }
+    eprintln!(
+        "sweep done; plot it with `rac-train plot {}`",
+        sweep.out.display()
+    );
+    Ok(())
+}
+
+/// Runs point `index` (0-based, the order of `--list`) in this process: skipped if done,
+/// resumed if it has a checkpoint.
+pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
+    let Some(point) = sweep.points.get(index) else {
+        bail!(
+            "--index {index} is out of range: the sweep has {} runs (0..{})",
+            sweep.points.len(),
+            sweep.points.len().saturating_sub(1)
+        );
+    };
+    std::fs::create_dir_all(&point.dir)?;
+    std::fs::write(point.dir.join("run.toml"), toml::to_string(&point.table)?)?;
+    match point.status() {
+        Status::Done => {
+            eprintln!("{}: finished already, skipped", point.label());
+            Ok(())
+        }
+        Status::Resume => crate::train::train(&point.config, true),
+        Status::Fresh => crate::train::train(&point.config, false),
+    }
+}

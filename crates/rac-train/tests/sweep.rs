@@ -1,0 +1,226 @@
+//! `rac-train sweep`: a grid of short Pendulum runs run locally (two at a time), skipped when
+//! finished, resumed when given more steps; `--list`, `--index`, `--emit slurm`; bad sweep files.
+
+use std::path::{Path, PathBuf};
+
+#[path = "../../../tests/support/cli.rs"]
+mod cli;
+use cli::{assert_one_line_error, rac};
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A sweep file of 4 tiny Pendulum runs (2 regularizers x 2 seeds) with `total_steps`.
+fn sweep_file(root: &Path, total_steps: usize) -> PathBuf {
+    let path = root.join(format!("sweep-{total_steps}.toml"));
+    let text = format!(
+        r#"out = "{out}"
+base = "{base}"
+[run]
+total_steps = {total_steps}
+learning_starts = 100
+batch_size = 32
+hidden = [16]
+eval_every = 100
+eval_episodes = 1
+[grid]
+reg = ["shannon", "tsallis"]
+lambda = [0.2]
+seed = [0, 1]
+"#,
+        out = root.join("runs").display(),
+        base = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../configs/pendulum.toml")
+            .display()
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn last_eval_step(dir: &Path) -> usize {
+    let text = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    let last = text.lines().last().unwrap();
+    last.split(',').next().unwrap().parse().unwrap()
+}
+
+fn stderr_of(args: &[&str]) -> String {
+    let out = rac(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(out.status.success(), "{args:?}: {err}");
+    err
+}
+
+#[test]
+fn a_sweep_runs_every_point_skips_finished_ones_and_resumes_with_more_steps() {
+    let root = fresh_dir("sweep_local");
+    let small = sweep_file(&root, 200);
+    let small = small.to_str().unwrap();
+    let list = rac(&["sweep", "--config", small, "--list"]);
+    let list = String::from_utf8_lossy(&list.stdout).to_string();
+    // Seed outermost, then the regularizers; one directory per point under OUT/<env>/.
+    let dirs: Vec<&str> = list
+        .lines()
+        .map(|l| l.rsplit('\t').next().unwrap())
+        .collect();
+    let names: Vec<&str> = dirs.iter().map(|d| d.rsplit('/').next().unwrap()).collect();
+    assert_eq!(
+        names,
+        [
+            "shannon-l0.2-s0",
+            "tsallis-l0.2-s0",
+            "shannon-l0.2-s1",
+            "tsallis-l0.2-s1"
+        ],
+        "{list}"
+    );
+    assert!(list.lines().all(|l| l.contains("Fresh")), "{list}");
+
+    let err = stderr_of(&["sweep", "--config", small, "--jobs", "2"]);
+    assert!(err.contains("4 to run, 2 at a time"), "{err}");
+    for d in &dirs {
+        let d = Path::new(d);
+        assert_eq!(last_eval_step(d), 200, "{}", d.display());
+        let config: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("config.json")).unwrap()).unwrap();
+        assert_eq!(config["total_steps"], 200);
+        assert_eq!(config["hidden"], serde_json::json!([16]));
+        assert!(d.join("finished.json").is_file());
+    }
+    let seeds: Vec<serde_json::Value> = dirs
+        .iter()
+        .map(|d| {
+            let c: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(Path::new(d).join("config.json")).unwrap(),
+            )
+            .unwrap();
+            serde_json::json!([c["reg"], c["seed"]])
+        })
+        .collect();
+    assert_eq!(
+        seeds,
+        [
+            serde_json::json!(["shannon", 0]),
+            serde_json::json!(["tsallis", 0]),
+            serde_json::json!(["shannon", 1]),
+            serde_json::json!(["tsallis", 1])
+        ]
+    );
+
+    // Again: everything is finished, nothing runs.
+    let err = stderr_of(&["sweep", "--config", small]);
+    assert!(err.contains("4 done already, 0 to run"), "{err}");
+
+    // The same grid with more steps: every run continues from its checkpoint to 300.
+    let big = sweep_file(&root, 300);
+    let big = big.to_str().unwrap();
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", big, "--list"]).stdout).to_string();
+    assert!(list.lines().all(|l| l.contains("Resume")), "{list}");
+    let err = stderr_of(&["sweep", "--config", big, "--index", "1"]);
+    assert!(err.contains("resuming"), "{err}");
+    assert_eq!(last_eval_step(Path::new(dirs[1])), 300);
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", big, "--list"]).stdout).to_string();
+    let status: Vec<&str> = list
+        .lines()
+        .map(|l| l.split('\t').nth(1).unwrap())
+        .collect();
+    assert_eq!(status, ["Resume", "Done", "Resume", "Resume"], "{list}");
+}
+
+#[test]
+fn emit_slurm_writes_a_job_array_that_runs_one_point_per_task() {
+    let root = fresh_dir("sweep_slurm");
+    let file = sweep_file(&root, 200);
+    let file = file.to_str().unwrap();
+    let out = rac(&["sweep", "--config", file, "--emit", "slurm", "--jobs", "3"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
+    assert!(script.starts_with("#!/bin/bash\n"), "{script}");
+    assert!(script.contains("#SBATCH --array=0-3%3"), "{script}");
+    assert!(script.contains("sweep --config '"), "{script}");
+    assert!(
+        script.contains("--index \"$SLURM_ARRAY_TASK_ID\""),
+        "{script}"
+    );
+    // Every run's settings are written for the tasks; nothing has run.
+    let run_toml = root.join("runs/Pendulum/tsallis-l0.2-s1/run.toml");
+    let text = std::fs::read_to_string(&run_toml).unwrap();
+    assert!(
+        text.contains("reg = \"tsallis\"") && text.contains("seed = 1"),
+        "{text}"
+    );
+    assert!(!root.join("runs/Pendulum/tsallis-l0.2-s1/eval.csv").exists());
+    // The script is valid bash.
+    let status = std::process::Command::new("bash")
+        .args(["-n", root.join("runs/sweep.slurm").to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+#[test]
+fn bad_sweep_files_are_refused_before_anything_runs() {
+    let root = fresh_dir("sweep_bad");
+    let write = |name: &str, body: &str| {
+        let p = root.join(name);
+        std::fs::write(
+            &p,
+            format!("out = \"{}\"\n{body}", root.join("runs").display()),
+        )
+        .unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let cases = [
+        (
+            "typo.toml",
+            "[grid]\nenv = [\"Pendulum\"]\nlamda = [0.1]\n",
+            "lamda",
+        ),
+        (
+            "scalar.toml",
+            "[grid]\nenv = \"Pendulum\"\n",
+            "grid.env must be a list",
+        ),
+        (
+            "env.toml",
+            "[grid]\nenv = [\"Pendulum\", \"Hoper\"]\n",
+            "Hoper",
+        ),
+        (
+            "lambda.toml",
+            "[grid]\nenv = [\"Pendulum\"]\nlambda = [0.1, -1.0]\n",
+            "lambda",
+        ),
+        (
+            "reg.toml",
+            "[grid]\nenv = [\"Pendulum\"]\nreg = [\"tsalis\"]\n",
+            "tsalis",
+        ),
+        (
+            "top.toml",
+            "jobz = 2\n[grid]\nenv = [\"Pendulum\"]\n",
+            "jobz",
+        ),
+        (
+            "rundir.toml",
+            "[run]\nrun_dir = \"x\"\n[grid]\nenv = [\"Pendulum\"]\n",
+            "run_dir",
+        ),
+    ];
+    for (name, body, needle) in cases {
+        let path = write(name, body);
+        assert_one_line_error(&["sweep", "--config", &path], needle);
+    }
+    assert!(!root.join("runs").exists(), "nothing may be created");
+    let ok = write("ok.toml", "[grid]\nenv = [\"Pendulum\"]\n");
+    assert_one_line_error(&["sweep", "--config", &ok, "--index", "5"], "out of range");
+}
