@@ -6,11 +6,10 @@
 
 use crate::actor::TanhGaussianActor;
 use crate::critic::TwinQ;
-use crate::losses::{actor_loss, critic_loss, critic_target};
-use crate::rac::{finite, ActorHalf, CriticHalf, Rac};
+use crate::losses::{actor_loss, critic_target};
+use crate::rac::{ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
 use burn::module::Module;
-use burn::optim::GradientsParams;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_core::{RegularizerExt, SharedRegularizer};
 use serde::{Deserialize, Serialize};
@@ -139,15 +138,7 @@ impl ContinuousRac {
                 gamma,
             );
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
-            let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
-            let loss_q = critic_loss(q1, q2, y.autodiff());
-            let loss = finite("critic loss", scalar(loss_q.clone().inner()))?;
-            let grads = GradientsParams::from_grads(loss_q.backward(), critic);
-            Ok(CriticHalf {
-                grads,
-                loss,
-                q_mean,
-            })
+            CriticHalf::new(q1, q2, y, critic)
         };
         let actor_half = |actor: &TanhGaussianActor, critic: &TwinQ| {
             // Actor loss through the current critics as constants.
@@ -160,14 +151,7 @@ impl ContinuousRac {
                     .mean(),
             );
             let loss_pi = actor_loss(sample.log_prob, q_min, reg, lambda);
-            let loss = finite("actor loss", scalar(loss_pi.clone().inner()))?;
-            let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
-            Ok(ActorHalf {
-                grads,
-                loss,
-                h_phi,
-                sparsity: None,
-            })
+            ActorHalf::new(loss_pi, actor, h_phi, None)
         };
         self.update_with(critic_half, actor_half).map(|(m, _)| m)
     }

@@ -4,11 +4,9 @@
 
 use crate::continuous::{scalar, NonFinite, RacConfig, UpdateMetrics};
 use crate::encoder::Network;
-use crate::losses::critic_loss;
-use crate::rac::{finite, ActorHalf, CriticHalf, Rac};
+use crate::rac::{ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
 use burn::module::Module;
-use burn::optim::GradientsParams;
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Int, Tensor};
 use rac_core::{Regularizer, RegularizerExt, SharedRegularizer};
@@ -217,15 +215,7 @@ impl DiscreteRac {
                 let idx = batch.action.clone().reshape([b as i32, 1]);
                 let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
                 let q2 = q2_all.gather(1, idx).squeeze_dim(1);
-                let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
-                let loss_q = critic_loss(q1, q2, y.autodiff());
-                let loss = finite("critic loss", scalar(loss_q.clone().inner()))?;
-                let grads = GradientsParams::from_grads(loss_q.backward(), critic);
-                Ok(CriticHalf {
-                    grads,
-                    loss,
-                    q_mean,
-                })
+                CriticHalf::new(q1, q2, y, critic)
             };
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
             let probs = actor.probs(batch.obs.clone());
@@ -238,14 +228,7 @@ impl DiscreteRac {
                     .mean(),
             );
             let loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
-            let loss = finite("actor loss", scalar(loss_pi.clone().inner()))?;
-            let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
-            Ok(ActorHalf {
-                grads,
-                loss,
-                h_phi,
-                sparsity: Some(sparsity),
-            })
+            ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity))
         };
         let (metrics, sparsity) = self.update_with(critic_half, actor_half)?;
         Ok((metrics, sparsity.unwrap_or(0.0)))

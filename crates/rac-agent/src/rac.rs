@@ -12,13 +12,14 @@
 //! On a non-finite loss nothing is changed and the error names the loss.
 
 use crate::adam::{AdamConstants, FusedAdam};
-use crate::continuous::{RacConfig, UpdateCounter, UpdateMetrics};
+use crate::continuous::{scalar, RacConfig, UpdateCounter, UpdateMetrics};
+use crate::losses::critic_loss;
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
 use crate::threads::side_by_side;
 use burn::module::Module;
 use burn::optim::GradientsParams;
-use burn::tensor::Device;
+use burn::tensor::{Device, Tensor};
 use rac_core::SharedRegularizer;
 
 /// A RAC learner: actor `A`, twin critics `C` and their target copy.
@@ -50,6 +51,47 @@ pub(crate) struct ActorHalf {
     pub loss: f64,
     pub h_phi: f64,
     pub sparsity: Option<f64>,
+}
+
+impl CriticHalf {
+    /// From the twin heads `q1`, `q2` (`[batch]`, autodiff) and the target `y` (a constant):
+    /// `L_Q` (crate::losses::critic_loss), its value, the mean Q and the critics' gradients.
+    pub(crate) fn new<C: Module>(
+        q1: Tensor<1>,
+        q2: Tensor<1>,
+        y: Tensor<1>,
+        critic: &C,
+    ) -> Result<Self, NonFinite> {
+        let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
+        let loss_q = critic_loss(q1, q2, y.autodiff());
+        let loss = finite("critic loss", scalar(loss_q.clone().inner()))?;
+        let grads = GradientsParams::from_grads(loss_q.backward(), critic);
+        Ok(CriticHalf {
+            grads,
+            loss,
+            q_mean,
+        })
+    }
+}
+
+impl ActorHalf {
+    /// From the policy loss `loss_pi` (autodiff, through constant critics): its value and the
+    /// actor's gradients, with `H_phi` and the sparsity measured by the caller.
+    pub(crate) fn new<A: Module>(
+        loss_pi: Tensor<1>,
+        actor: &A,
+        h_phi: f64,
+        sparsity: Option<f64>,
+    ) -> Result<Self, NonFinite> {
+        let loss = finite("actor loss", scalar(loss_pi.clone().inner()))?;
+        let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
+        Ok(ActorHalf {
+            grads,
+            loss,
+            h_phi,
+            sparsity,
+        })
+    }
 }
 
 /// A loss or value that is not finite: training must stop.

@@ -88,3 +88,67 @@ pub fn best_table(groups: &[Group]) -> String {
     }
     t
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::group::group;
+    use super::super::runs::Run;
+    use super::*;
+    use crate::train::{LambdaArg, RunConfig};
+
+    fn run(reg: &str, lambda: f64, seed: u64, last: f64) -> Run {
+        Run {
+            config: RunConfig {
+                env: "Hopper".into(),
+                reg: reg.into(),
+                lambda: LambdaArg::Value(lambda),
+                seed,
+                ..RunConfig::default()
+            },
+            eval: vec![(5000, 0.0), (10000, last)],
+            sps: None,
+        }
+    }
+
+    #[test]
+    fn the_best_lambda_and_the_range_over_lambdas_are_read_off_the_final_returns() {
+        let runs = vec![
+            run("tsallis", 0.1, 0, 300.0),
+            run("tsallis", 0.1, 1, 320.0),
+            run("tsallis", 1.0, 0, 100.0),
+            run("tsallis", 1.0, 1, 140.0),
+            run("shannon", 0.01, 0, 50.0),
+            run("shannon", 0.01, 1, 70.0),
+            run("shannon", 0.1, 0, 200.0),
+            run("shannon", 0.1, 1, 200.0),
+        ];
+        let groups = group(&runs);
+        let table = best_table(&groups);
+        // tsallis: means 310 (0.1) and 120 (1): best 0.1, std over seeds (population) 10,
+        // range 190. shannon: 60 and 200: best 0.1, std 0, range 140.
+        assert!(
+            table.contains("| Hopper | tsallis | 0.1 | 310.0 ± 10.0 | 0.1, 1 | 190.0 |"),
+            "{table}"
+        );
+        assert!(
+            table.contains("| Hopper | shannon | 0.1 | 200.0 ± 0.0 | 0.01, 0.1 | 140.0 |"),
+            "{table}"
+        );
+        let panels = panels(&groups).expect("two lambdas per regularizer");
+        assert_eq!(panels.len(), 1);
+        let tsallis = panels[0]
+            .series
+            .iter()
+            .find(|s| s.name == "tsallis")
+            .unwrap();
+        assert_eq!(tsallis.points, vec![(0.1, 310.0), (1.0, 120.0)]);
+        assert!(panels[0].x_log);
+        // One lambda per regularizer: nothing to plot.
+        assert!(panels_of_one_lambda().is_none());
+    }
+
+    fn panels_of_one_lambda() -> Option<Vec<Panel>> {
+        let runs = vec![run("tsallis", 0.1, 0, 1.0), run("shannon", 0.2, 0, 2.0)];
+        panels(&group(&runs))
+    }
+}

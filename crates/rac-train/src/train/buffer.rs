@@ -2,6 +2,9 @@
 //! uniform sampling. It stores `terminated`, not "done", so a time-limit truncation still
 //! bootstraps from the next state. Memory is the raw bytes of the transitions:
 //! `capacity * 4 * (2 obs_dim + act_dim + 2)` (a 1e6 Hopper buffer: 1e6 * 4 * 27 = 108 MB).
+//! The storage is written once when it is allocated, so all of it is resident from the start:
+//! the memory of a run is known at step 0 (benches/memory.sh measures it), and a machine without
+//! enough memory fails at once rather than when the buffer fills, hours into the run.
 
 use rand::Rng;
 
@@ -25,6 +28,13 @@ pub struct Sample {
     pub terminated: Vec<f32>,
 }
 
+/// `n` zeros, written (not `calloc`'s lazily mapped zero pages), so they are resident.
+fn resident(n: usize) -> Vec<f32> {
+    let mut v = Vec::with_capacity(n);
+    v.resize(n, 0.0);
+    v
+}
+
 pub struct ReplayBuffer {
     obs_dim: usize,
     act_dim: usize,
@@ -46,11 +56,11 @@ impl ReplayBuffer {
             capacity,
             len: 0,
             next: 0,
-            obs: vec![0.0; capacity * obs_dim],
-            next_obs: vec![0.0; capacity * obs_dim],
-            action: vec![0.0; capacity * act_dim],
-            reward: vec![0.0; capacity],
-            terminated: vec![0.0; capacity],
+            obs: resident(capacity * obs_dim),
+            next_obs: resident(capacity * obs_dim),
+            action: resident(capacity * act_dim),
+            reward: resident(capacity),
+            terminated: resident(capacity),
         }
     }
 
