@@ -166,6 +166,9 @@ pub enum Command {
         /// List the runs and their status; run nothing.
         #[arg(long)]
         list: bool,
+        /// Override a [run] setting, e.g. `--set total_steps=20000` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -388,8 +391,9 @@ pub fn run(cli: Cli) -> Result<()> {
             emit,
             index,
             list,
+            set,
         } => {
-            let sweep = crate::sweep::Sweep::load(&config)?;
+            let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
                 for (i, p) in sweep.points.iter().enumerate() {
                     println!("{i}\t{:?}\t{}", p.status(), p.dir.display());

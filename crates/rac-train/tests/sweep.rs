@@ -122,6 +122,24 @@ fn a_sweep_runs_every_point_skips_finished_ones_and_resumes_with_more_steps() {
     assert!(list.lines().all(|l| l.contains("Resume")), "{list}");
     let err = stderr_of(&["sweep", "--config", big, "--index", "1"]);
     assert!(err.contains("resuming"), "{err}");
+    // `--set` overrides a [run] setting: the small file asking for 300 steps sees the same.
+    let list = String::from_utf8_lossy(
+        &rac(&[
+            "sweep",
+            "--config",
+            small,
+            "--set",
+            "total_steps=300",
+            "--list",
+        ])
+        .stdout,
+    )
+    .to_string();
+    let status: Vec<&str> = list
+        .lines()
+        .map(|l| l.split('\t').nth(1).unwrap())
+        .collect();
+    assert_eq!(status, ["Resume", "Done", "Resume", "Resume"], "{list}");
     assert_eq!(last_eval_step(Path::new(dirs[1])), 300);
     let list =
         String::from_utf8_lossy(&rac(&["sweep", "--config", big, "--list"]).stdout).to_string();
@@ -223,4 +241,13 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
     assert!(!root.join("runs").exists(), "nothing may be created");
     let ok = write("ok.toml", "[grid]\nenv = [\"Pendulum\"]\n");
     assert_one_line_error(&["sweep", "--config", &ok, "--index", "5"], "out of range");
+    assert_one_line_error(
+        &["sweep", "--config", &ok, "--set", "total_steps"],
+        "KEY=VALUE",
+    );
+    assert_one_line_error(
+        &["sweep", "--config", &ok, "--set", "env=Hopper"],
+        "grid key",
+    );
+    assert_one_line_error(&["sweep", "--config", &ok, "--set", "lamda=0.1"], "lamda");
 }

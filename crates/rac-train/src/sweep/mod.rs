@@ -121,8 +121,10 @@ fn name_part(v: &toml::Value) -> String {
 }
 
 impl Sweep {
-    /// Reads and expands `path`, checking every combination.
-    pub fn load(path: &Path) -> Result<Sweep> {
+    /// Reads and expands `path`, checking every combination. `overrides` (`KEY=VALUE`, the
+    /// value in TOML syntax or a bare word) replace `[run]` settings, e.g. `total_steps=20000`
+    /// for a short first pass that a later full sweep continues.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Sweep> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read the sweep file {}", path.display()))?;
         let file: SweepFile = toml::from_str(&text).map_err(|e| {
@@ -149,6 +151,13 @@ impl Sweep {
             None => toml::Table::new(),
         };
         base.extend(file.run.clone());
+        for o in overrides {
+            let (key, value) = parse_override(o)?;
+            if file.grid.contains_key(&key) {
+                bail!("--set {o}: `{key}` is a grid key of {}", path.display());
+            }
+            base.insert(key, value);
+        }
         for key in ["run_dir", "resume"] {
             if base.contains_key(key) || file.grid.contains_key(key) {
                 bail!(
@@ -225,6 +234,19 @@ impl Sweep {
         }
         Ok(())
     }
+}
+
+/// `KEY=VALUE` as a TOML key and value (a bare word is a string).
+fn parse_override(text: &str) -> Result<(String, toml::Value)> {
+    let Some((key, value)) = text.split_once('=') else {
+        bail!("--set {text}: want KEY=VALUE, e.g. --set total_steps=20000");
+    };
+    let (key, value) = (key.trim(), value.trim());
+    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    Ok((key.to_string(), parsed))
 }
 
 /// The run config of one merged table, checked as `rac-train` would check it.
