@@ -166,7 +166,8 @@ pub enum Command {
         /// List the runs and their status; run nothing.
         #[arg(long)]
         list: bool,
-        /// Override a [run] setting, e.g. `--set total_steps=20000` (repeatable).
+        /// Override a [run] setting, e.g. `--set total_steps=20000`, or a grid axis with a list,
+        /// e.g. `--set 'seed=[0]'` (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },

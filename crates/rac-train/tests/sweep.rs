@@ -148,6 +148,13 @@ fn a_sweep_runs_every_point_skips_finished_ones_and_resumes_with_more_steps() {
         .map(|l| l.split('\t').nth(1).unwrap())
         .collect();
     assert_eq!(status, ["Resume", "Done", "Resume", "Resume"], "{list}");
+    // A list given to --set replaces a grid axis: the seed-0 runs only.
+    let list = String::from_utf8_lossy(
+        &rac(&["sweep", "--config", small, "--set", "seed=[0]", "--list"]).stdout,
+    )
+    .to_string();
+    assert_eq!(list.lines().count(), 2, "{list}");
+    assert!(list.lines().all(|l| l.ends_with("-s0")), "{list}");
 }
 
 #[test]

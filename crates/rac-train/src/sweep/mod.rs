@@ -123,7 +123,8 @@ fn name_part(v: &toml::Value) -> String {
 impl Sweep {
     /// Reads and expands `path`, checking every combination. `overrides` (`KEY=VALUE`, the
     /// value in TOML syntax or a bare word) replace `[run]` settings, e.g. `total_steps=20000`
-    /// for a short first pass that a later full sweep continues.
+    /// for a short first pass that a later full sweep continues, or a grid axis with a list,
+    /// e.g. `seed=[0]`.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Sweep> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read the sweep file {}", path.display()))?;
@@ -151,15 +152,24 @@ impl Sweep {
             None => toml::Table::new(),
         };
         base.extend(file.run.clone());
+        let mut grid = file.grid.clone();
         for o in overrides {
             let (key, value) = parse_override(o)?;
-            if file.grid.contains_key(&key) {
-                bail!("--set {o}: `{key}` is a grid key of {}", path.display());
+            match (grid.contains_key(&key), value.is_array()) {
+                (true, true) => {
+                    grid.insert(key, value);
+                }
+                (true, false) => bail!(
+                    "--set {o}: `{key}` is a grid key of {}: give a list, e.g. --set '{key}=[...]'",
+                    path.display()
+                ),
+                (false, _) => {
+                    base.insert(key, value);
+                }
             }
-            base.insert(key, value);
         }
         for key in ["run_dir", "resume"] {
-            if base.contains_key(key) || file.grid.contains_key(key) {
+            if base.contains_key(key) || grid.contains_key(key) {
                 bail!(
                     "sweep file {}: `{key}` is set by the sweep (drop it)",
                     path.display()
@@ -167,7 +177,7 @@ impl Sweep {
             }
         }
         let mut axes: Vec<(String, Vec<toml::Value>)> = Vec::new();
-        for (key, values) in &file.grid {
+        for (key, values) in &grid {
             let toml::Value::Array(values) = values else {
                 bail!(
                     "sweep file {}: grid.{key} must be a list, e.g. {key} = [{values}]",
