@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Issue 4's Hopper-v5 experiments (the paper's MuJoCo runs at this machine's scale):
 # shannon lambda 0.2 (= SAC, alpha 0.2), tsallis 0.1 and exp 0.1, seeds 0 and 1, 100k steps each,
-# JOBS runs at a time. Each run goes to $OUT/<reg>-l<lambda>-s<seed>/; finished runs are skipped,
-# a killed one resumes from its checkpoint. Then `rac-train plot` draws curves.png/svg and
-# summary.md. Needs `bash scripts/setup.sh` first (libmujoco and the model files).
+# JOBS runs at a time (default 1: a run already uses both cores of a 2-core machine). Each run
+# goes to $OUT/<reg>-l<lambda>-s<seed>/; finished runs are skipped, a killed one resumes from its
+# checkpoint, one that stopped on a non-finite loss is reported and skipped. Then
+# `rac-train plot` draws curves.png/svg and summary.md. Needs `bash scripts/setup.sh` first (libmujoco and the model files).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-results/hopper-100k}
 STEPS=${STEPS:-100000}
-JOBS=${JOBS:-2}
+JOBS=${JOBS:-1}
 SEEDS=${SEEDS:-"0 1"}
 cargo build -p rac-train
 BIN=${BIN:-target/debug/rac-train}
@@ -22,12 +23,16 @@ done | xargs -P "$JOBS" -L 1 bash -c '
   if [ -f "$dir/eval.csv" ] && tail -n 1 "$dir/eval.csv" | grep -q "^'"$STEPS"',"; then
     echo "$dir: done, skipped"; exit 0
   fi
+  if grep -q "not finite" "$dir.log" 2>/dev/null; then
+    echo "$dir: diverged before (see $dir.log), skipped"; exit 0
+  fi
   if [ -f "$dir/checkpoint/state.json" ]; then
     args=(--resume "$dir")
   else
     args=(--config configs/hopper.toml --reg "$reg" --lambda "$lambda" --seed "$seed" --run-dir "$dir")
   fi
-  '"$BIN"' "${args[@]}" --total-steps '"$STEPS"' > "$dir.log" 2>&1 || { echo "$dir failed: see $dir.log"; exit 1; }
+  '"$BIN"' "${args[@]}" --total-steps '"$STEPS"' > "$dir.log" 2>&1 || { echo "$dir failed: see $dir.log"; exit 0; }
   echo "$dir: $(tail -n 1 "$dir/eval.csv")"
 '
-"$BIN" plot "$OUT" --min-steps "$STEPS"
+# Every run, the diverged ones too (their curves end where they stopped).
+"$BIN" plot "$OUT"

@@ -76,14 +76,18 @@ pub fn best_table(groups: &[Group]) -> String {
         };
         let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
         let tried: Vec<String> = pts.iter().map(|p| format!("{}", p.0)).collect();
+        let range = if pts.len() < 2 {
+            "-".to_string()
+        } else {
+            format!("{:.1}", best.1 - lo)
+        };
         let _ = writeln!(
             t,
-            "| {env} | {reg} | {} | {:.1} ± {:.1} | {} | {:.1} |",
+            "| {env} | {reg} | {} | {:.1} ± {:.1} | {} | {range} |",
             best.0,
             best.1,
             best.2,
             tried.join(", "),
-            best.1 - lo
         );
     }
     t
@@ -143,8 +147,10 @@ mod tests {
             .unwrap();
         assert_eq!(tsallis.points, vec![(0.1, 310.0), (1.0, 120.0)]);
         assert!(panels[0].x_log);
-        // One lambda per regularizer: nothing to plot.
+        // One lambda per regularizer: nothing to plot, no range.
         assert!(panels_of_one_lambda().is_none());
+        let one = vec![run("tsallis", 0.1, 0, 1.0)];
+        assert!(best_table(&group(&one)).contains("| 0.1 | - |"));
     }
 
     fn panels_of_one_lambda() -> Option<Vec<Panel>> {
