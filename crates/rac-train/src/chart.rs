@@ -130,7 +130,7 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
             if log {
                 format!("1e{v:.1}")
             } else {
-                format!("{v:.3}")
+                tick(*v)
             }
         }
     };
@@ -171,4 +171,31 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         .label_font(("sans-serif", 12))
         .draw()?;
     Ok(())
+}
+
+/// A short tick label: `20k` for 20000, `250` for 250.0, `0.25` for 0.25.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a >= 1e4 {
+        let k = format!("{:.1}", v / 1000.0);
+        format!("{}k", k.trim_end_matches(".0"))
+    } else if a >= 10.0 || a == 0.0 {
+        format!("{v:.0}")
+    } else if a >= 0.1 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tick_labels_are_short() {
+        let t: Vec<String> = [20000.0, 12500.0, 250.0, 0.0, 0.25, 0.012, -1500.0]
+            .iter()
+            .map(|&v| super::tick(v))
+            .collect();
+        assert_eq!(t, ["20k", "12.5k", "250", "0", "0.25", "0.012", "-1500"]);
+    }
 }
