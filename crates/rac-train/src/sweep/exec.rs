@@ -10,10 +10,20 @@ use std::sync::Mutex;
 /// Set by Ctrl-C: no new run starts; running ones get SIGINT (they save a checkpoint).
 static STOP: AtomicBool = AtomicBool::new(false);
 
+/// This binary's path. A binary rebuilt while the sweep runs (`cargo build` replaces the file)
+/// shows on Linux as `PATH (deleted)`: the rebuilt one at `PATH` runs the next runs.
+pub(super) fn rac_binary() -> Result<std::path::PathBuf> {
+    let exe = std::env::current_exe().context("cannot find the rac-train binary")?;
+    let text = exe.to_string_lossy();
+    Ok(match text.strip_suffix(" (deleted)") {
+        Some(path) => std::path::PathBuf::from(path),
+        None => exe,
+    })
+}
+
 /// The command line that runs (or continues) `point` with this binary.
 fn command(point: &Point) -> Result<Command> {
-    let exe = std::env::current_exe().context("cannot find the rac-train binary")?;
-    let mut cmd = Command::new(exe);
+    let mut cmd = Command::new(rac_binary()?);
     match point.status() {
         Status::Resume => cmd
             .arg("--resume")

@@ -19,7 +19,7 @@ fn quote(p: &Path) -> String {
 /// Returns the script's path.
 pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
     sweep.write_run_files()?;
-    let exe = std::env::current_exe().context("cannot find the rac-train binary")?;
+    let exe = super::exec::rac_binary()?;
     let cwd = std::env::current_dir()?;
     let out = absolute(&sweep.out)?;
     let mut listing = String::new();
