@@ -13,8 +13,14 @@ use rac_envs::Env;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-/// Runs `episodes` episodes with the greedy policy (`tanh(mean)` or the argmax); episode k
-/// resets with `seed + k`.
+/// The longest evaluation episode, in env steps: envs without a time limit (MinAtar) can have
+/// greedy policies that never end an episode (a Seaquest sub that never dives lives forever;
+/// measured: a 20k-step evaluation that did not return). 27000 steps is the usual Atari
+/// evaluation cap (108k frames at frame skip 4); time-limited envs end before it.
+pub const EVAL_MAX_STEPS: usize = 27_000;
+
+/// Runs `episodes` episodes with the greedy policy (`tanh(mean)` or the argmax), each at most
+/// [`EVAL_MAX_STEPS`] steps; episode k resets with `seed + k`.
 pub fn evaluate(
     learner: &Learner,
     env: &mut dyn Env,
@@ -27,10 +33,10 @@ pub fn evaluate(
     for k in 0..episodes {
         let (mut obs, _) = env.reset(Some(seed + k as u64));
         let mut ret = 0.0;
-        loop {
+        for _ in 0..EVAL_MAX_STEPS {
             let step = env.step(&learner.act(&obs, Mode::Greedy, dev, rng))?;
             ret += step.reward;
-            if step.done() {
+            if step.done() || super::run::stop_requested() {
                 break;
             }
             obs = step.obs;
@@ -74,4 +80,66 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
         serde_json::json!({"mean_return": mean, "std_return": std, "episodes": episodes, "env": opts.env, "reg": opts.reg})
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rac_agent::continuous::RacConfig;
+    use rac_envs::{Action, BoxSpace, DType, EnvError, Info, Obs, Space, Step};
+    use rand::SeedableRng;
+
+    /// An env whose episodes never end (like a MinAtar Seaquest sub that stays at the surface):
+    /// reward 1 per step.
+    struct Endless {
+        obs_space: Space,
+        act_space: Space,
+    }
+
+    impl Env for Endless {
+        fn id(&self) -> &str {
+            "Endless"
+        }
+        fn observation_space(&self) -> &Space {
+            &self.obs_space
+        }
+        fn action_space(&self) -> &Space {
+            &self.act_space
+        }
+        fn reset(&mut self, _seed: Option<u64>) -> (Obs, Info) {
+            (vec![0.0], Info::default())
+        }
+        fn step(&mut self, _action: &Action) -> Result<Step, EnvError> {
+            Ok(Step {
+                obs: vec![0.0],
+                reward: 1.0,
+                terminated: false,
+                truncated: false,
+                info: Info::default(),
+            })
+        }
+    }
+
+    #[test]
+    fn an_evaluation_episode_that_never_ends_is_cut_at_eval_max_steps() {
+        let mut env = Endless {
+            obs_space: Space::Box(BoxSpace::uniform(-1.0, 1.0, &[1], DType::Float64)),
+            act_space: Space::Discrete { n: 2 },
+        };
+        let dev = burn::tensor::Device::flex();
+        let learner = Learner::new(
+            env.observation_space(),
+            &Space::Discrete { n: 2 },
+            parse_regularizer("tsallis").unwrap(),
+            LambdaSetting::Fixed(0.1),
+            RacConfig {
+                hidden: vec![4],
+                ..RacConfig::default()
+            },
+            &dev.clone().autodiff(),
+        );
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let returns = evaluate(&learner, &mut env, 2, 0, &dev, &mut rng).unwrap();
+        assert_eq!(returns, vec![EVAL_MAX_STEPS as f64; 2]);
+    }
 }

@@ -24,6 +24,11 @@ use std::time::Instant;
 /// Set by Ctrl-C: the loop saves a checkpoint and stops.
 static STOP: AtomicBool = AtomicBool::new(false);
 
+/// Whether Ctrl-C asked the run to stop (long evaluations check it too).
+pub(crate) fn stop_requested() -> bool {
+    STOP.load(Ordering::SeqCst)
+}
+
 fn install_ctrl_c() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
