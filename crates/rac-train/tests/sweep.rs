@@ -148,6 +148,15 @@ fn a_sweep_runs_every_point_skips_finished_ones_and_resumes_with_more_steps() {
         .map(|l| l.split('\t').nth(1).unwrap())
         .collect();
     assert_eq!(status, ["Resume", "Done", "Resume", "Resume"], "{list}");
+    // A run that stopped on a non-finite loss is a result: skipped, not resumed.
+    std::fs::write(
+        Path::new(dirs[0]).join("finished.json"),
+        "{\"step\": 150, \"reason\": \"non_finite\"}\n",
+    )
+    .unwrap();
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", big, "--list"]).stdout).to_string();
+    assert!(list.lines().next().unwrap().contains("Done"), "{list}");
     // A list given to --set replaces a grid axis: the seed-0 runs only.
     let list = String::from_utf8_lossy(
         &rac(&["sweep", "--config", small, "--set", "seed=[0]", "--list"]).stdout,

@@ -65,14 +65,16 @@ pub enum Status {
 }
 
 impl Point {
-    /// Done if `finished.json` says the run reached this point's `total_steps` (or stopped at
-    /// `stop_return`); a run finished with fewer steps continues from its checkpoint.
+    /// Done if `finished.json` says the run reached this point's `total_steps`, stopped at
+    /// `stop_return` or diverged (a non-finite loss); a run finished with fewer steps continues
+    /// from its checkpoint.
     pub fn status(&self) -> Status {
         let finished = std::fs::read_to_string(self.dir.join("finished.json"))
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
         let done = finished.is_some_and(|f| {
             f["reason"] == "stop_return"
+                || f["reason"] == "non_finite"
                 || f["step"].as_u64().unwrap_or(0) >= self.config.total_steps as u64
         });
         if done {

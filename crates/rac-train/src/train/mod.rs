@@ -12,7 +12,8 @@
 //! Also: `train_freq` env steps between rounds of `gradient_steps` updates, target updates every
 //! `target_update_interval` gradient steps, `stop_return` (stop once an evaluation reaches it),
 //! `--device`, checkpoints (`--resume`, Ctrl-C, NaN), a progress bar on a terminal, and
-//! `finished.json` (`{"step": N, "reason": "total_steps" | "stop_return"}`) once a run is over.
+//! `finished.json` (`{"step": N, "reason": "total_steps" | "stop_return" | "non_finite"}`) once a
+//! run is over.
 
 mod buffer;
 mod checkpoint;

@@ -81,7 +81,8 @@ pub fn check_config(opts: &RunConfig) -> Result<()> {
     Ok(())
 }
 
-/// `RUN_DIR/finished.json`: the run is over (sweeps skip it).
+/// `RUN_DIR/finished.json`: the run is over (sweeps skip it); `reason` is `total_steps`,
+/// `stop_return` or `non_finite` (stopped on a NaN or an infinite loss).
 fn write_finished(run_dir: &std::path::Path, step: usize, reason: &str) -> Result<()> {
     let path = run_dir.join("finished.json");
     std::fs::write(
@@ -249,6 +250,8 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
                         save(&learner, &buffer, t - 1, &rng)?;
                         log.flush()?;
                         progress.finish();
+                        // A diverged run is a result: sweeps skip it (`--resume` still works).
+                        write_finished(&run_dir, t - 1, "non_finite")?;
                         return Err(e.context(format!(
                             "step {t}: training stopped; the last good state is saved in {} (resume with --resume {})",
                             checkpoint::checkpoint_dir(&run_dir).display(), run_dir.display()
