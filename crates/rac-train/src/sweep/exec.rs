@@ -151,8 +151,7 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
             sweep.points.len().saturating_sub(1)
         );
     };
-    std::fs::create_dir_all(&point.dir)?;
-    std::fs::write(point.dir.join("run.toml"), toml::to_string(&point.table)?)?;
+    point.write_run_file()?;
     match point.status() {
         Status::Done => {
             eprintln!("{}: finished already, skipped", point.label());

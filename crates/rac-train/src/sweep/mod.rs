@@ -86,6 +86,14 @@ impl Point {
         }
     }
 
+    /// Writes `DIR/run.toml`, the merged settings (creating the directory).
+    pub fn write_run_file(&self) -> Result<()> {
+        std::fs::create_dir_all(&self.dir)
+            .with_context(|| format!("cannot create {}", self.dir.display()))?;
+        std::fs::write(self.dir.join("run.toml"), toml::to_string(&self.table)?)?;
+        Ok(())
+    }
+
     /// A short description for messages.
     pub fn label(&self) -> String {
         self.dir.display().to_string()
@@ -239,12 +247,7 @@ impl Sweep {
 
     /// Writes each point's `run.toml` (creating its directory).
     pub fn write_run_files(&self) -> Result<()> {
-        for p in &self.points {
-            std::fs::create_dir_all(&p.dir)
-                .with_context(|| format!("cannot create {}", p.dir.display()))?;
-            std::fs::write(p.dir.join("run.toml"), toml::to_string(&p.table)?)?;
-        }
-        Ok(())
+        self.points.iter().try_for_each(Point::write_run_file)
     }
 }
 
