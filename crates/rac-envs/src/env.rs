@@ -131,6 +131,13 @@ pub trait Env: Send {
     fn max_episode_steps(&self) -> Option<usize> {
         None
     }
+    /// Whether the env puts its own `info.episode` statistics on the steps that end a *real*
+    /// episode (an Atari stack does, with the raw game return, under its reward clipping and
+    /// its one-life episodes). `RecordEpisodeStatistics` then passes them on instead of
+    /// recording the per-life clipped ones, and evaluation goes on until they come.
+    fn reports_episodes(&self) -> bool {
+        false
+    }
 }
 
 impl Env for Box<dyn Env> {
@@ -154,6 +161,9 @@ impl Env for Box<dyn Env> {
     }
     fn max_episode_steps(&self) -> Option<usize> {
         (**self).max_episode_steps()
+    }
+    fn reports_episodes(&self) -> bool {
+        (**self).reports_episodes()
     }
 }
 

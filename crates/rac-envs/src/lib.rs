@@ -7,9 +7,12 @@
 //! - [`mujoco`] (cargo feature `mujoco`, on by default): Hopper, Walker2d, HalfCheetah and Ant v5
 //!   on the real MuJoCo 3.17.0 library, matching Gymnasium step for step.
 //! - [`classic`]: Pendulum-v1, CartPole-v1, MountainCarContinuous-v0 in pure Rust.
-//! - [`minatar`]: MinAtar games (Breakout so far) with the `minatar` package's rules.
+//! - [`minatar`]: the five MinAtar games with the `minatar` package's rules.
+//! - [`atari`] (cargo feature `atari`): real Atari 2600 games on ALE 0.6, raw
+//!   (`BreakoutNoFrameskip-v4`, `ALE/Breakout-v5`) and as the DQN stack (`Breakout`).
 //! - [`wrappers`], [`vec_env`], and [`checker`] (Gymnasium's env checker).
 
+pub mod atari;
 pub mod checker;
 pub mod classic;
 pub mod env;
@@ -17,6 +20,7 @@ pub mod minatar;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
 pub mod numpy;
+pub mod numpy_seed;
 pub mod registry;
 pub mod seeding;
 pub mod spaces;

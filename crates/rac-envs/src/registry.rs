@@ -6,6 +6,7 @@ use crate::classic::{CartPole, MountainCarContinuous, Pendulum};
 use crate::env::{Env, EnvError};
 use crate::minatar::{Asterix, Breakout, Freeway, MinAtar, Seaquest, SpaceInvaders};
 use crate::wrappers::TimeLimit;
+use std::sync::OnceLock;
 
 /// What builds an env.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,6 +23,23 @@ pub enum EnvKind {
         game: MinAtarGame,
         minimal: bool,
     },
+    /// A real Atari game on ALE 0.6 (`rom`: ALE's snake_case name, e.g. `ms_pacman`).
+    Atari {
+        rom: &'static str,
+        variant: AtariVariant,
+    },
+}
+
+/// How an Atari game is presented.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AtariVariant {
+    /// `<Game>NoFrameskip-v4`: ale-py's env, frame skip 1, no sticky actions, RGB frames.
+    NoFrameskipV4,
+    /// `ALE/<Game>-v5`: frame skip 4, sticky actions 0.25, RGB frames.
+    V5,
+    /// `<Game>` (id `<Game>-dqn`) and `<Game>-dqn-sticky`: the DQN training stack on
+    /// `<Game>NoFrameskip-v4` (see `atari::make_dqn`), optionally with sticky actions 0.25.
+    Dqn { sticky: bool },
 }
 
 /// The MinAtar games.
@@ -48,6 +66,8 @@ pub struct EnvSpec {
     pub reward_threshold: Option<f64>,
     /// Whether the env needs the `mujoco` feature and libmujoco.
     pub needs_mujoco: bool,
+    /// Whether the env needs the `atari` feature and the ROMs.
+    pub needs_atari: bool,
 }
 
 const fn spec(
@@ -65,6 +85,7 @@ const fn spec(
         max_episode_steps: Some(steps),
         reward_threshold: threshold,
         needs_mujoco: mj,
+        needs_atari: false,
     }
 }
 
@@ -82,6 +103,7 @@ const fn minatar(
         max_episode_steps: None,
         reward_threshold: None,
         needs_mujoco: false,
+        needs_atari: false,
     }
 }
 
@@ -199,22 +221,77 @@ pub const ENV_SPECS: &[EnvSpec] = &[
     ),
 ];
 
+/// The Atari specs: for each game ALE 0.6 knows, `<Game>` (`<Game>-dqn`),
+/// `<Game>-dqn-sticky`, `<Game>NoFrameskip-v4` and `ALE/<Game>-v5`. Registered in every build
+/// (so that a name is recognised and the error says which feature it needs); their strings are
+/// made once and live for the program.
+fn atari_specs() -> &'static [EnvSpec] {
+    static SPECS: OnceLock<Vec<EnvSpec>> = OnceLock::new();
+    SPECS.get_or_init(|| {
+        let leak = |s: String| -> &'static str { Box::leak(s.into_boxed_str()) };
+        let mut v = Vec::new();
+        for &rom in crate::atari::roms::ALE_06_GAMES {
+            let game = crate::atari::roms::game_name(rom);
+            let dqn = leak(format!("{game}-dqn"));
+            let sticky = leak(format!("{game}-dqn-sticky"));
+            for (id, name, variant) in [
+                (dqn, leak(game.clone()), AtariVariant::Dqn { sticky: false }),
+                (sticky, sticky, AtariVariant::Dqn { sticky: true }),
+                (
+                    leak(format!("{game}NoFrameskip-v4")),
+                    leak(format!("{game}NoFrameskip")),
+                    AtariVariant::NoFrameskipV4,
+                ),
+                (
+                    leak(format!("ALE/{game}-v5")),
+                    leak(format!("ALE/{game}")),
+                    AtariVariant::V5,
+                ),
+            ] {
+                v.push(EnvSpec {
+                    id,
+                    name,
+                    kind: EnvKind::Atari { rom, variant },
+                    max_episode_steps: None,
+                    reward_threshold: None,
+                    needs_mujoco: false,
+                    needs_atari: true,
+                });
+            }
+        }
+        v
+    })
+}
+
+/// Every registered env: [`ENV_SPECS`], then the Atari games.
+pub fn specs() -> impl Iterator<Item = &'static EnvSpec> {
+    ENV_SPECS.iter().chain(atari_specs())
+}
+
 /// Finds a registered env by id or short name (case-insensitive).
 pub fn find(name: &str) -> Result<&'static EnvSpec, EnvError> {
     let wanted = name.trim().to_ascii_lowercase();
-    ENV_SPECS
-        .iter()
+    specs()
         .find(|s| s.id.to_ascii_lowercase() == wanted || s.name.to_ascii_lowercase() == wanted)
         .ok_or_else(|| unknown(name))
 }
 
 fn unknown(name: &str) -> EnvError {
-    let candidates = ENV_SPECS.iter().flat_map(|s| [s.name, s.id]);
+    let candidates = specs().flat_map(|s| [s.name, s.id]);
     let suggestion =
         nearest(name, candidates).map_or(String::new(), |n| format!(" (did you mean '{n}'?)"));
+    let games: Vec<String> = crate::atari::roms::ALE_06_GAMES
+        .iter()
+        .map(|g| crate::atari::roms::game_name(g))
+        .collect();
     let known = ENV_SPECS
         .iter()
         .map(|s| format!("{} ({})", s.name, s.id))
+        .chain([format!(
+            "and Atari (ALE 0.6, cargo feature `atari`) as <Game> (<Game>-dqn), <Game>-dqn-sticky, \
+             <Game>NoFrameskip-v4 and ALE/<Game>-v5 for the games {}",
+            games.join(", ")
+        )])
         .collect::<Vec<_>>()
         .join(", ");
     EnvError::UnknownEnv {
@@ -270,6 +347,23 @@ pub fn make_unwrapped(name: &str) -> Result<Box<dyn Env>, EnvError> {
             MinAtarGame::Seaquest => Box::new(MinAtar::new(Seaquest::default(), minimal)),
             MinAtarGame::SpaceInvaders => Box::new(MinAtar::new(SpaceInvaders::default(), minimal)),
         },
+        EnvKind::Atari { rom, variant } => make_atari(spec, rom, variant)?,
+    })
+}
+
+#[cfg(feature = "atari")]
+fn make_atari(spec: &EnvSpec, rom: &str, variant: AtariVariant) -> Result<Box<dyn Env>, EnvError> {
+    crate::atari::make(spec.id, rom, variant)
+}
+
+#[cfg(not(feature = "atari"))]
+fn make_atari(spec: &EnvSpec, _rom: &str, _variant: AtariVariant) -> Result<Box<dyn Env>, EnvError> {
+    Err(EnvError::Unsupported {
+        env: spec.id.to_string(),
+        what: "Atari in this build: it has the `atari` cargo feature off. Run `bash scripts/setup.sh` \
+               (installs cmake and the ROMs), then build with `--features atari`, e.g. \
+               `cargo run -p rac-train --features atari -- --env Breakout`"
+            .to_string(),
     })
 }
 
@@ -306,11 +400,12 @@ pub fn make(name: &str) -> Result<Box<dyn Env>, EnvError> {
     })
 }
 
-/// The envs this build can make (all but the MuJoCo ones without the `mujoco` feature).
+/// The envs this build can make (all but the MuJoCo ones without the `mujoco` feature and the
+/// Atari ones without the `atari` feature).
 pub fn available() -> impl Iterator<Item = &'static EnvSpec> {
-    ENV_SPECS
-        .iter()
+    specs()
         .filter(|s| cfg!(feature = "mujoco") || !s.needs_mujoco)
+        .filter(|s| cfg!(feature = "atari") || !s.needs_atari)
 }
 
 #[cfg(test)]
@@ -334,6 +429,13 @@ mod tests {
         );
         let msg = find("Breakout-v9999").unwrap_err().to_string();
         assert!(!msg.contains("did you mean"), "{msg}");
+        // Atari names resolve in every build (making one needs the `atari` feature).
+        assert_eq!(find("breakout").unwrap().id, "Breakout-dqn");
+        assert_eq!(find("MsPacmanNoFrameskip-v4").unwrap().id, "MsPacmanNoFrameskip-v4");
+        assert_eq!(find("ale/seaquest-v5").unwrap().id, "ALE/Seaquest-v5");
+        let msg = find("BreakoutNoFrameskp-v4").unwrap_err().to_string();
+        assert!(msg.contains("did you mean 'BreakoutNoFrameskip-v4'"), "{msg}");
+        assert!(msg.contains("cargo feature `atari`") && msg.contains("MontezumaRevenge"), "{msg}");
     }
 
     #[test]

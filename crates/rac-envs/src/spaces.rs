@@ -13,6 +13,8 @@ pub enum DType {
     Float64,
     /// Values 0 and 1 only (MinAtar's boolean grids; Gymnasium's `Box(..., dtype=bool)`).
     Bool,
+    /// Integers 0..=255 (Atari screens and RAM; Gymnasium's `Box(0, 255, ..., uint8)`).
+    Uint8,
 }
 
 /// A box `[low, high]` (bounds may be infinite) of the given shape, row-major.
@@ -73,6 +75,7 @@ impl BoxSpace {
                             DType::Float64 => true,
                             DType::Float32 => f64::from(v as f32) == v,
                             DType::Bool => v == 0.0 || v == 1.0,
+                            DType::Uint8 => v == v.trunc(),
                         }
                 })
     }
@@ -100,6 +103,15 @@ impl BoxSpace {
                     .collect::<Vec<_>>(),
             ),
             DType::Bool => values.iter().map(|&v| v.round().clamp(0.0, 1.0)).collect(),
+            // Integers lo..=hi, each equally likely (NumPy's integer Box sample).
+            DType::Uint8 => values
+                .iter()
+                .zip(self.low.iter().zip(&self.high))
+                .map(|(&v, (&lo, &hi))| {
+                    let u = if hi > lo { (v - lo) / (hi - lo) } else { 0.0 };
+                    (lo + (u * (hi - lo + 1.0)).floor()).min(hi)
+                })
+                .collect(),
         }
     }
 
@@ -157,6 +169,7 @@ impl Space {
                     // NumPy's repr of a bool box: Box(False, True, ...).
                     DType::Bool if x != 0.0 => "True".to_string(),
                     DType::Bool => "False".to_string(),
+                    DType::Uint8 => format!("{x}"),
                 };
                 let bound = |v: &[f64]| {
                     if v.windows(2).all(|w| w[0] == w[1]) {
@@ -178,6 +191,7 @@ impl Space {
                     DType::Float32 => "float32",
                     DType::Float64 => "float64",
                     DType::Bool => "bool",
+                    DType::Uint8 => "uint8",
                 };
                 format!(
                     "Box({}, {}, {shape}, {dtype})",

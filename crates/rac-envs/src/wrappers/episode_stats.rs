@@ -12,7 +12,10 @@ use std::time::Instant;
 /// per-episode even when an `AutoReset` inside this wrapper resets the env without calling this
 /// wrapper's `reset`. Place it *inside* `AutoReset` (`AutoReset<RecordEpisodeStatistics<_>>`) in
 /// `NextStep` mode, otherwise the extra reset step would count as a step of the next episode.
-/// An `info.episode` set further inside is overwritten (Gymnasium raises an error instead).
+/// An `info.episode` set further inside is overwritten (Gymnasium raises an error instead),
+/// except when the wrapped env [`Env::reports_episodes`]: then every step passes through as it
+/// is (the Atari stacks record the raw game below their reward clipping and life episodes, as
+/// SB3's `Monitor` sits below its `AtariWrapper`).
 #[derive(Debug, Clone)]
 pub struct RecordEpisodeStatistics<E: Env> {
     env: E,
@@ -63,6 +66,10 @@ impl<E: Env> Env for RecordEpisodeStatistics<E> {
         set_state,
         max_episode_steps
     );
+    /// Always: this wrapper puts the statistics on the steps that end an episode.
+    fn reports_episodes(&self) -> bool {
+        true
+    }
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let out = self.env.reset(seed);
         self.restart();
@@ -70,6 +77,12 @@ impl<E: Env> Env for RecordEpisodeStatistics<E> {
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
         let mut step = self.env.step(action)?;
+        if self.env.reports_episodes() {
+            if step.info.episode.is_some() {
+                self.episode_count += 1;
+            }
+            return Ok(step);
+        }
         self.episode_return += step.reward;
         self.episode_length += 1;
         if step.done() {

@@ -3,7 +3,9 @@
 //!
 //! A typical training stack, innermost first, as `gymnasium.make` plus the usual extras builds it:
 //! `TimeLimit` -> `RecordEpisodeStatistics` -> `RescaleAction` / `ClipAction` ->
-//! `NormalizeObservation` -> `AutoReset`.
+//! `NormalizeObservation` -> `AutoReset`. The Atari stack (see `atari::make_atari`):
+//! `AtariPreprocessing` -> `RecordEpisodeStatistics` -> `EpisodicLife` -> `FireReset` ->
+//! `ClipReward` -> `FrameStack`.
 //!
 //! Every wrapper keeps the wrapped env in a field named `env`; the two macros below write the
 //! code that is the same in all of them. They are defined before the `mod` lines so that the
@@ -42,6 +44,7 @@ macro_rules! inner_accessors {
 /// - `reset` -> `self.env.reset(seed)`
 /// - `set_state` -> `self.env.set_state(state)`
 /// - `max_episode_steps` -> `self.env.max_episode_steps()`
+/// - `reports_episodes` -> `self.env.reports_episodes()`
 ///
 /// For example `forward_env!(id, observation_space, set_state, max_episode_steps);`.
 macro_rules! forward_env {
@@ -78,11 +81,20 @@ macro_rules! forward_env {
             self.env.max_episode_steps()
         }
     };
+    (@one reports_episodes) => {
+        fn reports_episodes(&self) -> bool {
+            self.env.reports_episodes()
+        }
+    };
 }
 
 mod autoreset;
 mod clip_action;
+mod clip_reward;
 mod episode_stats;
+mod episodic_life;
+mod fire_reset;
+mod frame_stack;
 mod normalize_obs;
 mod rescale_action;
 #[cfg(test)]
@@ -92,6 +104,10 @@ mod time_limit;
 pub(crate) use autoreset::same_step_autoreset;
 pub use autoreset::{AutoReset, AutoresetMode};
 pub use clip_action::ClipAction;
+pub use clip_reward::ClipReward;
+pub use episodic_life::EpisodicLife;
+pub use fire_reset::FireReset;
+pub use frame_stack::FrameStack;
 pub use episode_stats::RecordEpisodeStatistics;
 pub use normalize_obs::{
     NormalizeObservation, RunningMeanStd, NORMALIZE_EPSILON, RMS_INITIAL_COUNT,

@@ -198,7 +198,7 @@ impl<E: Env> NormalizeObservation<E> {
 }
 
 impl<E: Env> Env for NormalizeObservation<E> {
-    forward_env!(id, action_space, max_episode_steps);
+    forward_env!(id, action_space, max_episode_steps, reports_episodes);
     /// The unbounded `Float64` box of the inner shape.
     fn observation_space(&self) -> &Space {
         &self.space

@@ -110,3 +110,83 @@ impl Env for CounterEnv {
         Ok(self.obs())
     }
 }
+
+/// A game with lives for the Atari wrappers' tests: `Discrete(4)` actions (1 is FIRE); the
+/// reward of game step `t` (1-based) is `rewards[(t - 1) % len]`; a life is lost on each game
+/// step listed in `lose_at`; the game ends (terminated) when no lives are left. Observations
+/// are `[game step, lives]`; every action and reset is recorded.
+#[derive(Debug, Clone)]
+pub struct LivesEnv {
+    obs_space: Space,
+    act_space: Space,
+    rewards: Vec<f64>,
+    lose_at: Vec<usize>,
+    start_lives: u32,
+    lives: u32,
+    t: usize,
+    /// The actions received since the env was made.
+    pub actions: Vec<usize>,
+    /// How many times `reset` was called.
+    pub resets: usize,
+}
+
+impl LivesEnv {
+    pub fn new(rewards: &[f64], lose_at: &[usize], lives: u32) -> Self {
+        LivesEnv {
+            obs_space: Space::Box(BoxSpace::uniform(0.0, 1e9, &[2], DType::Float64)),
+            act_space: Space::Discrete { n: 4 },
+            rewards: rewards.to_vec(),
+            lose_at: lose_at.to_vec(),
+            start_lives: lives,
+            lives,
+            t: 0,
+            actions: Vec::new(),
+            resets: 0,
+        }
+    }
+
+    fn obs(&self) -> Obs {
+        vec![self.t as f64, f64::from(self.lives)]
+    }
+
+    fn info(&self) -> Info {
+        Info {
+            lives: Some(self.lives),
+            ..Info::default()
+        }
+    }
+}
+
+impl Env for LivesEnv {
+    fn id(&self) -> &str {
+        "Lives-v0"
+    }
+    fn observation_space(&self) -> &Space {
+        &self.obs_space
+    }
+    fn action_space(&self) -> &Space {
+        &self.act_space
+    }
+    fn reset(&mut self, _seed: Option<u64>) -> (Obs, Info) {
+        self.t = 0;
+        self.lives = self.start_lives;
+        self.resets += 1;
+        (self.obs(), self.info())
+    }
+    fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
+        let a = discrete_action("Lives-v0", 4, action)?;
+        self.actions.push(a);
+        self.t += 1;
+        if self.lose_at.contains(&self.t) {
+            self.lives = self.lives.saturating_sub(1);
+        }
+        let reward = self.rewards[(self.t - 1) % self.rewards.len()];
+        Ok(Step {
+            obs: self.obs(),
+            reward,
+            terminated: self.lives == 0,
+            truncated: false,
+            info: self.info(),
+        })
+    }
+}

@@ -1,5 +1,11 @@
-//! Build script shared by the crates whose binaries link MuJoCo (`build = "../../build/mujoco_link.rs"`).
+//! Build script shared by the crates whose binaries link native libraries
+//! (`build = "../../build/native_link.rs"`): MuJoCo, and the C++ runtime for the ALE.
 //!
+//! ALE (package feature `atari`): ale-sys builds ALE 0.6.0 as a static C++ library but does not
+//! link the C++ runtime, so the link would stop on `operator new`, `__gxx_personality_v0`, ...;
+//! this script adds `-lstdc++`.
+//!
+//! MuJoCo:
 //! It does the linking that mujoco-rs's build script would do (that one is skipped through
 //! `DOCS_RS`, see `.cargo/config.toml`), plus what mujoco-rs lacks:
 //! - with the package's `mujoco` feature on and `libmujoco.so` in `MUJOCO_DYNAMIC_LINK_DIR`
@@ -13,6 +19,9 @@
 use std::path::PathBuf;
 
 fn main() {
+    if std::env::var_os("CARGO_FEATURE_ATARI").is_some() {
+        println!("cargo::rustc-link-lib=stdc++");
+    }
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     let dir = std::env::var_os("MUJOCO_DYNAMIC_LINK_DIR").map(PathBuf::from);
     let lib = dir.as_ref().map(|d| d.join("libmujoco.so"));

@@ -1,0 +1,134 @@
+//! rac's Atari (ALE 0.6 through ale-sys) against ale-py 0.12 through Gymnasium, step for step
+//! (built with `--features atari`).
+//!
+//! `tests/reference/ale_trace.py` plays `BreakoutNoFrameskip-v4` (raw; and under Gymnasium's
+//! `AtariPreprocessing` with `noop_max=0`) from `reset(seed)` with seeded random actions and
+//! writes rewards, flags, lives, the RAM and observation checksums (whole observations every
+//! 50th step). Here the same actions are replayed. Required (exact, tolerance 0): every reward,
+//! `terminated`, `truncated`, lives count, RAM byte and observation byte. ALE 0.6 matches
+//! ale-py's newer ALE on Breakout RAM for RAM; on other games it need not (Seaquest does not),
+//! which the README says.
+#![cfg(feature = "atari")]
+
+#[path = "../../../tests/support/reference_python.rs"]
+mod reference_python;
+
+use rac_envs::atari::{AtariConfig, AtariEnv, AtariPreprocessing, Preprocessing};
+use rac_envs::{Action, Env, Obs};
+use reference_python::{python_or_skip, repo_root, scratch};
+use serde::Deserialize;
+use std::process::Command;
+
+#[derive(Deserialize)]
+struct Reset {
+    checksums: [i64; 2],
+    lives: u32,
+    ram: String,
+}
+
+#[derive(Deserialize)]
+struct TraceStep {
+    reward: f64,
+    terminated: bool,
+    truncated: bool,
+    lives: u32,
+    checksums: [i64; 2],
+    ram: Option<String>,
+    obs: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct Trace {
+    seed: u64,
+    reset: Reset,
+    actions: Vec<usize>,
+    steps: Vec<TraceStep>,
+}
+
+fn checksums(obs: &Obs) -> [i64; 2] {
+    let mut s = [0i64; 2];
+    for (i, &v) in obs.iter().enumerate() {
+        s[0] += v as i64;
+        s[1] += v as i64 * (i as i64 % 65521 + 1);
+    }
+    s
+}
+
+fn hex(bytes: impl IntoIterator<Item = u8>) -> String {
+    bytes.into_iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn ale_py_traces(game: &str, seeds: &[u64], steps: usize, preprocess: bool) -> Option<Vec<Trace>> {
+    let python = python_or_skip(&format!("Atari differential test {game}"))?;
+    let out = scratch(&format!("ale_trace_{game}_{preprocess}.json"));
+    let mut cmd = Command::new(python);
+    cmd.arg(repo_root().join("tests/reference/ale_trace.py"))
+        .args(["--game", game, "--steps", &steps.to_string(), "--seeds"])
+        .args(seeds.iter().map(u64::to_string))
+        .arg("--out")
+        .arg(&out);
+    if preprocess {
+        cmd.arg("--preprocess");
+    }
+    assert!(cmd.status().expect("the reference Python runs").success(), "ale_trace.py failed");
+    Some(serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap())
+}
+
+/// Replays `trace` on `env`, with `ram` reading the emulator's RAM when the trace has it.
+fn replay<E: Env>(env: &mut E, trace: &Trace, ram: impl Fn(&E) -> Option<String>) {
+    let seed = trace.seed;
+    let (obs, info) = env.reset(Some(seed));
+    assert_eq!(checksums(&obs), trace.reset.checksums, "seed {seed}: reset observation");
+    assert_eq!(info.lives, Some(trace.reset.lives), "seed {seed}: reset lives");
+    if let Some(r) = ram(env) {
+        assert_eq!(r, trace.reset.ram, "seed {seed}: reset RAM");
+    }
+    let mut ends = 0;
+    for (t, (want, &a)) in trace.steps.iter().zip(&trace.actions).enumerate() {
+        let step = env.step(&Action::Discrete(a)).unwrap();
+        let at = format!("seed {seed}, step {t}");
+        assert_eq!(step.reward, want.reward, "{at}: reward");
+        assert_eq!(step.terminated, want.terminated, "{at}: terminated");
+        assert_eq!(step.truncated, want.truncated, "{at}: truncated");
+        assert_eq!(step.info.lives, Some(want.lives), "{at}: lives");
+        if let (Some(w), Some(r)) = (&want.ram, ram(env)) {
+            assert_eq!(&r, w, "{at}: RAM");
+        }
+        if let Some(w) = &want.obs {
+            assert_eq!(&hex(step.obs.iter().map(|&v| v as u8)), w, "{at}: observation");
+        }
+        assert_eq!(checksums(&step.obs), want.checksums, "{at}: observation checksums");
+        if step.done() {
+            ends += 1;
+            env.reset(None);
+        }
+    }
+    eprintln!("seed {seed}: {} steps equal ({ends} episode ends)", trace.steps.len());
+}
+
+#[test]
+fn breakout_no_frameskip_v4_matches_ale_py_frame_for_frame() {
+    let Some(traces) = ale_py_traces("Breakout", &[0, 1, 2], 3000, false) else {
+        return;
+    };
+    for trace in &traces {
+        let mut env = AtariEnv::new("BreakoutNoFrameskip-v4", AtariConfig::no_frameskip_v4("Breakout")).unwrap();
+        replay(&mut env, trace, |env: &AtariEnv| Some(hex(env.ale().ram())));
+    }
+}
+
+#[test]
+fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
+    let Some(traces) = ale_py_traces("Breakout", &[0, 1], 1000, true) else {
+        return;
+    };
+    let settings = Preprocessing {
+        noop_max: 0,
+        ..Preprocessing::default()
+    };
+    for trace in &traces {
+        let raw = AtariEnv::new("BreakoutNoFrameskip-v4", AtariConfig::no_frameskip_v4("Breakout")).unwrap();
+        let mut env = AtariPreprocessing::new(raw, settings).unwrap();
+        replay(&mut env, trace, |_| None);
+    }
+}
