@@ -3,7 +3,9 @@
 #  - system packages for the PNG plots (fontconfig, freetype, a font, pkg-config);
 #  - a Python venv in .venv with the references the tests compare against (CVXOPT, Gymnasium);
 #  - MuJoCo: the C library from the `mujoco` wheel and Gymnasium's model files, copied into
-#    .mujoco/ (ignored by git) where the build (.cargo/config.toml) and the binaries (rpath) find it.
+#    .mujoco/ (ignored by git) where the build (.cargo/config.toml) and the binaries (rpath) find it;
+#  - Atari (cargo feature `atari`): cmake (ale-sys builds ALE 0.6 with it) and the ROMs of the
+#    `ale-py` wheel, copied into .ale/roms (ignored by git).
 # Nothing third-party is committed: everything comes from Debian's packages and PyPI.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -15,6 +17,7 @@ dpkg -s libfontconfig1-dev >/dev/null 2>&1 || missing+=(libfontconfig1-dev)
 dpkg -s libfreetype-dev >/dev/null 2>&1 || missing+=(libfreetype-dev)
 dpkg -s fonts-dejavu-core >/dev/null 2>&1 || missing+=(fonts-dejavu-core)
 command -v python3 >/dev/null 2>&1 || missing+=(python3 python3-venv)
+command -v cmake >/dev/null 2>&1 || missing+=(cmake)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}"
   SUDO=""
@@ -41,4 +44,7 @@ ln -sf libmujoco.so.3.17.0 .mujoco/lib/libmujoco.so
 for xml in hopper.xml walker2d_v5.xml half_cheetah.xml ant.xml; do
   cp -f "$site/gymnasium/envs/mujoco/assets/$xml" .mujoco/assets/
 done
-echo "setup: done (.venv: $(.venv/bin/python -c 'import cvxopt, gymnasium, mujoco; print("cvxopt", cvxopt.__version__, "gymnasium", gymnasium.__version__, "mujoco", mujoco.__version__)'); .mujoco: libmujoco.so.3.17.0 + 4 model files)"
+# The Atari ROMs (ale-py ships them; ALE 0.6 plays 76 of them, see crates/rac-envs/src/atari/roms.rs).
+mkdir -p .ale/roms
+cp -f "$site"/ale_py/roms/*.bin .ale/roms/
+echo "setup: done (.venv: $(.venv/bin/python -c 'import cvxopt, gymnasium, mujoco; print("cvxopt", cvxopt.__version__, "gymnasium", gymnasium.__version__, "mujoco", mujoco.__version__)'); .mujoco: libmujoco.so.3.17.0 + 4 model files; .ale/roms: $(ls .ale/roms | wc -l) ROMs)"

@@ -90,10 +90,24 @@ fn check_obs(space: &Space, obs: &[f64], when: &str, report: &mut CheckReport) {
 /// Checks the env that `make` builds (called several times: fresh instances must agree).
 /// `steps` random steps are taken per rollout; pass enough to see at least one episode end if
 /// the env should be checked for reset-after-termination (the report counts the episodes).
+/// Other seeds must give other episodes under the same actions; see [`check_env_with`] for envs
+/// that are deterministic by design.
 pub fn check_env(
     make: &dyn Fn() -> Result<Box<dyn Env>, EnvError>,
     seed: u64,
     steps: usize,
+) -> Result<CheckReport, EnvError> {
+    check_env_with(make, seed, steps, true)
+}
+
+/// [`check_env`], with `seed_matters = false` for an env whose episodes do not depend on the
+/// seed by design (Atari `NoFrameskip-v4`: ALE with no sticky actions is deterministic, which is
+/// why the DQN stack adds random no-ops). The seeded-determinism checks still run.
+pub fn check_env_with(
+    make: &dyn Fn() -> Result<Box<dyn Env>, EnvError>,
+    seed: u64,
+    steps: usize,
+    seed_matters: bool,
 ) -> Result<CheckReport, EnvError> {
     let mut report = CheckReport::default();
 
@@ -142,7 +156,7 @@ pub fn check_env(
         obs
     };
     let base = opening(b.as_mut(), seed);
-    if (1..=8).all(|k| opening(b.as_mut(), seed.wrapping_add(k)) == base) {
+    if seed_matters && (1..=8).all(|k| opening(b.as_mut(), seed.wrapping_add(k)) == base) {
         report.problems.push(format!(
             "seeds {seed} to {} all gave the same episode under the same actions (is the seed used?)",
             seed.wrapping_add(8)

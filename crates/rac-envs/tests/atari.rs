@@ -132,3 +132,70 @@ fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
         replay(&mut env, trace, |_| None);
     }
 }
+
+use rac_envs::registry::{available, AtariVariant, EnvKind};
+
+const PAPER_GAMES: [&str; 4] = ["alien", "boxing", "breakout", "seaquest"];
+
+/// Runs the env checker (seed determinism across fresh and re-seeded instances, spaces, finite
+/// rewards, reset after the end, bad actions and step-before-reset as errors) on the registered
+/// Atari envs that `pick` gives a step count; returns how many it checked.
+fn check_atari(pick: impl Fn(&str, AtariVariant) -> Option<usize>) -> usize {
+    use rac_envs::checker::check_env_with;
+    let mut checked = 0;
+    for spec in available().filter(|s| s.needs_atari) {
+        let EnvKind::Atari { rom, variant } = spec.kind else {
+            unreachable!()
+        };
+        let Some(steps) = pick(rom, variant) else {
+            continue;
+        };
+        // NoFrameskip-v4 has no randomness (no sticky actions, no no-ops), as in ale-py.
+        let seed_matters = variant != AtariVariant::NoFrameskipV4;
+        let report = check_env_with(&|| rac_envs::make(spec.id), 3, steps, seed_matters)
+            .unwrap_or_else(|e| panic!("{}: {e}", spec.id));
+        assert!(report.problems.is_empty(), "{}: {:#?}", spec.id, report.problems);
+        if matches!(variant, AtariVariant::Dqn { .. }) && rom != "boxing" {
+            assert!(report.episodes >= 1, "{}: no episode ended in {steps} steps", spec.id);
+        }
+        checked += 1;
+    }
+    checked
+}
+
+/// The paper's four games in every variant; the DQN stacks for 800 steps, in which a life is
+/// lost (an episode of the stack) in all but Boxing (no lives; a bout is ~1780 steps).
+#[test]
+fn the_papers_atari_games_pass_the_checker_in_every_variant() {
+    let n = check_atari(|rom, variant| {
+        PAPER_GAMES.contains(&rom).then_some(match variant {
+            AtariVariant::Dqn { .. } => 800,
+            _ => 200,
+        })
+    });
+    assert_eq!(n, 4 * 4);
+}
+
+/// Every other game ALE 0.6 plays, as `NoFrameskip-v4`, 60 random steps each (it loads, steps,
+/// is seeded, and its spaces hold); in two halves, which the test harness runs side by side.
+fn other_games(half: usize) -> usize {
+    let others: Vec<&str> = rac_envs::atari::roms::ALE_06_GAMES
+        .iter()
+        .copied()
+        .filter(|g| !PAPER_GAMES.contains(g))
+        .collect();
+    check_atari(|rom, variant| {
+        let i = others.iter().position(|g| *g == rom)?;
+        (variant == AtariVariant::NoFrameskipV4 && i % 2 == half).then_some(60)
+    })
+}
+
+#[test]
+fn every_other_atari_game_passes_the_checker_first_half() {
+    assert_eq!(other_games(0), 36);
+}
+
+#[test]
+fn every_other_atari_game_passes_the_checker_second_half() {
+    assert_eq!(other_games(1), 36);
+}

@@ -7,7 +7,8 @@ use rac_envs::{make, make_unwrapped, DType, Env, Space};
 
 #[test]
 fn every_registered_env_passes_the_checker() {
-    for spec in available() {
+    // The Atari games have their own checker test (tests/atari.rs, feature `atari`).
+    for spec in available().filter(|s| !s.needs_atari) {
         let make_env = || make(spec.id);
         // Enough random steps for several episodes of the short ones, one time-limit
         // truncation of the 200-step Pendulum and one 2501-frame MinAtar Freeway episode.
@@ -114,6 +115,7 @@ fn unknown_names_list_the_known_envs_with_the_nearest_match() {
     for spec in rac_envs::ENV_SPECS {
         assert!(msg.contains(spec.id), "{msg} lacks {}", spec.id);
     }
+    assert!(msg.contains("<Game>NoFrameskip-v4") && msg.contains("Breakout, "), "{msg}");
 }
 
 #[test]

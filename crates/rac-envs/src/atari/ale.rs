@@ -8,10 +8,12 @@ use crate::env::EnvError;
 use std::ffi::CString;
 use std::os::raw::c_int;
 use std::path::Path;
+use std::collections::HashMap;
 use std::ptr::NonNull;
 use std::sync::Once;
 
-/// The Atari 2600 screen, height x width.
+/// The usual Atari 2600 screen, height x width; a few games have a taller one (see
+/// [`Ale::screen_dims`]).
 pub const SCREEN_HEIGHT: usize = 210;
 pub const SCREEN_WIDTH: usize = 160;
 /// The 2600's RAM in bytes.
@@ -21,7 +23,14 @@ pub const RAM_SIZE: usize = 128;
 /// own emulator state).
 pub struct Ale {
     ptr: NonNull<ale_sys::ALEInterface>,
+    sticky_action_prob: f32,
+    /// System states (emulator + random generator) right after loading with a seed: see
+    /// [`Ale::reseed`].
+    loaded: HashMap<i32, NonNull<ale_sys::ALEState>>,
 }
+
+/// At most this many seeds keep a snapshot.
+const MAX_SNAPSHOTS: usize = 64;
 
 // SAFETY: an `ALEInterface` owns its console, settings and random generator; nothing of it is
 // reachable from another handle, and `&mut self` serializes every mutating call.
@@ -29,8 +38,14 @@ unsafe impl Send for Ale {}
 
 impl Drop for Ale {
     fn drop(&mut self) {
-        // SAFETY: the pointer came from ALE_new and is deleted once.
-        unsafe { ale_sys::ALE_del(self.ptr.as_ptr()) }
+        // SAFETY: the states came from cloneSystemState and the pointer from ALE_new; each is
+        // deleted once.
+        unsafe {
+            for state in self.loaded.values() {
+                ale_sys::deleteState(state.as_ptr());
+            }
+            ale_sys::ALE_del(self.ptr.as_ptr())
+        }
     }
 }
 
@@ -59,7 +74,11 @@ impl Ale {
                 what: "creating an ALE instance (ALE_new returned null)".into(),
             }
         })?;
-        let mut ale = Ale { ptr };
+        let mut ale = Ale {
+            ptr,
+            sticky_action_prob,
+            loaded: HashMap::new(),
+        };
         ale.set_int("random_seed", seed);
         ale.set_float("repeat_action_probability", sticky_action_prob);
         ale.set_int("frame_skip", 1);
@@ -69,10 +88,25 @@ impl Ale {
     }
 
     /// Re-seeds the emulator: ALE reads `random_seed` when a ROM is loaded, so this reloads it
-    /// (as ale-py's `seed_game` + `load_game` do).
+    /// (as ale-py's `seed_game` + `load_game` do). Loading takes ~0.2 s in ALE 0.6 (it rebuilds
+    /// its colour tables), so without sticky actions the state right after a load is kept per
+    /// seed and restored on the next reseed with that seed (the same emulator and random
+    /// state). With sticky actions it always reloads: ALE keeps the last action outside the
+    /// saved state, and a fresh load forgets it.
     pub fn reseed(&mut self, rom: &Path, seed: i32) {
+        if let Some(state) = self.loaded.get(&seed) {
+            // SAFETY: a live state of this instance's loaded ROM.
+            unsafe { ale_sys::restoreSystemState(self.raw(), state.as_ptr()) };
+            return;
+        }
         self.set_int("random_seed", seed);
         self.load_rom(rom.to_str().expect("checked UTF-8 in Ale::load"));
+        if self.sticky_action_prob == 0.0 && self.loaded.len() < MAX_SNAPSHOTS {
+            // SAFETY: live instance with a ROM loaded; the state is deleted in Drop.
+            if let Some(state) = NonNull::new(unsafe { ale_sys::cloneSystemState(self.raw()) }) {
+                self.loaded.insert(seed, state);
+            }
+        }
     }
 
     fn raw(&self) -> *mut ale_sys::ALEInterface {
@@ -147,33 +181,29 @@ impl Ale {
         }
     }
 
-    fn check_screen(&self) {
+    /// The game's screen, `(height, width)`: `(210, 160)` for most games.
+    pub fn screen_dims(&self) -> (usize, usize) {
         // SAFETY: live instance with a ROM loaded.
-        let (h, w) = unsafe {
+        unsafe {
             (
-                ale_sys::getScreenHeight(self.raw()) as usize,
-                ale_sys::getScreenWidth(self.raw()) as usize,
+                ale_sys::getScreenHeight(self.raw()).max(0) as usize,
+                ale_sys::getScreenWidth(self.raw()).max(0) as usize,
             )
-        };
-        assert_eq!(
-            (h, w),
-            (SCREEN_HEIGHT, SCREEN_WIDTH),
-            "ALE screen size changed"
-        );
+        }
     }
 
-    /// The screen through ALE's grayscale palette, `210 * 160` bytes, row-major.
+    /// The screen through ALE's grayscale palette, `height * width` bytes, row-major.
     pub fn grayscale_into(&self, out: &mut [u8]) {
-        assert_eq!(out.len(), SCREEN_HEIGHT * SCREEN_WIDTH);
-        self.check_screen();
+        let (h, w) = self.screen_dims();
+        assert_eq!(out.len(), h * w, "grayscale buffer of the wrong size");
         // SAFETY: `out` holds exactly width * height bytes.
         unsafe { ale_sys::getScreenGrayscale(self.raw(), out.as_mut_ptr()) }
     }
 
-    /// The screen as RGB, `210 * 160 * 3` bytes, row-major `(row, column, channel)`.
+    /// The screen as RGB, `height * width * 3` bytes, row-major `(row, column, channel)`.
     pub fn rgb_into(&self, out: &mut [u8]) {
-        assert_eq!(out.len(), SCREEN_HEIGHT * SCREEN_WIDTH * 3);
-        self.check_screen();
+        let (h, w) = self.screen_dims();
+        assert_eq!(out.len(), h * w * 3, "RGB buffer of the wrong size");
         // SAFETY: `out` holds exactly width * height * 3 bytes.
         unsafe { ale_sys::getScreenRGB(self.raw(), out.as_mut_ptr()) }
     }

@@ -7,7 +7,7 @@
 //! so a seeded episode is the one ale-py plays (where ALE 0.6 and ale-py's ALE agree; see the
 //! README: Breakout, Pong, SpaceInvaders, MsPacman do, Seaquest does not).
 
-use super::ale::{Ale, RAM_SIZE, SCREEN_HEIGHT, SCREEN_WIDTH};
+use super::ale::{Ale, RAM_SIZE};
 use super::roms::{game_name, rom_id, rom_path};
 use crate::env::{discrete_action, Action, Env, EnvError, Info, Obs, Step};
 use crate::numpy_seed::generate_state;
@@ -19,9 +19,9 @@ use std::path::PathBuf;
 /// What an observation is (ale-py's `obs_type`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ObsType {
-    /// `210 x 160 x 3` bytes.
+    /// `210 x 160 x 3` bytes (the screen's height x width x 3).
     Rgb,
-    /// `210 x 160` bytes through ALE's grayscale palette.
+    /// `210 x 160` bytes through ALE's grayscale palette (the screen's height x width).
     Grayscale,
     /// The 128 bytes of RAM.
     Ram,
@@ -107,9 +107,10 @@ impl AtariEnv {
         } else {
             ale.minimal_action_set()
         };
+        let (h, w) = ale.screen_dims();
         let shape: &[usize] = match config.obs_type {
-            ObsType::Rgb => &[SCREEN_HEIGHT, SCREEN_WIDTH, 3],
-            ObsType::Grayscale => &[SCREEN_HEIGHT, SCREEN_WIDTH],
+            ObsType::Rgb => &[h, w, 3],
+            ObsType::Grayscale => &[h, w],
             ObsType::Ram => &[RAM_SIZE],
         };
         Ok(AtariEnv {
@@ -182,14 +183,15 @@ impl AtariEnv {
 
     /// The current observation.
     pub fn obs(&self) -> Obs {
+        let (h, w) = self.ale.screen_dims();
         let bytes = match self.config.obs_type {
             ObsType::Rgb => {
-                let mut b = vec![0u8; SCREEN_HEIGHT * SCREEN_WIDTH * 3];
+                let mut b = vec![0u8; h * w * 3];
                 self.ale.rgb_into(&mut b);
                 b
             }
             ObsType::Grayscale => {
-                let mut b = vec![0u8; SCREEN_HEIGHT * SCREEN_WIDTH];
+                let mut b = vec![0u8; h * w];
                 self.ale.grayscale_into(&mut b);
                 b
             }

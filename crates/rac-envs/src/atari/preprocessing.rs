@@ -13,7 +13,6 @@
 //!
 //! Observations are `screen_size x screen_size` bytes (`uint8`, not scaled).
 
-use super::ale::{SCREEN_HEIGHT, SCREEN_WIDTH};
 use super::env::AtariEnv;
 use super::resize::AreaResize;
 use crate::env::{Action, Env, EnvError, Info, Obs, Step};
@@ -39,8 +38,6 @@ impl Default for Preprocessing {
         }
     }
 }
-
-const SCREEN: usize = SCREEN_HEIGHT * SCREEN_WIDTH;
 
 pub struct AtariPreprocessing {
     env: AtariEnv,
@@ -75,10 +72,11 @@ impl AtariPreprocessing {
             ));
         }
         let n = settings.screen_size;
+        let (h, w) = env.ale().screen_dims();
         Ok(AtariPreprocessing {
             space: Space::Box(BoxSpace::uniform(0.0, 255.0, &[n, n], DType::Uint8)),
-            resize: AreaResize::new(SCREEN_HEIGHT, SCREEN_WIDTH, n, n),
-            frames: [vec![0; SCREEN], vec![0; SCREEN]],
+            resize: AreaResize::new(h, w, n, n),
+            frames: [vec![0; h * w], vec![0; h * w]],
             env,
             settings,
             lives: 0,
