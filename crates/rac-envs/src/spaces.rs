@@ -18,9 +18,15 @@ pub enum DType {
 }
 
 /// A box `[low, high]` (bounds may be infinite) of the given shape, row-major.
+///
+/// Serialized (`rac-train envs --json`) with `low` and `high` as lists, except for boxes of more
+/// than [`COMPACT_BOUNDS`] values with one bound everywhere (Atari frames), whose bound is
+/// written once as a number.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoxSpace {
+    #[serde(serialize_with = "bounds")]
     pub low: Vec<f64>,
+    #[serde(serialize_with = "bounds")]
     pub high: Vec<f64>,
     pub shape: Vec<usize>,
     pub dtype: DType,
@@ -32,6 +38,16 @@ pub struct BoxSpace {
 pub enum Space {
     Box(BoxSpace),
     Discrete { n: usize },
+}
+
+/// Above this many values, a uniform bound is serialized as one number.
+pub const COMPACT_BOUNDS: usize = 1024;
+
+fn bounds<S: serde::Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+    match v.first() {
+        Some(&b) if v.len() > COMPACT_BOUNDS && v.iter().all(|&x| x == b) => s.serialize_f64(b),
+        _ => s.collect_seq(v),
+    }
 }
 
 impl BoxSpace {
@@ -200,5 +216,31 @@ impl Space {
                 )
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn large_uniform_bounds_serialize_once_and_small_ones_as_lists() {
+        let small = BoxSpace::uniform(0.0, 1.0, &[3], DType::Float32);
+        let json = serde_json::to_value(&small).unwrap();
+        assert_eq!(json["low"], serde_json::json!([0.0, 0.0, 0.0]));
+        let frames = BoxSpace::uniform(0.0, 255.0, &[84, 84, 4], DType::Uint8);
+        let json = serde_json::to_value(&frames).unwrap();
+        assert_eq!((json["low"].clone(), json["high"].clone()), (0.0.into(), 255.0.into()));
+        assert_eq!(json["dtype"], "uint8");
+    }
+
+    #[test]
+    fn uint8_boxes_hold_integers_and_sample_every_value() {
+        let b = BoxSpace::uniform(0.0, 255.0, &[4000], DType::Uint8);
+        assert!(b.contains(&[0.0, 255.0, 7.0].repeat(1333).into_iter().chain([1.0]).collect::<Vec<_>>()));
+        assert!(!b.contains(&vec![0.5; 4000]));
+        let x = b.sample(&mut rand::rng());
+        assert!(b.contains(&x));
+        assert!(x.contains(&255.0) && x.contains(&0.0), "4000 draws miss an end of 0..=255");
     }
 }

@@ -42,6 +42,18 @@ fn envs_lists_every_registered_env_with_its_spaces() {
     }
     let cartpole = rows.iter().find(|r| r["id"] == "CartPole-v1").unwrap();
     assert_eq!(cartpole["action_space"]["n"], 2);
+    // Atari: listed in every build; with the `atari` feature with the DQN stack's spaces.
+    for id in ["Breakout-dqn", "BreakoutNoFrameskip-v4", "ALE/Seaquest-v5", "Alien-dqn-sticky"] {
+        assert!(ids.contains(&id), "{id} not listed");
+    }
+    let breakout = rows.iter().find(|r| r["id"] == "Breakout-dqn").unwrap();
+    if cfg!(feature = "atari") {
+        assert_eq!(breakout["observation_space"]["shape"], serde_json::json!([84, 84, 4]));
+        assert_eq!(breakout["observation_space"]["dtype"], "uint8");
+        assert_eq!(breakout["action_space"]["n"], 4);
+    } else {
+        assert!(breakout["unavailable"].as_str().unwrap().contains("--features atari"));
+    }
     let table = stdout(&rac(&["envs"]));
     assert!(
         table.contains("Box(-2, 2, (1,), float32)") && table.contains("Discrete(2)"),

@@ -207,3 +207,49 @@ fn a_minatar_game_trains_with_the_cnn_through_the_cli() {
         "{eval}"
     );
 }
+
+/// Real Atari through the CLI (`--features atari`): the DQN stack of Breakout, the Nature CNN,
+/// byte observations in the replay buffer, and episodes reported as whole games with raw
+/// returns.
+#[cfg(feature = "atari")]
+#[test]
+fn an_atari_game_trains_with_the_nature_cnn_through_the_cli() {
+    let dir = fresh_dir("options_atari");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let out = rac(&[
+        "--config",
+        root.join("configs/atari-breakout.toml").to_str().unwrap(),
+        "--total-steps",
+        "400",
+        "--learning-starts",
+        "200",
+        "--eval-every",
+        "400",
+        "--eval-episodes",
+        "1",
+        "--run-dir",
+        dir.to_str().unwrap(),
+    ]);
+    let err = ok(&out);
+    // 400 transitions of 2 x 84x84x4 bytes + action, reward, terminated (4 bytes each).
+    assert!(err.contains("Breakout-dqn") && err.contains("replay buffer 22.6 MB"), "{err}");
+    assert_eq!(state(&dir)["updates"], 50);
+    let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    assert!(eval.lines().nth(1).is_some_and(|l| l.starts_with("400,")), "{eval}");
+    // Random Breakout games last ~130-200 steps of the stack (5 lives): whole games are
+    // reported, so every logged length is longer than one life's.
+    let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+    let lengths: Vec<f64> = metrics
+        .lines()
+        .filter(|l| l.contains("rollout/ep_length"))
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(!lengths.is_empty(), "{metrics}");
+    assert!(lengths.iter().all(|&l| l >= 60.0), "{lengths:?}");
+}
+
+#[cfg(not(feature = "atari"))]
+#[test]
+fn atari_without_the_feature_is_a_one_line_error_naming_it() {
+    assert_one_line_error(&["--env", "Breakout", "--total-steps", "10"], "--features atari");
+}

@@ -41,6 +41,9 @@ use crate::{
 /// Frames stacked by the DQN stack.
 pub const FRAME_STACK: usize = 4;
 
+/// The side of the DQN stack's square frames.
+pub const DQN_SCREEN: usize = 84;
+
 /// The env of a registered Atari id.
 #[cfg(feature = "atari")]
 pub fn make(id: &str, rom: &str, variant: AtariVariant) -> Result<Box<dyn Env>, EnvError> {

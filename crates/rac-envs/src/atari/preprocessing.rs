@@ -33,7 +33,7 @@ impl Default for Preprocessing {
         Preprocessing {
             noop_max: 30,
             frame_skip: 4,
-            screen_size: 84,
+            screen_size: super::DQN_SCREEN,
             terminal_on_life_loss: false,
         }
     }

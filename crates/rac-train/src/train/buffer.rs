@@ -1,14 +1,19 @@
 //! The replay buffer: preallocated flat storage (one allocation per field), ring overwrite,
 //! uniform sampling. It stores `terminated`, not "done", so a time-limit truncation still
 //! bootstraps from the next state. Memory is the raw bytes of the transitions:
-//! `capacity * 4 * (2 obs_dim + act_dim + 2)` (a 1e6 Hopper buffer: 1e6 * 4 * 27 = 108 MB).
+//! `capacity * 4 * (2 obs_dim + act_dim + 2)` (a 1e6 Hopper buffer: 1e6 * 4 * 27 = 108 MB);
+//! observations of bytes (Atari, MinAtar) take 1 byte per value instead of 4 (`rows.rs`).
 //! The storage is written once when it is allocated, so all of it is resident from the start:
 //! the memory of a run is known at step 0 (benches/memory.sh measures it), and a machine without
 //! enough memory fails at once rather than when the buffer fills, hours into the run.
 
 use rand::Rng;
 
+mod budget;
 mod io;
+mod rows;
+
+use rows::{resident, Rows};
 
 /// One transition, as the loop stores it.
 pub struct Transition<'a> {
@@ -28,36 +33,37 @@ pub struct Sample {
     pub terminated: Vec<f32>,
 }
 
-/// `n` zeros, written (not `calloc`'s lazily mapped zero pages), so they are resident.
-fn resident(n: usize) -> Vec<f32> {
-    let mut v = Vec::with_capacity(n);
-    v.resize(n, 0.0);
-    v
-}
-
 pub struct ReplayBuffer {
     obs_dim: usize,
     act_dim: usize,
     capacity: usize,
     len: usize,
     next: usize,
-    obs: Vec<f32>,
-    next_obs: Vec<f32>,
+    obs: Rows,
+    next_obs: Rows,
     action: Vec<f32>,
     reward: Vec<f32>,
     terminated: Vec<f32>,
 }
 
 impl ReplayBuffer {
+    /// `f32` observations.
+    #[cfg(test)]
     pub fn new(capacity: usize, obs_dim: usize, act_dim: usize) -> Self {
+        Self::with_obs_storage(capacity, obs_dim, act_dim, false)
+    }
+
+    /// `byte_obs`: observations stored one byte per value (for spaces of integers in 0..=255:
+    /// `uint8` and `bool` boxes).
+    pub fn with_obs_storage(capacity: usize, obs_dim: usize, act_dim: usize, byte_obs: bool) -> Self {
         ReplayBuffer {
             obs_dim,
             act_dim,
             capacity,
             len: 0,
             next: 0,
-            obs: resident(capacity * obs_dim),
-            next_obs: resident(capacity * obs_dim),
+            obs: Rows::new(capacity * obs_dim, byte_obs),
+            next_obs: Rows::new(capacity * obs_dim, byte_obs),
             action: resident(capacity * act_dim),
             reward: resident(capacity),
             terminated: resident(capacity),
@@ -74,11 +80,15 @@ impl ReplayBuffer {
 
     /// The bytes the storage holds.
     pub fn bytes(&self) -> usize {
-        4 * (self.obs.len()
-            + self.next_obs.len()
-            + self.action.len()
-            + self.reward.len()
-            + self.terminated.len())
+        self.obs.bytes()
+            + self.next_obs.bytes()
+            + 4 * (self.action.len() + self.reward.len() + self.terminated.len())
+    }
+
+    /// The bytes a buffer of this shape would hold, without allocating it.
+    pub fn bytes_for(capacity: usize, obs_dim: usize, act_dim: usize, byte_obs: bool) -> usize {
+        let obs = if byte_obs { 1 } else { 4 };
+        capacity * (2 * obs * obs_dim + 4 * (act_dim + 2))
     }
 
     /// Stores a transition, overwriting the oldest once full.
@@ -87,19 +97,19 @@ impl ReplayBuffer {
         let put = |dst: &mut [f32], src: &[f64]| {
             dst.iter_mut().zip(src).for_each(|(d, s)| *d = *s as f32)
         };
-        put(&mut self.obs[i * o..(i + 1) * o], t.obs);
-        put(&mut self.next_obs[i * o..(i + 1) * o], t.next_obs);
+        self.obs.put(i * o, t.obs);
+        self.next_obs.put(i * o, t.next_obs);
         put(&mut self.action[i * a..(i + 1) * a], t.action);
         self.reward[i] = t.reward as f32;
         self.terminated[i] = f32::from(u8::from(t.terminated));
         self.advance();
     }
 
-    /// [`Self::push`] of an already converted row (loading a saved buffer).
-    fn push_raw(&mut self, obs: &[f32], next_obs: &[f32], action: &[f32], reward: f32, term: f32) {
+    /// [`Self::push`] of a saved row (loading a saved buffer).
+    fn push_raw(&mut self, obs: &[f64], next_obs: &[f64], action: &[f32], reward: f32, term: f32) {
         let (i, o, a) = (self.next, self.obs_dim, self.act_dim);
-        self.obs[i * o..(i + 1) * o].copy_from_slice(obs);
-        self.next_obs[i * o..(i + 1) * o].copy_from_slice(next_obs);
+        self.obs.put(i * o, obs);
+        self.next_obs.put(i * o, next_obs);
         self.action[i * a..(i + 1) * a].copy_from_slice(action);
         self.reward[i] = reward;
         self.terminated[i] = term;
@@ -125,9 +135,8 @@ impl ReplayBuffer {
         };
         for _ in 0..batch {
             let i = rng.random_range(0..self.len);
-            s.obs.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
-            s.next_obs
-                .extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
+            self.obs.extend(i * o, o, &mut s.obs);
+            self.next_obs.extend(i * o, o, &mut s.next_obs);
             s.action.extend_from_slice(&self.action[i * a..(i + 1) * a]);
             s.reward.push(self.reward[i]);
             s.terminated.push(self.terminated[i]);

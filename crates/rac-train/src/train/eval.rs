@@ -20,7 +20,10 @@ use rand_chacha::ChaCha8Rng;
 pub const EVAL_MAX_STEPS: usize = 27_000;
 
 /// Runs `episodes` episodes with the greedy policy (`tanh(mean)` or the argmax), each at most
-/// [`EVAL_MAX_STEPS`] steps; episode k resets with `seed + k`.
+/// [`EVAL_MAX_STEPS`] steps; episode k resets with `seed + k`. An env that reports its own
+/// episodes ([`Env::reports_episodes`]: the Atari stacks, whose learner episodes are single
+/// lives with clipped rewards) is played until a whole game ends, and its raw return is the
+/// episode's return.
 pub fn evaluate(
     learner: &Learner,
     env: &mut dyn Env,
@@ -30,16 +33,29 @@ pub fn evaluate(
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<f64>> {
     let mut returns = Vec::with_capacity(episodes);
+    let whole_games = env.reports_episodes();
     for k in 0..episodes {
         let (mut obs, _) = env.reset(Some(seed + k as u64));
         let mut ret = 0.0;
         for _ in 0..EVAL_MAX_STEPS {
             let step = env.step(&learner.act(&obs, Mode::Greedy, dev, rng))?;
             ret += step.reward;
-            if step.done() || super::run::stop_requested() {
+            if super::run::stop_requested() {
                 break;
             }
-            obs = step.obs;
+            if step.done() {
+                match (whole_games, step.info.episode) {
+                    (false, _) => break,
+                    (true, Some(game)) => {
+                        ret = game.ret;
+                        break;
+                    }
+                    // A lost life: the game goes on.
+                    (true, None) => obs = env.reset(None).0,
+                }
+            } else {
+                obs = step.obs;
+            }
         }
         returns.push(ret);
     }
@@ -89,11 +105,14 @@ mod tests {
     use rac_envs::{Action, BoxSpace, DType, EnvError, Info, Obs, Space, Step};
     use rand::SeedableRng;
 
-    /// An env whose episodes never end (like a MinAtar Seaquest sub that stays at the surface):
-    /// reward 1 per step.
+    /// `lives: None`: an env whose episodes never end (like a MinAtar Seaquest sub that stays at
+    /// the surface), reward 1 per step. `Some(3)`: a game of 3 lives, one lost every 10 steps,
+    /// reward 5 per step.
     struct Endless {
         obs_space: Space,
         act_space: Space,
+        lives: Option<u32>,
+        t: u32,
     }
 
     impl Env for Endless {
@@ -107,28 +126,41 @@ mod tests {
             &self.act_space
         }
         fn reset(&mut self, _seed: Option<u64>) -> (Obs, Info) {
-            (vec![0.0], Info::default())
+            self.t = 0;
+            let info = Info {
+                lives: self.lives,
+                ..Info::default()
+            };
+            (vec![0.0], info)
         }
         fn step(&mut self, _action: &Action) -> Result<Step, EnvError> {
+            self.t += 1;
+            let lives = self.lives.map(|n| n.saturating_sub(self.t / 10));
             Ok(Step {
                 obs: vec![0.0],
-                reward: 1.0,
-                terminated: false,
+                reward: if lives.is_some() { 5.0 } else { 1.0 },
+                terminated: lives == Some(0),
                 truncated: false,
-                info: Info::default(),
+                info: Info {
+                    lives,
+                    ..Info::default()
+                },
             })
         }
     }
 
-    #[test]
-    fn an_evaluation_episode_that_never_ends_is_cut_at_eval_max_steps() {
-        let mut env = Endless {
+    fn endless(lives: Option<u32>) -> Endless {
+        Endless {
             obs_space: Space::Box(BoxSpace::uniform(-1.0, 1.0, &[1], DType::Float64)),
             act_space: Space::Discrete { n: 2 },
-        };
-        let dev = burn::tensor::Device::flex();
-        let learner = Learner::new(
-            env.observation_space(),
+            lives,
+            t: 0,
+        }
+    }
+
+    fn learner(dev: &Device) -> Learner {
+        Learner::new(
+            &Space::Box(BoxSpace::uniform(-1.0, 1.0, &[1], DType::Float64)),
             &Space::Discrete { n: 2 },
             parse_regularizer("tsallis").unwrap(),
             LambdaSetting::Fixed(0.1),
@@ -137,9 +169,27 @@ mod tests {
                 ..RacConfig::default()
             },
             &dev.clone().autodiff(),
-        );
+        )
+    }
+
+    #[test]
+    fn a_stack_with_life_episodes_is_evaluated_on_whole_games_and_raw_rewards() {
+        use rac_envs::wrappers::{ClipReward, EpisodicLife, RecordEpisodeStatistics};
+        let mut env = ClipReward::new(EpisodicLife::new(RecordEpisodeStatistics::new(endless(Some(3)))));
+        assert!(env.reports_episodes());
+        let dev = burn::tensor::Device::flex();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(&learner, &mut env, 2, 0, &dev, &mut rng).unwrap();
+        let returns = evaluate(&learner(&dev), &mut env, 2, 0, &dev, &mut rng).unwrap();
+        // 30 steps of reward 5 over 3 lives (not 10 clipped rewards of one life).
+        assert_eq!(returns, vec![150.0; 2]);
+    }
+
+    #[test]
+    fn an_evaluation_episode_that_never_ends_is_cut_at_eval_max_steps() {
+        let mut env = endless(None);
+        let dev = burn::tensor::Device::flex();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let returns = evaluate(&learner(&dev), &mut env, 2, 0, &dev, &mut rng).unwrap();
         assert_eq!(returns, vec![EVAL_MAX_STEPS as f64; 2]);
     }
 }

@@ -158,11 +158,11 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
         opts.rac_config(),
         &learner_dev,
     );
-    let mut buffer = ReplayBuffer::new(
+    let mut buffer = ReplayBuffer::for_space(
         opts.buffer_size.min(opts.total_steps).max(1),
-        obs_dim,
+        env.observation_space(),
         act_dim,
-    );
+    )?;
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let mut first_step = 1;
     if resume {

@@ -15,6 +15,9 @@ struct Meta {
     capacity: usize,
     len: usize,
     next: usize,
+    /// Observations stored as bytes (absent in buffers saved before byte storage existed).
+    #[serde(default)]
+    obs_bytes: bool,
 }
 
 impl ReplayBuffer {
@@ -25,6 +28,7 @@ impl ReplayBuffer {
             capacity: self.capacity,
             len: self.len,
             next: self.next,
+            obs_bytes: self.obs.is_bytes(),
         }
     }
 
@@ -39,9 +43,9 @@ impl ReplayBuffer {
             .with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = std::io::BufWriter::new(file);
         let (o, a, n) = (self.obs_dim, self.act_dim, self.len);
+        w.write_all(&self.obs.encode(n * o))?;
+        w.write_all(&self.next_obs.encode(n * o))?;
         for (field, width) in [
-            (&self.obs, o),
-            (&self.next_obs, o),
             (&self.action, a),
             (&self.reward, 1),
             (&self.terminated, 1),
@@ -65,7 +69,7 @@ impl ReplayBuffer {
         )
         .with_context(|| format!("{} is not a replay buffer header", meta_path.display()))?;
         let mine = self.meta();
-        if (meta.obs_dim, meta.act_dim) != (mine.obs_dim, mine.act_dim)
+        if (meta.obs_dim, meta.act_dim, meta.obs_bytes) != (mine.obs_dim, mine.act_dim, mine.obs_bytes)
             || meta.len > meta.capacity
             || (meta.len > 0 && meta.next >= meta.capacity)
         {
@@ -78,8 +82,15 @@ impl ReplayBuffer {
             .with_context(|| format!("cannot open {}", path.display()))?;
         let mut r = std::io::BufReader::new(file);
         let (o, a, n) = (meta.obs_dim, meta.act_dim, meta.len);
+        let mut observations: Vec<Vec<f64>> = Vec::new();
+        for _ in 0..2 {
+            let mut bytes = vec![0u8; self.obs.encoded_len(n * o)];
+            r.read_exact(&mut bytes)
+                .with_context(|| format!("{} is truncated", path.display()))?;
+            observations.push(self.obs.decode(&bytes));
+        }
         let mut fields: Vec<Vec<f32>> = Vec::new();
-        for width in [o, o, a, 1, 1] {
+        for width in [a, 1, 1] {
             let mut bytes = vec![0u8; 4 * n * width];
             r.read_exact(&mut bytes)
                 .with_context(|| format!("{} is truncated", path.display()))?;
@@ -92,11 +103,11 @@ impl ReplayBuffer {
         }
         if meta.capacity == self.capacity {
             // The same layout, so that sampling continues exactly as before.
-            self.obs[..n * o].copy_from_slice(&fields[0]);
-            self.next_obs[..n * o].copy_from_slice(&fields[1]);
-            self.action[..n * a].copy_from_slice(&fields[2]);
-            self.reward[..n].copy_from_slice(&fields[3]);
-            self.terminated[..n].copy_from_slice(&fields[4]);
+            self.obs.put(0, &observations[0]);
+            self.next_obs.put(0, &observations[1]);
+            self.action[..n * a].copy_from_slice(&fields[0]);
+            self.reward[..n].copy_from_slice(&fields[1]);
+            self.terminated[..n].copy_from_slice(&fields[2]);
             (self.len, self.next) = (n, meta.next);
             return Ok(());
         }
@@ -105,11 +116,11 @@ impl ReplayBuffer {
         for k in 0..n {
             let i = (oldest + k) % n.max(1);
             self.push_raw(
-                &fields[0][i * o..(i + 1) * o],
-                &fields[1][i * o..(i + 1) * o],
-                &fields[2][i * a..(i + 1) * a],
-                fields[3][i],
-                fields[4][i],
+                &observations[0][i * o..(i + 1) * o],
+                &observations[1][i * o..(i + 1) * o],
+                &fields[0][i * a..(i + 1) * a],
+                fields[1][i],
+                fields[2][i],
             );
         }
         Ok(())
@@ -124,9 +135,15 @@ mod tests {
 
     #[test]
     fn a_saved_buffer_loads_back_identically() {
-        let mut buf = ReplayBuffer::new(4, 2, 1);
+        round_trip(false);
+        round_trip(true);
+    }
+
+    fn round_trip(bytes: bool) {
+        let new = |capacity, obs_dim| ReplayBuffer::with_obs_storage(capacity, obs_dim, 1, bytes);
+        let mut buf = new(4, 2);
         for k in 0..6 {
-            let x = [k as f64, -(k as f64)];
+            let x = [k as f64, 2.0 * k as f64];
             buf.push(&Transition {
                 obs: &x,
                 action: &[0.5 * k as f64],
@@ -135,10 +152,10 @@ mod tests {
                 terminated: k == 3,
             });
         }
-        let dir = std::env::temp_dir().join(format!("rac-buffer-{}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!("rac-buffer-{}-{bytes}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         buf.save(&dir).unwrap();
-        let mut back = ReplayBuffer::new(4, 2, 1);
+        let mut back = new(4, 2);
         back.load(&dir).unwrap();
         assert_eq!(back.meta(), buf.meta());
         let mut r1 = rand_chacha::ChaCha8Rng::seed_from_u64(1);
@@ -147,7 +164,7 @@ mod tests {
         assert_eq!((a.obs, a.action, a.reward), (b.obs, b.action, b.reward));
         assert_eq!((a.next_obs, a.terminated), (b.next_obs, b.terminated));
         // A smaller buffer keeps the newest transitions (rewards 4 and 5), a larger one all four.
-        let mut small = ReplayBuffer::new(2, 2, 1);
+        let mut small = new(2, 2);
         small.load(&dir).unwrap();
         let s = small.sample(40, &mut r1);
         assert!(
@@ -155,12 +172,14 @@ mod tests {
             "{:?}",
             s.reward
         );
-        let mut large = ReplayBuffer::new(10, 2, 1);
+        let mut large = new(10, 2);
         large.load(&dir).unwrap();
         assert_eq!((large.len(), large.meta().next), (4, 4));
-        let mut other = ReplayBuffer::new(4, 3, 1);
+        let mut other = new(4, 3);
         let msg = other.load(&dir).unwrap_err().to_string();
         assert!(msg.contains("does not fit"), "{msg}");
+        let mut other_storage = ReplayBuffer::with_obs_storage(4, 2, 1, !bytes);
+        assert!(other_storage.load(&dir).is_err());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -1,0 +1,70 @@
+//! Sizing the replay buffer for a run: byte storage for byte observations, and a clear error
+//! before allocating a buffer the machine cannot hold (all of it is written at allocation, so
+//! an oversized one would otherwise be killed by the OOM killer, or swap, at step 0).
+
+use super::ReplayBuffer;
+use anyhow::{bail, Result};
+use rac_envs::{DType, Space};
+
+/// `MemAvailable` of `/proc/meminfo`, in bytes (`None` where there is no such file).
+fn available_memory() -> Option<usize> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Whether observations of `space` are integers in 0..=255 (stored one byte per value).
+pub fn byte_observations(space: &Space) -> bool {
+    match space {
+        Space::Box(b) => {
+            matches!(b.dtype, DType::Uint8 | DType::Bool)
+                && b.low.iter().all(|&l| l >= 0.0)
+                && b.high.iter().all(|&h| h <= 255.0)
+        }
+        Space::Discrete { .. } => false,
+    }
+}
+
+impl ReplayBuffer {
+    /// A buffer of `capacity` transitions for observations of `obs_space`, or an error naming
+    /// the memory it needs and the fix when that is more than 90% of the available memory.
+    pub fn for_space(capacity: usize, obs_space: &Space, act_dim: usize) -> Result<Self> {
+        let obs_dim = obs_space.flat_dim();
+        let bytes = byte_observations(obs_space);
+        let need = Self::bytes_for(capacity, obs_dim, act_dim, bytes);
+        if let Some(free) = available_memory() {
+            if need as f64 > 0.9 * free as f64 {
+                let per = Self::bytes_for(1, obs_dim, act_dim, bytes);
+                bail!(
+                    "the replay buffer of {capacity} transitions needs {:.1} GB ({per} bytes each) and this machine \
+                     has {:.1} GB available: lower buffer_size, e.g. --buffer-size {}",
+                    need as f64 / 1e9,
+                    free as f64 / 1e9,
+                    (free / 2 / per.max(1)).max(1)
+                );
+            }
+        }
+        Ok(Self::with_obs_storage(capacity, obs_dim, act_dim, bytes))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rac_envs::BoxSpace;
+
+    #[test]
+    fn byte_spaces_get_byte_storage_and_huge_buffers_an_error() {
+        let frames = Space::Box(BoxSpace::uniform(0.0, 255.0, &[84, 84, 4], DType::Uint8));
+        let floats = Space::Box(BoxSpace::uniform(-1.0, 1.0, &[3], DType::Float32));
+        assert!(byte_observations(&frames) && !byte_observations(&floats));
+        let buf = ReplayBuffer::for_space(10, &frames, 1).unwrap();
+        assert_eq!(buf.bytes(), 10 * (2 * 28224 + 4 * 3));
+        let msg = ReplayBuffer::for_space(1 << 40, &frames, 1)
+            .err()
+            .expect("no machine has 60 PB")
+            .to_string();
+        assert!(msg.contains("lower buffer_size, e.g. --buffer-size"), "{msg}");
+    }
+}
