@@ -5,8 +5,9 @@
 //! `tests/reference/bench_gym.py`, its Gymnasium counterpart (same loop, steps, repeats, JSON).
 //!
 //! Each env is warmed up, then a fixed number of steps (20k for MuJoCo and MinAtar, 200k for
-//! classic control)
-//! is timed `--repeats` times; the table gives the median and the best rate.
+//! classic control, 5k for Atari) is timed `--repeats` times; the table gives the median and the
+//! best rate. Atari (with `--features atari`): the paper's four games (Alien, Boxing, Breakout,
+//! Seaquest) as `NoFrameskip-v4`, `ALE/<Game>-v5` and the DQN stack `<Game>-dqn`.
 //!
 //! Run: `cargo bench -p rac-envs --bench envs -- [--json PATH] [--repeats N] [--quick] [--only ID_PART]`
 //! (`--quick`: 10x fewer steps; unknown flags such as cargo's `--bench` are ignored). Relative
@@ -14,7 +15,7 @@
 //! `scripts/bench_envs.sh` runs both benches and prints the comparison.
 
 use rac_envs::checker::sample_action;
-use rac_envs::registry::{available, EnvSpec};
+use rac_envs::registry::{available, AtariVariant, EnvKind, EnvSpec};
 use rac_envs::seeding::EnvRng;
 use rand::SeedableRng;
 use std::hint::black_box;
@@ -64,7 +65,9 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
 /// Timed steps per repeat: ~1-2 s per env in a release build (MinAtar: as many as the Python
 /// side can time in a few seconds).
 fn steps_for(spec: &EnvSpec, quick: bool) -> usize {
-    let steps = if spec.needs_mujoco || spec.id.starts_with("MinAtar/") {
+    let steps = if spec.needs_atari {
+        5_000
+    } else if spec.needs_mujoco || spec.id.starts_with("MinAtar/") {
         20_000
     } else {
         200_000
@@ -82,6 +85,18 @@ struct Measurement {
     best: f64,
     repeats: usize,
     steps: usize,
+}
+
+/// The envs benched: all but the Atari ones outside the paper's four games and the sticky DQN
+/// stacks (the same emulator work as the plain ones).
+fn benched(spec: &EnvSpec) -> bool {
+    match spec.kind {
+        EnvKind::Atari { rom, variant } => {
+            ["alien", "boxing", "breakout", "seaquest"].contains(&rom)
+                && variant != AtariVariant::Dqn { sticky: true }
+        }
+        _ => true,
+    }
 }
 
 fn bench_env(spec: &EnvSpec, steps: usize, repeats: usize) -> Result<Measurement, String> {
@@ -154,7 +169,9 @@ fn run() -> Result<(), String> {
         "env", "steps", "median step/s", "best step/s"
     );
     let mut results = Vec::new();
-    for spec in available().filter(|s| args.only.as_ref().is_none_or(|o| s.id.contains(o.as_str())))
+    for spec in available()
+        .filter(|s| benched(s))
+        .filter(|s| args.only.as_ref().is_none_or(|o| s.id.contains(o.as_str())))
     {
         let r = bench_env(spec, steps_for(spec, args.quick), args.repeats)?;
         println!(

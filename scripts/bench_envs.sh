@@ -4,28 +4,32 @@
 # tests/reference/bench_gym.py, same loop and step counts), then a Markdown table of the medians
 # and their ratio (rac / Gymnasium). Results: target/bench/{rac_envs,gym_envs}.json.
 #
-# usage: bash scripts/bench_envs.sh [--quick] [--repeats N]   (from any directory)
+# usage: bash scripts/bench_envs.sh [--quick] [--repeats N] [--atari]   (from any directory)
+# --atari: also the paper's four Atari games (rac built with `--features atari`, ale-py).
 # Needs `bash scripts/setup.sh` first (the .venv with Gymnasium and MuJoCo).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 
 pass=()
+features=()
+gym_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) pass+=(--quick); shift ;;
+    --atari) features=(--features atari); gym_extra=(--atari); shift ;;
     --repeats)
       [ $# -ge 2 ] || { echo "bench_envs: --repeats needs a number" >&2; exit 2; }
       pass+=(--repeats "$2"); shift 2 ;;
-    *) echo "bench_envs: unknown argument '$1' (usage: bench_envs.sh [--quick] [--repeats N])" >&2; exit 2 ;;
+    *) echo "bench_envs: unknown argument '$1' (usage: bench_envs.sh [--quick] [--repeats N] [--atari])" >&2; exit 2 ;;
   esac
 done
 
 out="$root/target/bench"
 mkdir -p "$out"
 # An absolute path: cargo runs the bench in crates/rac-envs.
-cargo bench -p rac-envs --bench envs -- --json "$out/rac_envs.json" "${pass[@]}"
-.venv/bin/python tests/reference/bench_gym.py --json "$out/gym_envs.json" "${pass[@]}"
+cargo bench -p rac-envs "${features[@]}" --bench envs -- --json "$out/rac_envs.json" "${pass[@]}"
+.venv/bin/python tests/reference/bench_gym.py --json "$out/gym_envs.json" "${pass[@]}" "${gym_extra[@]}"
 
 python3 - "$out/rac_envs.json" "$out/gym_envs.json" <<'EOF'
 import json, sys

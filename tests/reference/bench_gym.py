@@ -3,8 +3,12 @@ gym.make(id) builds them, under env.action_space.sample() actions (seeded), rese
 an episode is terminated or truncated. Sampling the action is part of the timed loop. It is the
 same loop, step counts, repeats and JSON format as rac's `benches/envs.rs`:
 
-  each env is warmed up (a tenth of the steps), then 20k steps (MuJoCo, MinAtar) or 200k steps
-  (classic control) are timed --repeats times (default 5); --quick takes 10x fewer steps.
+  each env is warmed up (a tenth of the steps), then 20k steps (MuJoCo, MinAtar), 200k steps
+  (classic control) or 5k steps (Atari) are timed --repeats times (default 5); --quick takes
+  10x fewer steps. Atari (--atari): ale-py's NoFrameskip-v4 and ALE/<Game>-v5 of the paper's four
+  games, and for rac's <Game>-dqn stack Gymnasium's AtariPreprocessing + FrameStackObservation(4)
+  on NoFrameskip-v4 (SB3's life-loss, FIRE-reset and reward-clipping wrappers are cheap next to
+  the emulator and the resize, and are left out).
   JSON: [{"env", "steps_per_s_median", "steps_per_s_best", "repeats", "steps"}]
 
 usage: .venv/bin/python tests/reference/bench_gym.py [--json PATH] [--repeats N] [--quick]
@@ -27,8 +31,20 @@ MINATAR = [f"MinAtar/{g}-v{v}" for g in ["Breakout", "Asterix", "Freeway", "Seaq
            for v in (1, 0)]
 
 
+ATARI_GAMES = ["Alien", "Boxing", "Breakout", "Seaquest"]
+ATARI = [f"{g}{v}" for g in ATARI_GAMES for v in ("NoFrameskip-v4", "-dqn")] + [f"ALE/{g}-v5" for g in ATARI_GAMES]
+
+
+def make(env_id):
+    if env_id.endswith("-dqn"):
+        game = env_id[: -len("-dqn")]
+        env = gym.wrappers.AtariPreprocessing(gym.make(f"{game}NoFrameskip-v4"))
+        return gym.wrappers.FrameStackObservation(env, 4)
+    return gym.make(env_id)
+
+
 def bench_env(env_id, steps, repeats):
-    env = gym.make(env_id)
+    env = make(env_id)
     env.reset(seed=SEED)
     env.action_space.seed(SEED)
 
@@ -64,6 +80,7 @@ def main():
     parser.add_argument("--json", help="write the results to this JSON file")
     parser.add_argument("--repeats", type=positive_int, default=5)
     parser.add_argument("--quick", action="store_true", help="10x fewer steps")
+    parser.add_argument("--atari", action="store_true", help="also the Atari envs (ale-py)")
     args = parser.parse_args()
 
     print(f"Gymnasium {gym.__version__} env bench: {args.repeats} repeat(s){', quick' if args.quick else ''}")
@@ -73,8 +90,13 @@ def main():
     logging.disable(logging.WARNING)  # minatar: "Cannot import matplotlib" (not needed)
     from minatar.gym import register_envs
     register_envs()
-    for env_id in MUJOCO + CLASSIC + MINATAR:
-        steps = 200_000 if env_id in CLASSIC else 20_000
+    atari = []
+    if args.atari:
+        import ale_py
+        gym.register_envs(ale_py)
+        atari = ATARI
+    for env_id in MUJOCO + CLASSIC + MINATAR + atari:
+        steps = 200_000 if env_id in CLASSIC else 5_000 if env_id in ATARI else 20_000
         r = bench_env(env_id, steps // 10 if args.quick else steps, args.repeats)
         print(f"{r['env']:<26} {r['steps']:>8} {r['steps_per_s_median']:>14.0f} {r['steps_per_s_best']:>14.0f}")
         results.append(r)

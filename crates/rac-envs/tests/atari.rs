@@ -74,36 +74,57 @@ fn ale_py_traces(game: &str, seeds: &[u64], steps: usize, preprocess: bool) -> O
     Some(serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap())
 }
 
-/// Replays `trace` on `env`, with `ram` reading the emulator's RAM when the trace has it.
-fn replay<E: Env>(env: &mut E, trace: &Trace, ram: impl Fn(&E) -> Option<String>) {
+/// Replays `trace` on `env`, with `ram` reading the emulator's RAM when the trace has it;
+/// returns the number of episode ends, or the first difference.
+fn compare<E: Env>(
+    env: &mut E,
+    trace: &Trace,
+    ram: impl Fn(&E) -> Option<String>,
+) -> Result<usize, String> {
     let seed = trace.seed;
+    let check = |ok: bool, what: String| if ok { Ok(()) } else { Err(what) };
     let (obs, info) = env.reset(Some(seed));
-    assert_eq!(checksums(&obs), trace.reset.checksums, "seed {seed}: reset observation");
-    assert_eq!(info.lives, Some(trace.reset.lives), "seed {seed}: reset lives");
+    check(checksums(&obs) == trace.reset.checksums, format!("seed {seed}: reset observation"))?;
+    check(info.lives == Some(trace.reset.lives), format!("seed {seed}: reset lives"))?;
     if let Some(r) = ram(env) {
-        assert_eq!(r, trace.reset.ram, "seed {seed}: reset RAM");
+        check(r == trace.reset.ram, format!("seed {seed}: reset RAM"))?;
     }
     let mut ends = 0;
     for (t, (want, &a)) in trace.steps.iter().zip(&trace.actions).enumerate() {
         let step = env.step(&Action::Discrete(a)).unwrap();
-        let at = format!("seed {seed}, step {t}");
-        assert_eq!(step.reward, want.reward, "{at}: reward");
-        assert_eq!(step.terminated, want.terminated, "{at}: terminated");
-        assert_eq!(step.truncated, want.truncated, "{at}: truncated");
-        assert_eq!(step.info.lives, Some(want.lives), "{at}: lives");
+        let at = |what: &str| format!("seed {seed}, step {t}: {what}");
+        check(step.reward == want.reward, at(&format!("reward {} vs {}", step.reward, want.reward)))?;
+        check(step.terminated == want.terminated, at("terminated"))?;
+        check(step.truncated == want.truncated, at("truncated"))?;
+        check(step.info.lives == Some(want.lives), at("lives"))?;
         if let (Some(w), Some(r)) = (&want.ram, ram(env)) {
-            assert_eq!(&r, w, "{at}: RAM");
+            check(&r == w, at("RAM"))?;
         }
         if let Some(w) = &want.obs {
-            assert_eq!(&hex(step.obs.iter().map(|&v| v as u8)), w, "{at}: observation");
+            check(&hex(step.obs.iter().map(|&v| v as u8)) == w, at("observation"))?;
         }
-        assert_eq!(checksums(&step.obs), want.checksums, "{at}: observation checksums");
+        check(checksums(&step.obs) == want.checksums, at("observation checksums"))?;
         if step.done() {
             ends += 1;
             env.reset(None);
         }
     }
-    eprintln!("seed {seed}: {} steps equal ({ends} episode ends)", trace.steps.len());
+    Ok(ends)
+}
+
+fn replay<E: Env>(env: &mut E, trace: &Trace, ram: impl Fn(&E) -> Option<String>) {
+    match compare(env, trace, ram) {
+        Ok(ends) => eprintln!(
+            "seed {}: {} steps equal ({ends} episode ends)",
+            trace.seed,
+            trace.steps.len()
+        ),
+        Err(difference) => panic!("{difference} differs from ale-py"),
+    }
+}
+
+fn raw_env(game: &str) -> AtariEnv {
+    AtariEnv::new(&format!("{game}NoFrameskip-v4"), AtariConfig::no_frameskip_v4(game)).unwrap()
 }
 
 #[test]
@@ -112,8 +133,7 @@ fn breakout_no_frameskip_v4_matches_ale_py_frame_for_frame() {
         return;
     };
     for trace in &traces {
-        let mut env = AtariEnv::new("BreakoutNoFrameskip-v4", AtariConfig::no_frameskip_v4("Breakout")).unwrap();
-        replay(&mut env, trace, |env: &AtariEnv| Some(hex(env.ale().ram())));
+        replay(&mut raw_env("Breakout"), trace, |env: &AtariEnv| Some(hex(env.ale().ram())));
     }
 }
 
@@ -127,10 +147,34 @@ fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
         ..Preprocessing::default()
     };
     for trace in &traces {
-        let raw = AtariEnv::new("BreakoutNoFrameskip-v4", AtariConfig::no_frameskip_v4("Breakout")).unwrap();
-        let mut env = AtariPreprocessing::new(raw, settings).unwrap();
+        let mut env = AtariPreprocessing::new(raw_env("Breakout"), settings).unwrap();
         replay(&mut env, trace, |_| None);
     }
+}
+
+/// Where ALE 0.6 and ale-py 0.12 part on other games (the README's table): seed 0, 3000 frames
+/// of random minimal-set actions, RAM and screen compared every frame. Asserts what the README
+/// says: Pong, SpaceInvaders and MsPacman match throughout, Seaquest does not.
+/// `cargo test --features atari --test atari -- --ignored --nocapture`
+#[test]
+#[ignore = "a report: ~1 min of ale-py traces"]
+fn where_ale_0_6_and_ale_py_part() {
+    let games = ["Pong", "SpaceInvaders", "MsPacman", "Seaquest", "Alien", "Boxing", "Qbert", "Enduro"];
+    let mut matched = Vec::new();
+    for game in games {
+        let Some(traces) = ale_py_traces(game, &[0], 3000, false) else {
+            return;
+        };
+        let result = compare(&mut raw_env(game), &traces[0], |env: &AtariEnv| Some(hex(env.ale().ram())));
+        eprintln!("{game}: {}", result.as_ref().map_or_else(|d| format!("first difference at {d}"), |_| "3000 frames equal".into()));
+        if result.is_ok() {
+            matched.push(game);
+        }
+    }
+    for game in ["Pong", "SpaceInvaders", "MsPacman"] {
+        assert!(matched.contains(&game), "{game} no longer matches ale-py");
+    }
+    assert!(!matched.contains(&"Seaquest"), "Seaquest now matches: update the README");
 }
 
 use rac_envs::registry::{available, AtariVariant, EnvKind};
