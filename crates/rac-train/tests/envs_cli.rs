@@ -68,6 +68,24 @@ fn envs_lists_every_registered_env_with_its_spaces() {
     }
 }
 
+/// The random baseline of an Atari stack counts whole games with raw scores: a random Breakout
+/// game (5 lives) lasts well over one life, and the same seed gives the same games.
+#[cfg(feature = "atari")]
+#[test]
+fn random_baseline_of_an_atari_stack_is_per_game() {
+    let run = |env: &str| -> Value {
+        let args = ["envs", "random", "--env", env, "--episodes", "3", "--seed", "1"];
+        serde_json::from_str(stdout(&rac(&args)).trim()).unwrap()
+    };
+    let stack = run("Breakout");
+    assert_eq!(stack, run("Breakout"), "same seed, same games");
+    let raw = run("BreakoutNoFrameskip-v4");
+    // A raw game is ~4x the frames of a stack game (frame skip 4) and the scores are alike.
+    let (stack_len, raw_len) = (stack["mean_length"].as_f64().unwrap(), raw["mean_length"].as_f64().unwrap());
+    assert!(stack_len > 100.0 && raw_len > 2.0 * stack_len, "{stack} {raw}");
+    assert!(stack["mean_return"].as_f64().unwrap() >= 0.0, "{stack}");
+}
+
 #[test]
 fn random_baseline_is_seeded_and_plausible() {
     let run = || -> Value {

@@ -197,7 +197,7 @@ impl AtariEnv {
             }
             ObsType::Ram => self.ale.ram().to_vec(),
         };
-        bytes.into_iter().map(f64::from).collect()
+        bytes.iter().map(|&b| f64::from(b)).collect()
     }
 
     /// ale-py's `reset` without reading the screen: re-seeds on `Some(seed)`, then

@@ -95,7 +95,7 @@ impl AtariPreprocessing {
         let n = self.settings.screen_size;
         let mut out = vec![0u8; n * n];
         self.resize.apply(&self.frames[0], &mut out);
-        out.into_iter().map(f64::from).collect()
+        out.iter().map(|&b| f64::from(b)).collect()
     }
 }
 

@@ -11,7 +11,9 @@ use serde_json::json;
 /// Runs `episodes` episodes of `gym.make(env)` (time limit included) with uniformly random
 /// actions. The first reset uses `seed` and later ones continue its stream (Gymnasium's
 /// convention); the actions come from a generator seeded with `seed` too. Prints
-/// `{"mean_return", "std_return", "mean_length", "std_length", "episodes"}`.
+/// `{"mean_return", "std_return", "mean_length", "std_length", "episodes"}`. For an env that
+/// reports its own episodes (the Atari stacks, whose learner episodes are single lives with
+/// clipped rewards), an episode is a whole game, with its raw return and length.
 pub fn random_baseline(env: &str, episodes: usize, seed: u64) -> Result<()> {
     if episodes == 0 {
         bail!("--episodes must be at least 1");
@@ -19,6 +21,7 @@ pub fn random_baseline(env: &str, episodes: usize, seed: u64) -> Result<()> {
     let mut env = make(env)?;
     let space = env.action_space().clone();
     let mut rng = EnvRng::seed_from_u64(seed);
+    let whole_games = env.reports_episodes();
     let (mut returns, mut lengths) = (Vec::with_capacity(episodes), Vec::with_capacity(episodes));
     for episode in 0..episodes {
         env.reset(if episode == 0 { Some(seed) } else { None });
@@ -28,7 +31,16 @@ pub fn random_baseline(env: &str, episodes: usize, seed: u64) -> Result<()> {
             ret += step.reward;
             len += 1;
             if step.done() {
-                break;
+                match (whole_games, step.info.episode) {
+                    (false, _) => break,
+                    (true, Some(game)) => {
+                        (ret, len) = (game.ret, game.length);
+                        break;
+                    }
+                    (true, None) => {
+                        env.reset(None);
+                    }
+                }
             }
         }
         returns.push(ret);
