@@ -81,10 +81,13 @@ def main():
     parser.add_argument("--repeats", type=positive_int, default=5)
     parser.add_argument("--quick", action="store_true", help="10x fewer steps")
     parser.add_argument("--atari", action="store_true", help="also the Atari envs (ale-py)")
+    parser.add_argument("--only", help="only this env id")
+    parser.add_argument("--list", action="store_true", help="print the env ids and exit")
     args = parser.parse_args()
 
-    print(f"Gymnasium {gym.__version__} env bench: {args.repeats} repeat(s){', quick' if args.quick else ''}")
-    print(f"{'env':<26} {'steps':>8} {'median step/s':>14} {'best step/s':>14}")
+    if not args.list:
+        print(f"Gymnasium {gym.__version__} env bench: {args.repeats} repeat(s){', quick' if args.quick else ''}")
+        print(f"{'env':<26} {'steps':>8} {'median step/s':>14} {'best step/s':>14}")
     results = []
     import logging
     logging.disable(logging.WARNING)  # minatar: "Cannot import matplotlib" (not needed)
@@ -95,7 +98,11 @@ def main():
         import ale_py
         gym.register_envs(ale_py)
         atari = ATARI
-    for env_id in MUJOCO + CLASSIC + MINATAR + atari:
+    ids = [e for e in MUJOCO + CLASSIC + MINATAR + atari if args.only in (None, e)]
+    if args.list:
+        print("\n".join(ids))
+        return
+    for env_id in ids:
         steps = 200_000 if env_id in CLASSIC else 5_000 if env_id in ATARI else 20_000
         r = bench_env(env_id, steps // 10 if args.quick else steps, args.repeats)
         print(f"{r['env']:<26} {r['steps']:>8} {r['steps_per_s_median']:>14.0f} {r['steps_per_s_best']:>14.0f}")

@@ -179,13 +179,13 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no runs under"));
 }
 
-#[test]
-fn a_minatar_game_trains_with_the_cnn_through_the_cli() {
-    let dir = fresh_dir("options_minatar");
+/// A 400-step run of a committed config (200 random steps, then learning; one evaluation of
+/// `eval_episodes` at step 400) into `dir`; returns stderr.
+fn short_run(config: &str, eval_episodes: &str, dir: &Path) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let out = rac(&[
         "--config",
-        root.join("configs/minatar-breakout.toml").to_str().unwrap(),
+        root.join("configs").join(config).to_str().unwrap(),
         "--total-steps",
         "400",
         "--learning-starts",
@@ -193,11 +193,17 @@ fn a_minatar_game_trains_with_the_cnn_through_the_cli() {
         "--eval-every",
         "400",
         "--eval-episodes",
-        "2",
+        eval_episodes,
         "--run-dir",
         dir.to_str().unwrap(),
     ]);
-    let err = ok(&out);
+    ok(&out)
+}
+
+#[test]
+fn a_minatar_game_trains_with_the_cnn_through_the_cli() {
+    let dir = fresh_dir("options_minatar");
+    let err = short_run("minatar-breakout.toml", "2", &dir);
     assert!(err.contains("MinAtar/Breakout-v1"), "{err}");
     // Steps 201..=400 with train_freq 4: 50 gradient steps.
     assert_eq!(state(&dir)["updates"], 50);
@@ -215,22 +221,7 @@ fn a_minatar_game_trains_with_the_cnn_through_the_cli() {
 #[test]
 fn an_atari_game_trains_with_the_nature_cnn_through_the_cli() {
     let dir = fresh_dir("options_atari");
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let out = rac(&[
-        "--config",
-        root.join("configs/atari-breakout.toml").to_str().unwrap(),
-        "--total-steps",
-        "400",
-        "--learning-starts",
-        "200",
-        "--eval-every",
-        "400",
-        "--eval-episodes",
-        "1",
-        "--run-dir",
-        dir.to_str().unwrap(),
-    ]);
-    let err = ok(&out);
+    let err = short_run("atari-breakout.toml", "1", &dir);
     // 400 transitions of 2 x 84x84x4 bytes + action, reward, terminated (4 bytes each).
     assert!(err.contains("Breakout-dqn") && err.contains("replay buffer 22.6 MB"), "{err}");
     assert_eq!(state(&dir)["updates"], 50);
