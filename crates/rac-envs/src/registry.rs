@@ -360,7 +360,7 @@ fn make_atari(spec: &EnvSpec, rom: &str, variant: AtariVariant) -> Result<Box<dy
 fn make_atari(spec: &EnvSpec, _rom: &str, _variant: AtariVariant) -> Result<Box<dyn Env>, EnvError> {
     Err(EnvError::Unsupported {
         env: spec.id.to_string(),
-        what: "Atari in this build: it has the `atari` cargo feature off. Run `bash scripts/setup.sh` \
+        what: "running without the ALE: this build has the `atari` cargo feature off. Run `bash scripts/setup.sh` \
                (installs cmake and the ROMs), then build with `--features atari`, e.g. \
                `cargo run -p rac-train --features atari -- --env Breakout`"
             .to_string(),

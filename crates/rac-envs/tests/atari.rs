@@ -154,7 +154,8 @@ fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
 
 /// Where ALE 0.6 and ale-py 0.12 part on other games (the README's table): seed 0, 3000 frames
 /// of random minimal-set actions, RAM and screen compared every frame. Asserts what the README
-/// says: Pong, SpaceInvaders and MsPacman match throughout, Seaquest does not.
+/// says: Pong, SpaceInvaders, MsPacman, Alien, Boxing, Qbert and Enduro match throughout (as
+/// Breakout does), Seaquest does not (its RAM differs right after the reset).
 /// `cargo test --features atari --test atari -- --ignored --nocapture`
 #[test]
 #[ignore = "a report: ~1 min of ale-py traces"]
@@ -171,7 +172,7 @@ fn where_ale_0_6_and_ale_py_part() {
             matched.push(game);
         }
     }
-    for game in ["Pong", "SpaceInvaders", "MsPacman"] {
+    for game in ["Pong", "SpaceInvaders", "MsPacman", "Alien", "Boxing", "Qbert", "Enduro"] {
         assert!(matched.contains(&game), "{game} no longer matches ale-py");
     }
     assert!(!matched.contains(&"Seaquest"), "Seaquest now matches: update the README");

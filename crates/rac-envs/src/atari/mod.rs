@@ -8,9 +8,10 @@
 //! - `Breakout` (id `Breakout-dqn`): the DQN training stack of [`make_dqn`] on
 //!   `BreakoutNoFrameskip-v4`; `Breakout-dqn-sticky`: the same with sticky actions 0.25.
 //!
-//! ALE 0.6 is not today's ALE: on some games (Seaquest) its emulation drifts from ale-py
-//! 0.12's within a few hundred frames; Breakout, Pong, SpaceInvaders and MsPacman match it
-//! RAM for RAM (tests/reference/ale_trace.py checks Breakout in CI).
+//! ALE 0.6 is not today's ALE: on some games its state differs from ale-py 0.12's (Seaquest's
+//! RAM already after the reset); Breakout, Pong, SpaceInvaders, MsPacman, Alien, Boxing, Qbert
+//! and Enduro match it RAM for RAM over 3000 random frames (tests/atari.rs checks Breakout in
+//! CI, and reports the others with `--ignored`).
 
 pub mod roms;
 
