@@ -150,6 +150,16 @@ fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
         let mut env = AtariPreprocessing::new(raw_env("Breakout"), settings).unwrap();
         replay(&mut env, trace, |_| None);
     }
+    // Settings it cannot honour are errors, not panics.
+    for bad in [
+        Preprocessing { screen_size: 10, ..settings },
+        Preprocessing { frame_skip: 0, ..settings },
+    ] {
+        assert!(AtariPreprocessing::new(raw_env("Breakout"), bad).is_err(), "{bad:?}");
+    }
+    let v5 = AtariEnv::new("ALE/Breakout-v5", AtariConfig::v5("Breakout")).unwrap();
+    let msg = AtariPreprocessing::new(v5, settings).err().unwrap().to_string();
+    assert!(msg.contains("use a NoFrameskip env"), "{msg}");
 }
 
 /// Where ALE 0.6 and ale-py 0.12 part on other games (the README's table): seed 0, 3000 frames

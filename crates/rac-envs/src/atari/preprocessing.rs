@@ -73,6 +73,12 @@ impl AtariPreprocessing {
         }
         let n = settings.screen_size;
         let (h, w) = env.ale().screen_dims();
+        if h % n == 0 && w % n == 0 {
+            return bad(format!(
+                "AtariPreprocessing with screen_size {n}: it divides the {h}x{w} screen evenly, where \
+                 OpenCV's area resize takes a path rac does not reproduce; pick another size (84 is DQN's)"
+            ));
+        }
         Ok(AtariPreprocessing {
             space: Space::Box(BoxSpace::uniform(0.0, 255.0, &[n, n], DType::Uint8)),
             resize: AreaResize::new(h, w, n, n),
