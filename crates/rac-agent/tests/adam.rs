@@ -1,5 +1,11 @@
 //! The fused Adam against Burn's own `Adam` (the reference): the same network, the same loss,
 //! the same gradients, 20 steps; and a save/load round trip that continues bit for bit.
+//!
+//! Both optimizers step from the same parameters each time (the fused one's), so that they see
+//! the same gradients and only their arithmetic is compared: two separately evolving copies part
+//! chaotically (a rounding difference in one step changes the next gradient, which Adam's
+//! normalised step amplifies where a gradient is near zero; seen here as 4e-5 after 16 steps on
+//! a clean build, 1e-6 on another).
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams};
@@ -46,12 +52,12 @@ fn setup() -> (Device, Mlp, Tensor<2>, Tensor<2>) {
 fn fused_adam_matches_burns_adam_step_for_step() {
     let (_dev, net, x, w) = setup();
     for eps in [1e-8, 1.5e-3] {
-        let (mut a, mut b) = (net.clone(), net.clone());
+        let mut b = net.clone();
         let mut burn_adam = AdamConfig::new().with_epsilon(eps as f32).init();
         let mut fused = FusedAdam::new(&b, AdamConstants::new(eps));
         for step in 0..20 {
             let lr = if step < 10 { 1e-2 } else { 3e-4 };
-            a = burn_adam.step(lr, a.clone(), grads(&a, &x, &w));
+            let a = burn_adam.step(lr, b.clone(), grads(&b, &x, &w));
             b = fused.step(lr, b.clone(), grads(&b, &x, &w));
             let (fa, fb) = (flat(&a), flat(&b));
             let worst = fa
@@ -59,7 +65,7 @@ fn fused_adam_matches_burns_adam_step_for_step() {
                 .zip(&fb)
                 .map(|(p, q)| (p - q).abs() / (1.0 + p.abs()))
                 .fold(0.0f64, f64::max);
-            // f32 arithmetic in a different order: 1e-5 relative after 20 steps.
+            // The same update in f32 arithmetic of another order: 1e-5 relative, every step.
             assert!(
                 worst < 1e-5,
                 "eps {eps}, step {step}: worst difference {worst}"
