@@ -163,7 +163,10 @@ mod tests {
         assert_eq!(q.len(), 12);
         assert!(q.iter().all(|v| v.is_finite()));
         // The layers by hand on x / 255 give the same Q-values (tol 1e-4).
-        let image = x.reshape([2, 84, 84, 4]).permute([0, 3, 1, 2]).div_scalar(255.0);
+        let image = x
+            .reshape([2, 84, 84, 4])
+            .permute([0, 3, 1, 2])
+            .div_scalar(255.0);
         let features = net.nature.iter().fold(image, |h, c| relu(c.forward(h)));
         let by_hand = values(net.mlp.forward(features.reshape([2, -1])));
         for (a, b) in q.iter().zip(&by_hand) {

@@ -357,7 +357,11 @@ fn make_atari(spec: &EnvSpec, rom: &str, variant: AtariVariant) -> Result<Box<dy
 }
 
 #[cfg(not(feature = "atari"))]
-fn make_atari(spec: &EnvSpec, _rom: &str, _variant: AtariVariant) -> Result<Box<dyn Env>, EnvError> {
+fn make_atari(
+    spec: &EnvSpec,
+    _rom: &str,
+    _variant: AtariVariant,
+) -> Result<Box<dyn Env>, EnvError> {
     Err(EnvError::Unsupported {
         env: spec.id.to_string(),
         what: "running without the ALE: this build has the `atari` cargo feature off. Run `bash scripts/setup.sh` \
@@ -431,11 +435,20 @@ mod tests {
         assert!(!msg.contains("did you mean"), "{msg}");
         // Atari names resolve in every build (making one needs the `atari` feature).
         assert_eq!(find("breakout").unwrap().id, "Breakout-dqn");
-        assert_eq!(find("MsPacmanNoFrameskip-v4").unwrap().id, "MsPacmanNoFrameskip-v4");
+        assert_eq!(
+            find("MsPacmanNoFrameskip-v4").unwrap().id,
+            "MsPacmanNoFrameskip-v4"
+        );
         assert_eq!(find("ale/seaquest-v5").unwrap().id, "ALE/Seaquest-v5");
         let msg = find("BreakoutNoFrameskp-v4").unwrap_err().to_string();
-        assert!(msg.contains("did you mean 'BreakoutNoFrameskip-v4'"), "{msg}");
-        assert!(msg.contains("cargo feature `atari`") && msg.contains("MontezumaRevenge"), "{msg}");
+        assert!(
+            msg.contains("did you mean 'BreakoutNoFrameskip-v4'"),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("cargo feature `atari`") && msg.contains("MontezumaRevenge"),
+            "{msg}"
+        );
     }
 
     #[test]

@@ -230,17 +230,29 @@ mod tests {
         assert_eq!(json["low"], serde_json::json!([0.0, 0.0, 0.0]));
         let frames = BoxSpace::uniform(0.0, 255.0, &[84, 84, 4], DType::Uint8);
         let json = serde_json::to_value(&frames).unwrap();
-        assert_eq!((json["low"].clone(), json["high"].clone()), (0.0.into(), 255.0.into()));
+        assert_eq!(
+            (json["low"].clone(), json["high"].clone()),
+            (0.0.into(), 255.0.into())
+        );
         assert_eq!(json["dtype"], "uint8");
     }
 
     #[test]
     fn uint8_boxes_hold_integers_and_sample_every_value() {
         let b = BoxSpace::uniform(0.0, 255.0, &[4000], DType::Uint8);
-        assert!(b.contains(&[0.0, 255.0, 7.0].repeat(1333).into_iter().chain([1.0]).collect::<Vec<_>>()));
+        assert!(b.contains(
+            &[0.0, 255.0, 7.0]
+                .repeat(1333)
+                .into_iter()
+                .chain([1.0])
+                .collect::<Vec<_>>()
+        ));
         assert!(!b.contains(&vec![0.5; 4000]));
         let x = b.sample(&mut rand::rng());
         assert!(b.contains(&x));
-        assert!(x.contains(&255.0) && x.contains(&0.0), "4000 draws miss an end of 0..=255");
+        assert!(
+            x.contains(&255.0) && x.contains(&0.0),
+            "4000 draws miss an end of 0..=255"
+        );
     }
 }

@@ -70,7 +70,10 @@ fn ale_py_traces(game: &str, seeds: &[u64], steps: usize, preprocess: bool) -> O
     if preprocess {
         cmd.arg("--preprocess");
     }
-    assert!(cmd.status().expect("the reference Python runs").success(), "ale_trace.py failed");
+    assert!(
+        cmd.status().expect("the reference Python runs").success(),
+        "ale_trace.py failed"
+    );
     Some(serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap())
 }
 
@@ -84,8 +87,14 @@ fn compare<E: Env>(
     let seed = trace.seed;
     let check = |ok: bool, what: String| if ok { Ok(()) } else { Err(what) };
     let (obs, info) = env.reset(Some(seed));
-    check(checksums(&obs) == trace.reset.checksums, format!("seed {seed}: reset observation"))?;
-    check(info.lives == Some(trace.reset.lives), format!("seed {seed}: reset lives"))?;
+    check(
+        checksums(&obs) == trace.reset.checksums,
+        format!("seed {seed}: reset observation"),
+    )?;
+    check(
+        info.lives == Some(trace.reset.lives),
+        format!("seed {seed}: reset lives"),
+    )?;
     if let Some(r) = ram(env) {
         check(r == trace.reset.ram, format!("seed {seed}: reset RAM"))?;
     }
@@ -93,7 +102,10 @@ fn compare<E: Env>(
     for (t, (want, &a)) in trace.steps.iter().zip(&trace.actions).enumerate() {
         let step = env.step(&Action::Discrete(a)).unwrap();
         let at = |what: &str| format!("seed {seed}, step {t}: {what}");
-        check(step.reward == want.reward, at(&format!("reward {} vs {}", step.reward, want.reward)))?;
+        check(
+            step.reward == want.reward,
+            at(&format!("reward {} vs {}", step.reward, want.reward)),
+        )?;
         check(step.terminated == want.terminated, at("terminated"))?;
         check(step.truncated == want.truncated, at("truncated"))?;
         check(step.info.lives == Some(want.lives), at("lives"))?;
@@ -101,9 +113,15 @@ fn compare<E: Env>(
             check(&r == w, at("RAM"))?;
         }
         if let Some(w) = &want.obs {
-            check(&hex(step.obs.iter().map(|&v| v as u8)) == w, at("observation"))?;
+            check(
+                &hex(step.obs.iter().map(|&v| v as u8)) == w,
+                at("observation"),
+            )?;
         }
-        check(checksums(&step.obs) == want.checksums, at("observation checksums"))?;
+        check(
+            checksums(&step.obs) == want.checksums,
+            at("observation checksums"),
+        )?;
         if step.done() {
             ends += 1;
             env.reset(None);
@@ -124,7 +142,11 @@ fn replay<E: Env>(env: &mut E, trace: &Trace, ram: impl Fn(&E) -> Option<String>
 }
 
 fn raw_env(game: &str) -> AtariEnv {
-    AtariEnv::new(&format!("{game}NoFrameskip-v4"), AtariConfig::no_frameskip_v4(game)).unwrap()
+    AtariEnv::new(
+        &format!("{game}NoFrameskip-v4"),
+        AtariConfig::no_frameskip_v4(game),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -133,7 +155,9 @@ fn breakout_no_frameskip_v4_matches_ale_py_frame_for_frame() {
         return;
     };
     for trace in &traces {
-        replay(&mut raw_env("Breakout"), trace, |env: &AtariEnv| Some(hex(env.ale().ram())));
+        replay(&mut raw_env("Breakout"), trace, |env: &AtariEnv| {
+            Some(hex(env.ale().ram()))
+        });
     }
 }
 
@@ -152,13 +176,25 @@ fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
     }
     // Settings it cannot honour are errors, not panics.
     for bad in [
-        Preprocessing { screen_size: 10, ..settings },
-        Preprocessing { frame_skip: 0, ..settings },
+        Preprocessing {
+            screen_size: 10,
+            ..settings
+        },
+        Preprocessing {
+            frame_skip: 0,
+            ..settings
+        },
     ] {
-        assert!(AtariPreprocessing::new(raw_env("Breakout"), bad).is_err(), "{bad:?}");
+        assert!(
+            AtariPreprocessing::new(raw_env("Breakout"), bad).is_err(),
+            "{bad:?}"
+        );
     }
     let v5 = AtariEnv::new("ALE/Breakout-v5", AtariConfig::v5("Breakout")).unwrap();
-    let msg = AtariPreprocessing::new(v5, settings).err().unwrap().to_string();
+    let msg = AtariPreprocessing::new(v5, settings)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(msg.contains("use a NoFrameskip env"), "{msg}");
 }
 
@@ -170,22 +206,50 @@ fn breakout_preprocessing_matches_gymnasiums_atari_preprocessing() {
 #[test]
 #[ignore = "a report: ~1 min of ale-py traces"]
 fn where_ale_0_6_and_ale_py_part() {
-    let games = ["Pong", "SpaceInvaders", "MsPacman", "Seaquest", "Alien", "Boxing", "Qbert", "Enduro"];
+    let games = [
+        "Pong",
+        "SpaceInvaders",
+        "MsPacman",
+        "Seaquest",
+        "Alien",
+        "Boxing",
+        "Qbert",
+        "Enduro",
+    ];
     let mut matched = Vec::new();
     for game in games {
         let Some(traces) = ale_py_traces(game, &[0], 3000, false) else {
             return;
         };
-        let result = compare(&mut raw_env(game), &traces[0], |env: &AtariEnv| Some(hex(env.ale().ram())));
-        eprintln!("{game}: {}", result.as_ref().map_or_else(|d| format!("first difference at {d}"), |_| "3000 frames equal".into()));
+        let result = compare(&mut raw_env(game), &traces[0], |env: &AtariEnv| {
+            Some(hex(env.ale().ram()))
+        });
+        eprintln!(
+            "{game}: {}",
+            result.as_ref().map_or_else(
+                |d| format!("first difference at {d}"),
+                |_| "3000 frames equal".into()
+            )
+        );
         if result.is_ok() {
             matched.push(game);
         }
     }
-    for game in ["Pong", "SpaceInvaders", "MsPacman", "Alien", "Boxing", "Qbert", "Enduro"] {
+    for game in [
+        "Pong",
+        "SpaceInvaders",
+        "MsPacman",
+        "Alien",
+        "Boxing",
+        "Qbert",
+        "Enduro",
+    ] {
         assert!(matched.contains(&game), "{game} no longer matches ale-py");
     }
-    assert!(!matched.contains(&"Seaquest"), "Seaquest now matches: update the README");
+    assert!(
+        !matched.contains(&"Seaquest"),
+        "Seaquest now matches: update the README"
+    );
 }
 
 use rac_envs::registry::{available, AtariVariant, EnvKind};
@@ -209,9 +273,18 @@ fn check_atari(pick: impl Fn(&str, AtariVariant) -> Option<usize>) -> usize {
         let seed_matters = variant != AtariVariant::NoFrameskipV4;
         let report = check_env_with(&|| rac_envs::make(spec.id), 3, steps, seed_matters)
             .unwrap_or_else(|e| panic!("{}: {e}", spec.id));
-        assert!(report.problems.is_empty(), "{}: {:#?}", spec.id, report.problems);
+        assert!(
+            report.problems.is_empty(),
+            "{}: {:#?}",
+            spec.id,
+            report.problems
+        );
         if matches!(variant, AtariVariant::Dqn { .. }) && rom != "boxing" {
-            assert!(report.episodes >= 1, "{}: no episode ended in {steps} steps", spec.id);
+            assert!(
+                report.episodes >= 1,
+                "{}: no episode ended in {steps} steps",
+                spec.id
+            );
         }
         checked += 1;
     }

@@ -115,7 +115,10 @@ fn unknown_names_list_the_known_envs_with_the_nearest_match() {
     for spec in rac_envs::ENV_SPECS {
         assert!(msg.contains(spec.id), "{msg} lacks {}", spec.id);
     }
-    assert!(msg.contains("<Game>NoFrameskip-v4") && msg.contains("Breakout, "), "{msg}");
+    assert!(
+        msg.contains("<Game>NoFrameskip-v4") && msg.contains("Breakout, "),
+        "{msg}"
+    );
 }
 
 #[test]

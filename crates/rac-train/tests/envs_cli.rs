@@ -43,16 +43,27 @@ fn envs_lists_every_registered_env_with_its_spaces() {
     let cartpole = rows.iter().find(|r| r["id"] == "CartPole-v1").unwrap();
     assert_eq!(cartpole["action_space"]["n"], 2);
     // Atari: listed in every build; with the `atari` feature with the DQN stack's spaces.
-    for id in ["Breakout-dqn", "BreakoutNoFrameskip-v4", "ALE/Seaquest-v5", "Alien-dqn-sticky"] {
+    for id in [
+        "Breakout-dqn",
+        "BreakoutNoFrameskip-v4",
+        "ALE/Seaquest-v5",
+        "Alien-dqn-sticky",
+    ] {
         assert!(ids.contains(&id), "{id} not listed");
     }
     let breakout = rows.iter().find(|r| r["id"] == "Breakout-dqn").unwrap();
     if cfg!(feature = "atari") {
-        assert_eq!(breakout["observation_space"]["shape"], serde_json::json!([84, 84, 4]));
+        assert_eq!(
+            breakout["observation_space"]["shape"],
+            serde_json::json!([84, 84, 4])
+        );
         assert_eq!(breakout["observation_space"]["dtype"], "uint8");
         assert_eq!(breakout["action_space"]["n"], 4);
     } else {
-        assert!(breakout["unavailable"].as_str().unwrap().contains("--features atari"));
+        assert!(breakout["unavailable"]
+            .as_str()
+            .unwrap()
+            .contains("--features atari"));
     }
     let table = stdout(&rac(&["envs"]));
     assert!(
@@ -74,15 +85,30 @@ fn envs_lists_every_registered_env_with_its_spaces() {
 #[test]
 fn random_baseline_of_an_atari_stack_is_per_game() {
     let run = |env: &str| -> Value {
-        let args = ["envs", "random", "--env", env, "--episodes", "3", "--seed", "1"];
+        let args = [
+            "envs",
+            "random",
+            "--env",
+            env,
+            "--episodes",
+            "3",
+            "--seed",
+            "1",
+        ];
         serde_json::from_str(stdout(&rac(&args)).trim()).unwrap()
     };
     let stack = run("Breakout");
     assert_eq!(stack, run("Breakout"), "same seed, same games");
     let raw = run("BreakoutNoFrameskip-v4");
     // A raw game is ~4x the frames of a stack game (frame skip 4) and the scores are alike.
-    let (stack_len, raw_len) = (stack["mean_length"].as_f64().unwrap(), raw["mean_length"].as_f64().unwrap());
-    assert!(stack_len > 100.0 && raw_len > 2.0 * stack_len, "{stack} {raw}");
+    let (stack_len, raw_len) = (
+        stack["mean_length"].as_f64().unwrap(),
+        raw["mean_length"].as_f64().unwrap(),
+    );
+    assert!(
+        stack_len > 100.0 && raw_len > 2.0 * stack_len,
+        "{stack} {raw}"
+    );
     assert!(stack["mean_return"].as_f64().unwrap() >= 0.0, "{stack}");
 }
 

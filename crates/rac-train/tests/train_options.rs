@@ -223,10 +223,16 @@ fn an_atari_game_trains_with_the_nature_cnn_through_the_cli() {
     let dir = fresh_dir("options_atari");
     let err = short_run("atari-breakout.toml", "1", &dir);
     // 400 transitions of 2 x 84x84x4 bytes + action, reward, terminated (4 bytes each).
-    assert!(err.contains("Breakout-dqn") && err.contains("replay buffer 22.6 MB"), "{err}");
+    assert!(
+        err.contains("Breakout-dqn") && err.contains("replay buffer 22.6 MB"),
+        "{err}"
+    );
     assert_eq!(state(&dir)["updates"], 50);
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
-    assert!(eval.lines().nth(1).is_some_and(|l| l.starts_with("400,")), "{eval}");
+    assert!(
+        eval.lines().nth(1).is_some_and(|l| l.starts_with("400,")),
+        "{eval}"
+    );
     // Random Breakout games last ~130-200 steps of the stack (5 lives): whole games are
     // reported, so every logged length is longer than one life's.
     let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
@@ -242,5 +248,8 @@ fn an_atari_game_trains_with_the_nature_cnn_through_the_cli() {
 #[cfg(not(feature = "atari"))]
 #[test]
 fn atari_without_the_feature_is_a_one_line_error_naming_it() {
-    assert_one_line_error(&["--env", "Breakout", "--total-steps", "10"], "--features atari");
+    assert_one_line_error(
+        &["--env", "Breakout", "--total-steps", "10"],
+        "--features atari",
+    );
 }

@@ -5,10 +5,10 @@
 //! [`Ale::load`] checks both before it hands the path to the library (see `roms.rs`).
 
 use crate::env::EnvError;
+use std::collections::HashMap;
 use std::ffi::CString;
 use std::os::raw::c_int;
 use std::path::Path;
-use std::collections::HashMap;
 use std::ptr::NonNull;
 use std::sync::Once;
 
@@ -61,19 +61,16 @@ impl Ale {
         static QUIET: Once = Once::new();
         // SAFETY: a global logger switch (0 info, 1 warning, 2 error), set before any instance.
         QUIET.call_once(|| unsafe { ale_sys::setLoggerMode(2) });
-        let path = rom.to_str().ok_or_else(|| {
-            EnvError::Unsupported {
-                env: rom.display().to_string(),
-                what: "a ROM path that is not UTF-8".into(),
-            }
+        let path = rom.to_str().ok_or_else(|| EnvError::Unsupported {
+            env: rom.display().to_string(),
+            what: "a ROM path that is not UTF-8".into(),
         })?;
         // SAFETY: ALE_new returns a fresh instance or null.
-        let ptr = NonNull::new(unsafe { ale_sys::ALE_new() }).ok_or_else(|| {
-            EnvError::Unsupported {
+        let ptr =
+            NonNull::new(unsafe { ale_sys::ALE_new() }).ok_or_else(|| EnvError::Unsupported {
                 env: path.to_string(),
                 what: "creating an ALE instance (ALE_new returned null)".into(),
-            }
-        })?;
+            })?;
         let mut ale = Ale {
             ptr,
             sticky_action_prob,

@@ -69,8 +69,23 @@ impl AtariConfig {
 
 /// ALE's names of its 18 actions, by ALE action id (ale-py's `Action` enum).
 pub const ACTION_MEANINGS: [&str; 18] = [
-    "NOOP", "FIRE", "UP", "RIGHT", "LEFT", "DOWN", "UPRIGHT", "UPLEFT", "DOWNRIGHT", "DOWNLEFT",
-    "UPFIRE", "RIGHTFIRE", "LEFTFIRE", "DOWNFIRE", "UPRIGHTFIRE", "UPLEFTFIRE", "DOWNRIGHTFIRE",
+    "NOOP",
+    "FIRE",
+    "UP",
+    "RIGHT",
+    "LEFT",
+    "DOWN",
+    "UPRIGHT",
+    "UPLEFT",
+    "DOWNRIGHT",
+    "DOWNLEFT",
+    "UPFIRE",
+    "RIGHTFIRE",
+    "LEFTFIRE",
+    "DOWNFIRE",
+    "UPRIGHTFIRE",
+    "UPLEFTFIRE",
+    "DOWNRIGHTFIRE",
     "DOWNLEFTFIRE",
 ];
 
@@ -101,7 +116,11 @@ impl AtariEnv {
             });
         }
         // As ale-py's constructor: seeded from the OS until reset(seed) re-seeds.
-        let ale = Ale::load(&rom, rand::rng().random::<i32>(), config.repeat_action_probability as f32)?;
+        let ale = Ale::load(
+            &rom,
+            rand::rng().random::<i32>(),
+            config.repeat_action_probability as f32,
+        )?;
         let action_set = if config.full_action_space {
             ale.legal_action_set()
         } else {
@@ -116,7 +135,9 @@ impl AtariEnv {
         Ok(AtariEnv {
             id: id.to_string(),
             obs_space: Space::Box(BoxSpace::uniform(0.0, 255.0, shape, DType::Uint8)),
-            act_space: Space::Discrete { n: action_set.len() },
+            act_space: Space::Discrete {
+                n: action_set.len(),
+            },
             action_set,
             config,
             rom,
@@ -235,7 +256,9 @@ impl Env for AtariEnv {
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
         let index = self.check_action(action)?;
-        let reward: f64 = (0..self.config.frameskip).map(|_| self.act_frame(index)).sum();
+        let reward: f64 = (0..self.config.frameskip)
+            .map(|_| self.act_frame(index))
+            .sum();
         let (terminated, truncated) = self.episode_end();
         Ok(Step {
             obs: self.obs(),

@@ -49,7 +49,9 @@ pub const DQN_SCREEN: usize = 84;
 #[cfg(feature = "atari")]
 pub fn make(id: &str, rom: &str, variant: AtariVariant) -> Result<Box<dyn Env>, EnvError> {
     Ok(match variant {
-        AtariVariant::NoFrameskipV4 => Box::new(AtariEnv::new(id, AtariConfig::no_frameskip_v4(rom))?),
+        AtariVariant::NoFrameskipV4 => {
+            Box::new(AtariEnv::new(id, AtariConfig::no_frameskip_v4(rom))?)
+        }
         AtariVariant::V5 => Box::new(AtariEnv::new(id, AtariConfig::v5(rom))?),
         AtariVariant::Dqn { sticky } => {
             let mut config = AtariConfig::no_frameskip_v4(rom);
@@ -76,7 +78,9 @@ pub fn make(id: &str, rom: &str, variant: AtariVariant) -> Result<Box<dyn Env>, 
 /// `env` must have frame skip 1 (a `NoFrameskip` configuration).
 #[cfg(feature = "atari")]
 pub fn make_dqn(env: AtariEnv) -> Result<Box<dyn Env>, EnvError> {
-    use crate::wrappers::{ClipReward, EpisodicLife, FireReset, FrameStack, RecordEpisodeStatistics};
+    use crate::wrappers::{
+        ClipReward, EpisodicLife, FireReset, FrameStack, RecordEpisodeStatistics,
+    };
     let meanings = env.action_meanings();
     let fire = meanings.len() >= 3 && meanings[1] == "FIRE";
     let env = AtariPreprocessing::new(env, Preprocessing::default())?;
@@ -86,5 +90,8 @@ pub fn make_dqn(env: AtariEnv) -> Result<Box<dyn Env>, EnvError> {
     } else {
         Box::new(env)
     };
-    Ok(Box::new(FrameStack::new(ClipReward::new(env), FRAME_STACK)?))
+    Ok(Box::new(FrameStack::new(
+        ClipReward::new(env),
+        FRAME_STACK,
+    )?))
 }

@@ -96,7 +96,9 @@ impl AtariPreprocessing {
     fn observe(&mut self) -> Obs {
         if self.settings.frame_skip > 1 {
             let [last, before] = &mut self.frames;
-            last.iter_mut().zip(before.iter()).for_each(|(a, &b)| *a = (*a).max(b));
+            last.iter_mut()
+                .zip(before.iter())
+                .for_each(|(a, &b)| *a = (*a).max(b));
         }
         let n = self.settings.screen_size;
         let mut out = vec![0u8; n * n];

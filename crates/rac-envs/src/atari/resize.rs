@@ -105,7 +105,9 @@ impl AreaResize {
                 }
                 prev_dy = y.dst;
             } else {
-                sum.iter_mut().zip(&buf).for_each(|(s, b)| *s += y.alpha * b);
+                sum.iter_mut()
+                    .zip(&buf)
+                    .for_each(|(s, b)| *s += y.alpha * b);
             }
         }
         for (d, s) in dst[prev_dy * w..(prev_dy + 1) * w].iter_mut().zip(&sum) {

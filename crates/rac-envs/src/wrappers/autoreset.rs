@@ -77,7 +77,9 @@ impl<E: Env> Env for AutoReset<E> {
         observation_space,
         action_space,
         set_state,
-        max_episode_steps, reports_episodes);
+        max_episode_steps,
+        reports_episodes
+    );
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.needs_reset = false;
         self.env.reset(seed)

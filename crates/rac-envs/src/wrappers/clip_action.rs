@@ -34,7 +34,14 @@ impl<E: Env> ClipAction<E> {
 }
 
 impl<E: Env> Env for ClipAction<E> {
-    forward_env!(id, observation_space, reset, set_state, max_episode_steps, reports_episodes);
+    forward_env!(
+        id,
+        observation_space,
+        reset,
+        set_state,
+        max_episode_steps,
+        reports_episodes
+    );
     /// `Box(-inf, inf)` of the inner shape and dtype (the inner space if it is `Discrete`).
     fn action_space(&self) -> &Space {
         &self.space

@@ -105,10 +105,10 @@ pub(crate) use autoreset::same_step_autoreset;
 pub use autoreset::{AutoReset, AutoresetMode};
 pub use clip_action::ClipAction;
 pub use clip_reward::ClipReward;
+pub use episode_stats::RecordEpisodeStatistics;
 pub use episodic_life::EpisodicLife;
 pub use fire_reset::FireReset;
 pub use frame_stack::FrameStack;
-pub use episode_stats::RecordEpisodeStatistics;
 pub use normalize_obs::{
     NormalizeObservation, RunningMeanStd, NORMALIZE_EPSILON, RMS_INITIAL_COUNT,
 };

@@ -86,7 +86,14 @@ impl<E: Env> RescaleAction<E> {
 }
 
 impl<E: Env> Env for RescaleAction<E> {
-    forward_env!(id, observation_space, reset, set_state, max_episode_steps, reports_episodes);
+    forward_env!(
+        id,
+        observation_space,
+        reset,
+        set_state,
+        max_episode_steps,
+        reports_episodes
+    );
     /// The box `[min_action, max_action]` with the inner shape and dtype.
     fn action_space(&self) -> &Space {
         &self.space

@@ -36,7 +36,13 @@ impl<E: Env> TimeLimit<E> {
 
 impl<E: Env> Env for TimeLimit<E> {
     // `set_state` leaves the step count alone (as Gymnasium's `set_state` on the unwrapped env).
-    forward_env!(id, observation_space, action_space, set_state, reports_episodes);
+    forward_env!(
+        id,
+        observation_space,
+        action_space,
+        set_state,
+        reports_episodes
+    );
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.elapsed_steps = 0;
         self.env.reset(seed)

@@ -27,7 +27,10 @@ pub fn list(as_json: bool) -> Result<()> {
     }
     let atari_spaces: HashMap<&str, Result<(Space, Space), String>> = specs()
         .filter_map(|s| match s.kind {
-            EnvKind::Atari { rom, variant: AtariVariant::NoFrameskipV4 } => Some((rom, s.id)),
+            EnvKind::Atari {
+                rom,
+                variant: AtariVariant::NoFrameskipV4,
+            } => Some((rom, s.id)),
             _ => None,
         })
         .collect::<Vec<_>>()
@@ -41,10 +44,12 @@ pub fn list(as_json: bool) -> Result<()> {
         .collect();
     for spec in specs() {
         let spaces = match spec.kind {
-            EnvKind::Atari { rom, variant } => atari_spaces[rom].clone().map(|(obs, act)| match variant {
-                AtariVariant::Dqn { .. } => (dqn_observation_space(), act),
-                _ => (obs, act),
-            }),
+            EnvKind::Atari { rom, variant } => {
+                atari_spaces[rom].clone().map(|(obs, act)| match variant {
+                    AtariVariant::Dqn { .. } => (dqn_observation_space(), act),
+                    _ => (obs, act),
+                })
+            }
             _ => make_unwrapped(spec.id)
                 .map(|env| (env.observation_space().clone(), env.action_space().clone()))
                 .map_err(|e| e.to_string()),

@@ -55,7 +55,12 @@ impl ReplayBuffer {
 
     /// `byte_obs`: observations stored one byte per value (for spaces of integers in 0..=255:
     /// `uint8` and `bool` boxes).
-    pub fn with_obs_storage(capacity: usize, obs_dim: usize, act_dim: usize, byte_obs: bool) -> Self {
+    pub fn with_obs_storage(
+        capacity: usize,
+        obs_dim: usize,
+        act_dim: usize,
+        byte_obs: bool,
+    ) -> Self {
         ReplayBuffer {
             obs_dim,
             act_dim,

@@ -175,7 +175,9 @@ mod tests {
     #[test]
     fn a_stack_with_life_episodes_is_evaluated_on_whole_games_and_raw_rewards() {
         use rac_envs::wrappers::{ClipReward, EpisodicLife, RecordEpisodeStatistics};
-        let mut env = ClipReward::new(EpisodicLife::new(RecordEpisodeStatistics::new(endless(Some(3)))));
+        let mut env = ClipReward::new(EpisodicLife::new(RecordEpisodeStatistics::new(endless(
+            Some(3),
+        ))));
         assert!(env.reports_episodes());
         let dev = burn::tensor::Device::flex();
         let mut rng = ChaCha8Rng::seed_from_u64(0);

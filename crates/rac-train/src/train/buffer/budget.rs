@@ -65,6 +65,9 @@ mod tests {
             .err()
             .expect("no machine has 60 PB")
             .to_string();
-        assert!(msg.contains("lower buffer_size, e.g. --buffer-size"), "{msg}");
+        assert!(
+            msg.contains("lower buffer_size, e.g. --buffer-size"),
+            "{msg}"
+        );
     }
 }

@@ -45,11 +45,7 @@ impl ReplayBuffer {
         let (o, a, n) = (self.obs_dim, self.act_dim, self.len);
         w.write_all(&self.obs.encode(n * o))?;
         w.write_all(&self.next_obs.encode(n * o))?;
-        for (field, width) in [
-            (&self.action, a),
-            (&self.reward, 1),
-            (&self.terminated, 1),
-        ] {
+        for (field, width) in [(&self.action, a), (&self.reward, 1), (&self.terminated, 1)] {
             for v in &field[..n * width] {
                 w.write_all(&v.to_le_bytes())?;
             }
@@ -69,7 +65,8 @@ impl ReplayBuffer {
         )
         .with_context(|| format!("{} is not a replay buffer header", meta_path.display()))?;
         let mine = self.meta();
-        if (meta.obs_dim, meta.act_dim, meta.obs_bytes) != (mine.obs_dim, mine.act_dim, mine.obs_bytes)
+        if (meta.obs_dim, meta.act_dim, meta.obs_bytes)
+            != (mine.obs_dim, mine.act_dim, mine.obs_bytes)
             || meta.len > meta.capacity
             || (meta.len > 0 && meta.next >= meta.capacity)
         {

@@ -102,7 +102,10 @@ mod tests {
             let mut out = Vec::new();
             rows.extend(2, 4, &mut out);
             assert_eq!(out, vec![0.0, 0.0, 7.0, 255.0]);
-            assert_eq!(rows.decode(&rows.encode(6)), vec![0.0, 0.0, 0.0, 0.0, 7.0, 255.0]);
+            assert_eq!(
+                rows.decode(&rows.encode(6)),
+                vec![0.0, 0.0, 0.0, 0.0, 7.0, 255.0]
+            );
             assert_eq!(rows.bytes(), if bytes { 6 } else { 24 });
         }
     }
