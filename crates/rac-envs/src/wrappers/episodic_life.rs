@@ -40,10 +40,7 @@ impl<E: Env> Env for EpisodicLife<E> {
         let (obs, info) = if self.real_done || seed.is_some() {
             self.env.reset(seed)
         } else {
-            match self.env.step(&Action::Discrete(0)) {
-                Ok(step) if !step.done() => (step.obs, step.info),
-                _ => self.env.reset(None),
-            }
+            super::step_or_reset(&mut self.env, 0, None)
         };
         self.real_done = false;
         self.lives = info.lives.unwrap_or(0);

@@ -20,13 +20,6 @@ impl<E: Env> FireReset<E> {
     }
 
     inner_accessors!();
-
-    fn press(&mut self, action: usize, seed: Option<u64>) -> (Obs, Info) {
-        match self.env.step(&Action::Discrete(action)) {
-            Ok(step) if !step.done() => (step.obs, step.info),
-            _ => self.env.reset(seed),
-        }
-    }
 }
 
 impl<E: Env> Env for FireReset<E> {
@@ -40,8 +33,8 @@ impl<E: Env> Env for FireReset<E> {
     );
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.env.reset(seed);
-        self.press(self.fire, seed);
-        self.press(self.fire + 1, seed)
+        super::step_or_reset(&mut self.env, self.fire, seed);
+        super::step_or_reset(&mut self.env, self.fire + 1, seed)
     }
     fn step(&mut self, action: &Action) -> Result<Step, EnvError> {
         self.env.step(action)

@@ -88,6 +88,19 @@ macro_rules! forward_env {
     };
 }
 
+/// Takes discrete action `action` as a step of a reset (no-op after a lost life, FIRE after a
+/// reset); if that step ends the episode (or fails), resets with `seed` instead.
+pub(crate) fn step_or_reset<E: crate::env::Env>(
+    env: &mut E,
+    action: usize,
+    seed: Option<u64>,
+) -> (crate::env::Obs, crate::env::Info) {
+    match env.step(&crate::env::Action::Discrete(action)) {
+        Ok(step) if !step.done() => (step.obs, step.info),
+        _ => env.reset(seed),
+    }
+}
+
 mod autoreset;
 mod clip_action;
 mod clip_reward;
