@@ -284,9 +284,13 @@ fn unknown(name: &str) -> EnvError {
         .iter()
         .map(|g| crate::atari::roms::game_name(g))
         .collect();
+    // A short name is listed only beside the id it resolves to (`MinAtar/Breakout` is -v1's).
     let known = ENV_SPECS
         .iter()
-        .map(|s| format!("{} ({})", s.name, s.id))
+        .map(|s| match find(s.name) {
+            Ok(owner) if owner.id == s.id => format!("{} ({})", s.name, s.id),
+            _ => s.id.to_string(),
+        })
         .chain([format!(
             "and Atari (ALE 0.6, cargo feature `atari`) as <Game> (<Game>-dqn), <Game>-dqn-sticky, \
              <Game>NoFrameskip-v4 and ALE/<Game>-v5 for the games {}",
@@ -424,6 +428,11 @@ mod tests {
         let msg = find("Hoper").unwrap_err().to_string();
         assert!(msg.contains("did you mean 'Hopper'"), "{msg}");
         assert!(msg.contains("Walker2d (Walker2d-v5)"), "{msg}");
+        // The short name is shown only beside the id it resolves to.
+        assert!(
+            msg.contains("MinAtar/Breakout (MinAtar/Breakout-v1), MinAtar/Breakout-v0,"),
+            "{msg}"
+        );
         let msg = find("Walker2d-v4").unwrap_err().to_string();
         assert!(msg.contains("did you mean 'Walker2d-v5'"), "{msg}");
         assert_eq!(find("minatar/breakout").unwrap().id, "MinAtar/Breakout-v1");
