@@ -147,6 +147,11 @@ pub enum Command {
         /// Leave out runs whose last evaluation is before this step (unfinished runs) [0].
         #[arg(long, default_value_t = 0)]
         min_steps: usize,
+        /// `eval`: the greedy evaluations (eval.csv); `train`: the training episodes' returns
+        /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md
+        /// [eval].
+        #[arg(long, value_enum, default_value_t = crate::report::Curve::Eval)]
+        curve: crate::report::Curve,
     },
     /// A grid of training runs from a sweep file (see configs/sweep-*.toml): local parallel
     /// jobs, resumable (finished runs skipped, killed ones resumed), or a Slurm job array.
@@ -385,7 +390,8 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
             smooth,
             min_steps,
-        } => crate::report::plot(&runs_dir, out.as_deref(), smooth, min_steps),
+            curve,
+        } => crate::report::plot(&runs_dir, out.as_deref(), smooth, min_steps, curve),
         Command::Sweep {
             config,
             jobs,

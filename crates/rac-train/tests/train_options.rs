@@ -137,12 +137,26 @@ fn bad_options_and_missing_backends_are_one_line_errors() {
 fn plot_averages_seeds_and_writes_curves_and_a_table() {
     let root = fresh_dir("options_plot");
     let runs = [("a", 0, "0.0", "100.0"), ("b", 1, "100.0", "200.0")];
-    for (name, seed, r1, r2) in runs {
+    // Training episodes (step, return): a: 10 at 500, 20 at 1500; b: 30 at 900, 40 and 56
+    // at 2000 (a window of eval_every = 1000 steps ends at 1000 and 2000).
+    let episodes = [
+        "500,rollout/ep_return,10\n1500,rollout/ep_return,20\n",
+        "900,rollout/ep_return,30\n2000,rollout/ep_length,7\n2000,rollout/ep_return,40\n\
+         2000,rollout/ep_return,56\n",
+    ];
+    for ((name, seed, r1, r2), episodes) in runs.into_iter().zip(episodes) {
         let dir = root.join(name);
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(
             dir.join("config.json"),
-            format!(r#"{{"env": "Hopper", "reg": "tsallis", "lambda": 0.1, "seed": {seed}}}"#),
+            format!(
+                r#"{{"env": "Hopper", "reg": "tsallis", "lambda": 0.1, "seed": {seed}, "eval_every": 1000}}"#
+            ),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("metrics.csv"),
+            format!("step,tag,value\n{episodes}"),
         )
         .unwrap();
         std::fs::write(
@@ -164,12 +178,23 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     assert_eq!(&png[..4], b"\x89PNG");
     let svg = std::fs::read_to_string(root.join("curves.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("tsallis lambda=0.1"));
+    // --curve train: finals 20 and 48 (34 +- 14); over training (10+20)/2 and (30+48)/2.
+    let out = rac(&["plot", root.to_str().unwrap(), "--curve", "train"]);
+    ok(&out);
+    let table = std::fs::read_to_string(root.join("summary-train.md")).unwrap();
+    assert!(
+        table.contains("| Hopper | tsallis | 0.1 | 2 | 2000 | 34.0 ± 14.0 | 27.0 ± 12.0 | - |")
+            && table.contains("final training episode return"),
+        "{table}"
+    );
+    let svg = std::fs::read_to_string(root.join("curves-train.svg")).unwrap();
+    assert!(svg.contains("training episode return"));
     // --min-steps leaves out runs that stopped early.
     let out = rac(&["plot", root.to_str().unwrap(), "--min-steps", "3000"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("left out (evaluated up to step 2000") && err.contains("2 left out"),
+        err.contains("left out (curve up to step 2000") && err.contains("2 left out"),
         "{err}"
     );
     let empty = fresh_dir("options_plot_empty");

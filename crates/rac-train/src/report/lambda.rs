@@ -32,9 +32,9 @@ fn by_reg<'a>(groups: &'a [Group]) -> BTreeMap<(&'a str, &'a str), Vec<LambdaPoi
     map
 }
 
-/// One panel per env: final return (mean, std band over seeds) against lambda on a log axis.
-/// `None` if no (env, reg) has two lambdas or more (nothing to compare).
-pub fn panels(groups: &[Group]) -> Option<Vec<Panel>> {
+/// One panel per env: final return (mean, std band over seeds) against lambda on a log axis;
+/// `label` names the returns. `None` if no (env, reg) has two lambdas or more.
+pub fn panels(groups: &[Group], label: &str) -> Option<Vec<Panel>> {
     let map = by_reg(groups);
     if !map.values().any(|p| p.len() >= 2) {
         return None;
@@ -46,7 +46,7 @@ pub fn panels(groups: &[Group]) -> Option<Vec<Panel>> {
             .map(|env| Panel {
                 title: format!("{env}: final return vs lambda"),
                 x_label: "lambda".into(),
-                y_label: "final greedy eval return".into(),
+                y_label: format!("final {label}"),
                 x_log: true,
                 y_log: false,
                 series: map
@@ -76,14 +76,15 @@ pub fn best_table(groups: &[Group]) -> String {
         };
         let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
         let tried: Vec<String> = pts.iter().map(|p| format!("{}", p.0)).collect();
+        let d = super::return_digits(best.1);
         let range = if pts.len() < 2 {
             "-".to_string()
         } else {
-            format!("{:.1}", best.1 - lo)
+            format!("{:.d$}", best.1 - lo)
         };
         let _ = writeln!(
             t,
-            "| {env} | {reg} | {} | {:.1} ± {:.1} | {} | {range} |",
+            "| {env} | {reg} | {} | {:.d$} ± {:.d$} | {} | {range} |",
             best.0,
             best.1,
             best.2,
@@ -138,7 +139,7 @@ mod tests {
             table.contains("| Hopper | shannon | 0.1 | 200.0 ± 0.0 | 0.01, 0.1 | 140.0 |"),
             "{table}"
         );
-        let panels = panels(&groups).expect("two lambdas per regularizer");
+        let panels = panels(&groups, "greedy eval return").expect("two lambdas per regularizer");
         assert_eq!(panels.len(), 1);
         let tsallis = panels[0]
             .series
@@ -155,6 +156,6 @@ mod tests {
 
     fn panels_of_one_lambda() -> Option<Vec<Panel>> {
         let runs = vec![run("tsallis", 0.1, 0, 1.0), run("shannon", 0.2, 0, 2.0)];
-        panels(&group(&runs))
+        panels(&group(&runs), "greedy eval return")
     }
 }

@@ -1,14 +1,43 @@
 //! Finding finished (or running) training runs under a directory and reading their logs:
-//! `config.json`, `eval.csv` and the `perf/sps` rows of `metrics.csv`.
+//! `config.json`, `eval.csv` (or the `rollout/ep_return` rows of `metrics.csv`) and the
+//! `perf/sps` rows of `metrics.csv`.
 
 use crate::train::RunConfig;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
-/// One run: its config and its evaluation curve.
+/// Which learning curve is read from a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Curve {
+    /// The greedy evaluations of `eval.csv`.
+    Eval,
+    /// The training episodes' returns (`rollout/ep_return` in `metrics.csv`; whole games for
+    /// Atari), averaged over windows of `eval_every` env steps: the paper's Atari figures plot
+    /// this "score during training".
+    Train,
+}
+
+impl Curve {
+    /// What the curve's values are, for axes and tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Curve::Eval => "greedy eval return",
+            Curve::Train => "training episode return",
+        }
+    }
+    /// Appended to the output file names (`curves-train.png`, `summary-train.md`).
+    pub fn file_suffix(self) -> &'static str {
+        match self {
+            Curve::Eval => "",
+            Curve::Train => "-train",
+        }
+    }
+}
+
+/// One run: its config and its learning curve.
 pub struct Run {
     pub config: RunConfig,
-    /// `(step, mean_return)` rows of `eval.csv`.
+    /// `(step, mean_return)`: the rows of `eval.csv`, or the training returns by window.
     pub eval: Vec<(usize, f64)>,
     /// The last `perf/sps` of `metrics.csv` (the loop's steps/s), if logged.
     pub sps: Option<f64>,
@@ -24,13 +53,14 @@ impl Run {
     }
 }
 
-/// Every run directory (one with `config.json` and `eval.csv`) under `root`, sorted by path.
-pub fn find_runs(root: &Path) -> Result<Vec<Run>> {
+/// Every run directory (one with `config.json` and `eval.csv`) under `root`, sorted by path,
+/// with the `curve` asked for.
+pub fn find_runs(root: &Path, curve: Curve) -> Result<Vec<Run>> {
     let mut dirs = Vec::new();
     collect(root, &mut dirs)
         .with_context(|| format!("cannot read the runs directory {}", root.display()))?;
     dirs.sort();
-    dirs.into_iter().map(|d| read_run(&d)).collect()
+    dirs.into_iter().map(|d| read_run(&d, curve)).collect()
 }
 
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
@@ -47,27 +77,12 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-fn read_run(dir: &Path) -> Result<Run> {
+fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
     let config = RunConfig::from_run_dir(dir)?;
-    let eval_path = dir.join("eval.csv");
-    let text = std::fs::read_to_string(&eval_path)
-        .with_context(|| format!("cannot read {}", eval_path.display()))?;
-    let eval = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .map(|line| {
-            let mut f = line.split(',');
-            let step = f.next().and_then(|s| s.parse().ok());
-            let ret = f.next().and_then(|s| s.parse().ok());
-            step.zip(ret).with_context(|| {
-                format!(
-                    "{}: bad row `{line}` (want step,mean_return,std_return)",
-                    eval_path.display()
-                )
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let eval = match curve {
+        Curve::Eval => read_eval(&dir.join("eval.csv"))?,
+        Curve::Train => read_train(&dir.join("metrics.csv"), config.eval_every)?,
+    };
     let sps = std::fs::read_to_string(dir.join("metrics.csv"))
         .ok()
         .and_then(|m| {
@@ -77,4 +92,86 @@ fn read_run(dir: &Path) -> Result<Run> {
                 .find_map(|(_, v)| v.parse::<f64>().ok())
         });
     Ok(Run { config, eval, sps })
+}
+
+/// The `(step, mean_return)` rows of an `eval.csv`.
+fn read_eval(path: &Path) -> Result<Vec<(usize, f64)>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|line| {
+            let mut f = line.split(',');
+            let step = f.next().and_then(|s| s.parse().ok());
+            let ret = f.next().and_then(|s| s.parse().ok());
+            step.zip(ret).with_context(|| {
+                format!(
+                    "{}: bad row `{line}` (want step,mean_return,std_return)",
+                    path.display()
+                )
+            })
+        })
+        .collect()
+}
+
+/// The training episodes' returns of a `metrics.csv` (`step,rollout/ep_return,value` rows),
+/// averaged over the windows `(k w - w, k w]` of `w = window` env steps and placed at `k w`;
+/// windows without a finished episode are left out.
+fn read_train(path: &Path, window: usize) -> Result<Vec<(usize, f64)>> {
+    let text = std::fs::read_to_string(path).with_context(|| {
+        format!(
+            "cannot read {} (--curve train reads the training episodes from it)",
+            path.display()
+        )
+    })?;
+    let window = window.max(1);
+    let mut sums: std::collections::BTreeMap<usize, (f64, usize)> = Default::default();
+    for line in text.lines() {
+        let Some((step, value)) = line.split_once(",rollout/ep_return,") else {
+            continue;
+        };
+        let (Ok(step), Ok(value)) = (step.parse::<usize>(), value.parse::<f64>()) else {
+            anyhow::bail!(
+                "{}: bad row `{line}` (want step,rollout/ep_return,value)",
+                path.display()
+            );
+        };
+        let end = step.div_ceil(window).max(1) * window;
+        let entry = sums.entry(end).or_default();
+        entry.0 += value;
+        entry.1 += 1;
+    }
+    Ok(sums
+        .into_iter()
+        .map(|(end, (sum, n))| (end, sum / n as f64))
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn training_returns_are_averaged_per_window_ending_at_its_last_step() {
+        let dir = std::env::temp_dir().join(format!("rac_read_train_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("metrics.csv");
+        std::fs::write(
+            &path,
+            "step,tag,value\n16,rollout/ep_return,1\n16,rollout/ep_length,16\n\
+             100,rollout/ep_return,3\n101,rollout/ep_return,10\n250,train/q_mean,7\n\
+             350,rollout/ep_return,-4\n",
+        )
+        .unwrap();
+        // Windows of 100: (0, 100] holds 1 and 3, (100, 200] holds 10, (300, 400] holds -4.
+        assert_eq!(
+            read_train(&path, 100).unwrap(),
+            vec![(100, 2.0), (200, 10.0), (400, -4.0)]
+        );
+        std::fs::write(&path, "step,tag,value\n5,rollout/ep_return,oops\n").unwrap();
+        let err = read_train(&path, 100).unwrap_err().to_string();
+        assert!(err.contains("bad row `5,rollout/ep_return,oops`"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
