@@ -170,7 +170,9 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     let table = std::fs::read_to_string(root.join("summary.md")).unwrap();
     // Finals 100 and 200: 150 +- 50 (population std); mean over training: 50 and 150.
     assert!(
-        table.contains("| Hopper | tsallis | 0.1 | 2 | 2000 | 150.0 ± 50.0 | 100.0 ± 50.0 | - |"),
+        table.contains(
+            "| Hopper | tsallis | 0.1 | 2 | 2000 | 150.0 ± 50.0 | 100.0 ± 50.0 | - | - |"
+        ),
         "{table}"
     );
     assert_eq!(String::from_utf8_lossy(&out.stdout), table);

@@ -63,6 +63,31 @@ impl Group<'_> {
             .collect()
     }
 
+    /// The steps after which runs stopped on a non-finite loss, one per diverged run.
+    pub fn diverged(&self) -> Vec<usize> {
+        self.runs.iter().filter_map(|r| r.diverged_after).collect()
+    }
+
+    /// Every run stopped on a non-finite loss.
+    pub fn all_diverged(&self) -> bool {
+        self.runs.iter().all(|r| r.diverged_after.is_some())
+    }
+
+    /// `-`, or `k/n after step s1, s2` for the `k` of `n` runs that diverged.
+    pub fn diverged_label(&self) -> String {
+        let steps = self.diverged();
+        if steps.is_empty() {
+            return "-".into();
+        }
+        let steps: Vec<String> = steps.iter().map(|s| s.to_string()).collect();
+        format!(
+            "{}/{} after step {}",
+            steps.len(),
+            self.runs.len(),
+            steps.join(", ")
+        )
+    }
+
     /// The loop's steps/s of each run that logged it.
     pub fn sps(&self) -> Vec<f64> {
         self.runs.iter().filter_map(|r| r.sps).collect()

@@ -11,14 +11,14 @@ use std::fmt::Write as _;
 type LambdaPoint = (f64, f64, f64);
 
 /// The points of each (env, reg), lambdas in increasing order; `auto` and other non-numeric
-/// lambdas are left out.
+/// lambdas are left out, and so are lambdas at which every run diverged (see [`diverged`]).
 fn by_reg<'a>(groups: &'a [Group]) -> BTreeMap<(&'a str, &'a str), Vec<LambdaPoint>> {
     let mut map: BTreeMap<(&str, &str), Vec<LambdaPoint>> = BTreeMap::new();
     for g in groups {
         let (Ok(lambda), finals) = (g.lambda.parse::<f64>(), g.finals()) else {
             continue;
         };
-        if finals.is_empty() {
+        if finals.is_empty() || g.all_diverged() {
             continue;
         }
         let (m, s) = mean_std(&finals);
@@ -64,14 +64,44 @@ pub fn panels(groups: &[Group], label: &str) -> Option<Vec<Panel>> {
     )
 }
 
+/// The numeric lambdas of each (env, reg) at which every run diverged (a non-finite loss).
+fn diverged<'a>(groups: &'a [Group]) -> BTreeMap<(&'a str, &'a str), Vec<f64>> {
+    let mut map: BTreeMap<(&str, &str), Vec<f64>> = BTreeMap::new();
+    for g in groups.iter().filter(|g| g.all_diverged()) {
+        if let Ok(lambda) = g.lambda.parse::<f64>() {
+            map.entry((g.env.as_str(), g.reg.as_str()))
+                .or_default()
+                .push(lambda);
+        }
+    }
+    map
+}
+
 /// The markdown table of the best lambda per (env, regularizer), with the spread of the mean
 /// final return over the lambdas tried (max - min: how sensitive the regularizer is to lambda).
+/// Lambdas at which every run diverged are named in their own column and take no part in the
+/// best lambda or the range; a regularizer that diverged at every lambda gets a row of `-`.
 pub fn best_table(groups: &[Group]) -> String {
     let mut t = String::from(
-        "| env | regularizer | best lambda | final return at best | lambdas tried | range of mean final return over lambdas |\n|---|---|---|---|---|---|\n",
+        "| env | regularizer | best lambda | final return at best | lambdas tried | range of mean final return over lambdas | diverged at every seed |\n|---|---|---|---|---|---|---|\n",
     );
-    for ((env, reg), pts) in by_reg(groups) {
+    let finite = by_reg(groups);
+    let diverged = diverged(groups);
+    let mut keys: Vec<(&str, &str)> = finite.keys().chain(diverged.keys()).copied().collect();
+    keys.sort();
+    keys.dedup();
+    for key in keys {
+        let (env, reg) = key;
+        let pts = finite.get(&key).map_or(&[][..], |p| p.as_slice());
+        let lost = diverged.get(&key).map_or(&[][..], |l| l.as_slice());
+        let lost = if lost.is_empty() {
+            "-".to_string()
+        } else {
+            let l: Vec<String> = lost.iter().map(|l| format!("{l}")).collect();
+            l.join(", ")
+        };
         let Some(best) = pts.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+            let _ = writeln!(t, "| {env} | {reg} | - | - | - | - | {lost} |");
             continue;
         };
         let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
@@ -80,11 +110,12 @@ pub fn best_table(groups: &[Group]) -> String {
         let range = if pts.len() < 2 {
             "-".to_string()
         } else {
-            format!("{:.d$}", best.1 - lo)
+            let range = best.1 - lo;
+            format!("{range:.0$}", super::return_digits(range))
         };
         let _ = writeln!(
             t,
-            "| {env} | {reg} | {} | {:.d$} ± {:.d$} | {} | {range} |",
+            "| {env} | {reg} | {} | {:.d$} ± {:.d$} | {} | {range} | {lost} |",
             best.0,
             best.1,
             best.2,
@@ -112,6 +143,7 @@ mod tests {
             },
             eval: vec![(5000, 0.0), (10000, last)],
             sps: None,
+            diverged_after: None,
         }
     }
 
@@ -136,9 +168,37 @@ mod tests {
             "{table}"
         );
         assert!(
-            table.contains("| Hopper | shannon | 0.1 | 200.0 ± 0.0 | 0.01, 0.1 | 140.0 |"),
+            table.contains("| Hopper | shannon | 0.1 | 200.0 ± 0.0 | 0.01, 0.1 | 140.0 | - |"),
             "{table}"
         );
+        // exp diverged at both seeds of lambda 1 (its last evaluations would make it the best)
+        // and at one seed of 0.1: 0.1 is its best, 1 is named as diverged.
+        let diverged = |mut r: Run, step| {
+            r.diverged_after = Some(step);
+            r
+        };
+        let mut runs = runs;
+        runs.extend([
+            run("exp", 0.1, 0, 30.0),
+            diverged(run("exp", 0.1, 1, 10.0), 7000),
+            diverged(run("exp", 1.0, 0, 900.0), 5000),
+            diverged(run("exp", 1.0, 1, 900.0), 6000),
+            diverged(run("cos", 1.0, 0, 5.0), 5000),
+        ]);
+        let groups = group(&runs);
+        let table = best_table(&groups);
+        assert!(
+            table.contains("| Hopper | exp | 0.1 | 20.0 ± 10.0 | 0.1 | - | 1 |"),
+            "{table}"
+        );
+        assert!(
+            table.contains("| Hopper | cos | - | - | - | - | 1 |"),
+            "{table}"
+        );
+        let exp01 = groups.iter().find(|g| g.reg == "exp" && g.lambda == "0.1");
+        assert_eq!(exp01.unwrap().diverged_label(), "1/2 after step 7000");
+        let tsallis = groups.iter().find(|g| g.reg == "tsallis").unwrap();
+        assert_eq!(tsallis.diverged_label(), "-");
         let panels = panels(&groups, "greedy eval return").expect("two lambdas per regularizer");
         assert_eq!(panels.len(), 1);
         let tsallis = panels[0]

@@ -137,10 +137,12 @@ fn pm_return(xs: &[f64]) -> String {
     pm(xs, digits)
 }
 
-/// The markdown table, one row per (env, reg, lambda); `label` names the curve's values.
+/// The markdown table, one row per (env, reg, lambda); `label` names the curve's values. The
+/// final return of a run that diverged is its last evaluation before the loss went non-finite
+/// (`steps` shows how far the shortest run got; the last column says which diverged).
 fn table(groups: &[Group], label: &str) -> String {
     let mut t = format!(
-        "| env | regularizer | lambda | seeds | steps | final {label} | mean {label} over training (area under the curve / steps) | steps/s |\n|---|---|---|---|---|---|---|---|\n",
+        "| env | regularizer | lambda | seeds | steps | final {label} | mean {label} over training (area under the curve / steps) | steps/s | diverged (non-finite loss) |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for g in groups {
         let steps = g
@@ -151,7 +153,7 @@ fn table(groups: &[Group], label: &str) -> String {
             .unwrap_or(0);
         let _ = writeln!(
             t,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             g.env,
             g.reg,
             g.lambda,
@@ -159,7 +161,8 @@ fn table(groups: &[Group], label: &str) -> String {
             steps,
             pm_return(&g.finals()),
             pm_return(&g.mean_over_training()),
-            pm(&g.sps(), 0)
+            pm(&g.sps(), 0),
+            g.diverged_label()
         );
     }
     t

@@ -41,6 +41,8 @@ pub struct Run {
     pub eval: Vec<(usize, f64)>,
     /// The last `perf/sps` of `metrics.csv` (the loop's steps/s), if logged.
     pub sps: Option<f64>,
+    /// `Some(step)` if `finished.json` says the run stopped on a non-finite loss after `step`.
+    pub diverged_after: Option<usize>,
 }
 
 impl Run {
@@ -91,7 +93,17 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
                 .filter_map(|l| l.split_once(",perf/sps,"))
                 .find_map(|(_, v)| v.parse::<f64>().ok())
         });
-    Ok(Run { config, eval, sps })
+    let diverged_after = std::fs::read_to_string(dir.join("finished.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .filter(|f| f["reason"] == "non_finite")
+        .map(|f| f["step"].as_u64().unwrap_or(0) as usize);
+    Ok(Run {
+        config,
+        eval,
+        sps,
+        diverged_after,
+    })
 }
 
 /// The `(step, mean_return)` rows of an `eval.csv`.
