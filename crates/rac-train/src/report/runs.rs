@@ -2,7 +2,7 @@
 //! `config.json`, `eval.csv` (or the `rollout/ep_return` rows of `metrics.csv`) and the
 //! `perf/sps` rows of `metrics.csv`.
 
-use crate::train::RunConfig;
+use crate::train::{read_finished, Reason, RunConfig};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -81,23 +81,25 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
 
 fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
     let config = RunConfig::from_run_dir(dir)?;
-    let eval = match curve {
-        Curve::Eval => read_eval(&dir.join("eval.csv"))?,
-        Curve::Train => read_train(&dir.join("metrics.csv"), config.eval_every)?,
+    let metrics_path = dir.join("metrics.csv");
+    let metrics = std::fs::read_to_string(&metrics_path).ok();
+    let eval = match (curve, &metrics) {
+        (Curve::Eval, _) => read_eval(&dir.join("eval.csv"))?,
+        (Curve::Train, Some(text)) => read_train(text, &metrics_path, config.eval_every)?,
+        (Curve::Train, None) => anyhow::bail!(
+            "cannot read {} (--curve train reads the training episodes from it)",
+            metrics_path.display()
+        ),
     };
-    let sps = std::fs::read_to_string(dir.join("metrics.csv"))
-        .ok()
-        .and_then(|m| {
-            m.lines()
-                .rev()
-                .filter_map(|l| l.split_once(",perf/sps,"))
-                .find_map(|(_, v)| v.parse::<f64>().ok())
-        });
-    let diverged_after = std::fs::read_to_string(dir.join("finished.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .filter(|f| f["reason"] == "non_finite")
-        .map(|f| f["step"].as_u64().unwrap_or(0) as usize);
+    let sps = metrics.as_deref().and_then(|m| {
+        m.lines()
+            .rev()
+            .filter_map(|l| l.split_once(",perf/sps,"))
+            .find_map(|(_, v)| v.parse::<f64>().ok())
+    });
+    let diverged_after = read_finished(dir)
+        .filter(|f| f.reason == Reason::NonFinite)
+        .map(|f| f.step);
     Ok(Run {
         config,
         eval,
@@ -129,14 +131,9 @@ fn read_eval(path: &Path) -> Result<Vec<(usize, f64)>> {
 
 /// The training episodes' returns of a `metrics.csv` (`step,rollout/ep_return,value` rows),
 /// averaged over the windows `(k w - w, k w]` of `w = window` env steps and placed at `k w`;
-/// windows without a finished episode are left out.
-fn read_train(path: &Path, window: usize) -> Result<Vec<(usize, f64)>> {
-    let text = std::fs::read_to_string(path).with_context(|| {
-        format!(
-            "cannot read {} (--curve train reads the training episodes from it)",
-            path.display()
-        )
-    })?;
+/// windows without a finished episode are left out. `text` is the file's contents, `path` names
+/// it in errors.
+fn read_train(text: &str, path: &Path, window: usize) -> Result<Vec<(usize, f64)>> {
     let window = window.max(1);
     let mut sums: std::collections::BTreeMap<usize, (f64, usize)> = Default::default();
     for line in text.lines() {
@@ -166,24 +163,20 @@ mod tests {
 
     #[test]
     fn training_returns_are_averaged_per_window_ending_at_its_last_step() {
-        let dir = std::env::temp_dir().join(format!("rac_read_train_{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("metrics.csv");
-        std::fs::write(
-            &path,
-            "step,tag,value\n16,rollout/ep_return,1\n16,rollout/ep_length,16\n\
+        let path = Path::new("run/metrics.csv");
+        let text = "step,tag,value\n16,rollout/ep_return,1\n16,rollout/ep_length,16\n\
              100,rollout/ep_return,3\n101,rollout/ep_return,10\n250,train/q_mean,7\n\
-             350,rollout/ep_return,-4\n",
-        )
-        .unwrap();
+             350,rollout/ep_return,-4\n";
         // Windows of 100: (0, 100] holds 1 and 3, (100, 200] holds 10, (300, 400] holds -4.
         assert_eq!(
-            read_train(&path, 100).unwrap(),
+            read_train(text, path, 100).unwrap(),
             vec![(100, 2.0), (200, 10.0), (400, -4.0)]
         );
-        std::fs::write(&path, "step,tag,value\n5,rollout/ep_return,oops\n").unwrap();
-        let err = read_train(&path, 100).unwrap_err().to_string();
-        assert!(err.contains("bad row `5,rollout/ep_return,oops`"), "{err}");
-        std::fs::remove_dir_all(&dir).unwrap();
+        let bad = "step,tag,value\n5,rollout/ep_return,oops\n";
+        let err = read_train(bad, path, 100).unwrap_err().to_string();
+        assert!(
+            err.contains("run/metrics.csv: bad row `5,rollout/ep_return,oops`"),
+            "{err}"
+        );
     }
 }

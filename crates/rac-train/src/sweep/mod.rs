@@ -28,7 +28,7 @@ mod slurm;
 pub use exec::{run_local, run_one};
 pub use slurm::emit_slurm;
 
-use crate::train::RunConfig;
+use crate::train::{read_finished, Reason, RunConfig};
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -69,14 +69,8 @@ impl Point {
     /// `stop_return` or diverged (a non-finite loss); a run finished with fewer steps continues
     /// from its checkpoint.
     pub fn status(&self) -> Status {
-        let finished = std::fs::read_to_string(self.dir.join("finished.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
-        let done = finished.is_some_and(|f| {
-            f["reason"] == "stop_return"
-                || f["reason"] == "non_finite"
-                || f["step"].as_u64().unwrap_or(0) >= self.config.total_steps as u64
-        });
+        let done = read_finished(&self.dir)
+            .is_some_and(|f| f.reason != Reason::TotalSteps || f.step >= self.config.total_steps);
         if done {
             Status::Done
         } else if self.dir.join("checkpoint/state.json").is_file() {

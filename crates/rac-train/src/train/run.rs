@@ -6,6 +6,7 @@ use super::config::RunConfig;
 use super::csv::Csv;
 use super::env::make_env;
 use super::eval::evaluate;
+use super::finished::{clear_finished, write_finished, Reason};
 use super::learner::{Learner, Mode};
 use super::progress::Progress;
 use super::Logger;
@@ -81,17 +82,6 @@ pub fn check_config(opts: &RunConfig) -> Result<()> {
     Ok(())
 }
 
-/// `RUN_DIR/finished.json`: the run is over (sweeps skip it); `reason` is `total_steps`,
-/// `stop_return` or `non_finite` (stopped on a NaN or an infinite loss).
-fn write_finished(run_dir: &std::path::Path, step: usize, reason: &str) -> Result<()> {
-    let path = run_dir.join("finished.json");
-    std::fs::write(
-        &path,
-        format!("{{\"step\": {step}, \"reason\": \"{reason}\"}}\n"),
-    )
-    .with_context(|| format!("cannot write {}", path.display()))
-}
-
 /// Runs one training job as `opts` says (see the module doc of `train`); with `resume`, continues
 /// from `RUN_DIR/checkpoint/`. The regularizer is parsed from `opts.reg`.
 pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
@@ -115,7 +105,7 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
     std::fs::create_dir_all(&run_dir)
         .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
     // Written again when this run is over (a resumed run with more steps is not finished).
-    let _ = std::fs::remove_file(run_dir.join("finished.json"));
+    clear_finished(&run_dir);
     let resolved = RunConfig {
         run_dir: Some(run_dir.clone()),
         ..opts.clone()
@@ -251,7 +241,7 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
                         log.flush()?;
                         progress.finish();
                         // A diverged run is a result: sweeps skip it (`--resume` still works).
-                        write_finished(&run_dir, t - 1, "non_finite")?;
+                        write_finished(&run_dir, t - 1, Reason::NonFinite)?;
                         return Err(e.context(format!(
                             "step {t}: training stopped; the last good state is saved in {} (resume with --resume {})",
                             checkpoint::checkpoint_dir(&run_dir).display(), run_dir.display()
@@ -301,7 +291,7 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
             ));
             progress.finish();
             log.flush()?;
-            return write_finished(&run_dir, t, "stop_return");
+            return write_finished(&run_dir, t, Reason::StopReturn);
         }
         if STOP.load(Ordering::SeqCst) {
             save(&learner, &buffer, t, &rng)?;
@@ -316,5 +306,5 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
     }
     progress.finish();
     log.flush()?;
-    write_finished(&run_dir, opts.total_steps, "total_steps")
+    write_finished(&run_dir, opts.total_steps, Reason::TotalSteps)
 }
