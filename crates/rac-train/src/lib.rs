@@ -10,6 +10,8 @@ pub mod chart;
 pub mod cli;
 pub mod envs;
 pub mod report;
+#[cfg(test)]
+mod scratch;
 pub mod stats;
 pub mod sweep;
 pub mod tabular;

@@ -189,8 +189,7 @@ mod tests {
 
     #[test]
     fn files_override_defaults_and_unknown_keys_are_rejected() {
-        let dir = std::env::temp_dir().join(format!("rac-config-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::scratch::Scratch::new("config");
         let good = dir.join("good.toml");
         std::fs::write(
             &good,
@@ -221,6 +220,5 @@ mod tests {
             RunConfig::from_file(&auto).unwrap().lambda.fixed().unwrap(),
             None
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

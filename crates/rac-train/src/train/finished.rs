@@ -50,43 +50,35 @@ pub fn clear_finished(run_dir: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch::Scratch;
 
     #[test]
     fn round_trips_and_reads_the_files_older_runs_wrote() {
-        let dir = std::env::temp_dir().join(format!("rac-finished-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let dir = Dir(dir);
-        assert_eq!(read_finished(dir.path()), None);
-        write_finished(dir.path(), 12543, Reason::NonFinite).unwrap();
+        let dir = Scratch::new("finished");
+        assert_eq!(read_finished(&dir), None);
+        write_finished(&dir, 12543, Reason::NonFinite).unwrap();
         let want = Finished {
             step: 12543,
             reason: Reason::NonFinite,
         };
-        assert_eq!(read_finished(dir.path()), Some(want));
+        assert_eq!(read_finished(&dir), Some(want));
         // The hand-written format of earlier versions (committed under results/).
         std::fs::write(
-            dir.path().join(FILE),
+            dir.join(FILE),
             "{\"step\": 100000, \"reason\": \"total_steps\"}\n",
         )
         .unwrap();
         assert_eq!(
-            read_finished(dir.path()).map(|f| (f.step, f.reason)),
+            read_finished(&dir).map(|f| (f.step, f.reason)),
             Some((100000, Reason::TotalSteps))
         );
-        clear_finished(dir.path());
-        assert_eq!(read_finished(dir.path()), None);
-    }
-
-    /// A scratch directory, removed when dropped.
-    struct Dir(std::path::PathBuf);
-    impl Dir {
-        fn path(&self) -> &Path {
-            &self.0
-        }
-    }
-    impl Drop for Dir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
+        std::fs::write(dir.join(FILE), "{\"step\": 7, \"reason\": \"bored\"}").unwrap();
+        assert_eq!(
+            read_finished(&dir),
+            None,
+            "an unknown reason is not finished"
+        );
+        clear_finished(&dir);
+        assert_eq!(read_finished(&dir), None);
     }
 }

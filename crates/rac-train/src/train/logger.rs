@@ -160,11 +160,8 @@ mod tests {
     use tensorboard_rs::masked_crc32c::masked_crc32c;
 
     /// A fresh, empty scratch directory for one test.
-    fn scratch_dir(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("rac-logger-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
+    fn scratch_dir(name: &str) -> crate::scratch::Scratch {
+        crate::scratch::Scratch::new(&format!("logger-{name}"))
     }
 
     fn event_files(dir: &Path) -> Vec<PathBuf> {
@@ -245,7 +242,6 @@ mod tests {
             std::fs::read_to_string(dir.join("metrics.csv")).unwrap(),
             format!("{expected}1200,eval/return,-150\n")
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -283,7 +279,6 @@ mod tests {
                 "{tag}: the f32 {value} is missing from its record"
             );
         }
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -303,7 +298,6 @@ mod tests {
             std::fs::read_to_string(dir.join("eval.csv")).unwrap(),
             "kept"
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -320,7 +314,6 @@ mod tests {
             "step,tag,value\n"
         );
         drop(log);
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
@@ -335,6 +328,5 @@ mod tests {
             err.to_string().contains("cannot create the run directory"),
             "{err}"
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -149,8 +149,7 @@ mod tests {
                 terminated: k == 3,
             });
         }
-        let dir = std::env::temp_dir().join(format!("rac-buffer-{}-{bytes}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::scratch::Scratch::new(&format!("buffer-{bytes}"));
         buf.save(&dir).unwrap();
         let mut back = new(4, 2);
         back.load(&dir).unwrap();
@@ -177,6 +176,5 @@ mod tests {
         assert!(msg.contains("does not fit"), "{msg}");
         let mut other_storage = ReplayBuffer::with_obs_storage(4, 2, 1, !bytes);
         assert!(other_storage.load(&dir).is_err());
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }
