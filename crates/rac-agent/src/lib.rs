@@ -20,6 +20,7 @@ pub mod continuous;
 pub mod critic;
 pub mod discrete;
 pub mod encoder;
+pub mod finite_params;
 pub mod losses;
 pub mod mlp;
 pub mod polyak;

@@ -184,6 +184,12 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         Ok((metrics, a.sparsity))
     }
 
+    /// True if the actor, the critics and the target critics hold only finite parameters.
+    pub fn params_finite(&self) -> bool {
+        use crate::finite_params::all_finite;
+        all_finite(&self.actor) && all_finite(&self.critic) && all_finite(&self.critic_target)
+    }
+
     /// Writes networks, target critics, optimizer states and the temperature into `dir`.
     pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
         use crate::checkpoint::save_module;

@@ -267,3 +267,38 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
     );
     assert_one_line_error(&["sweep", "--config", &ok, "--set", "lamda=0.1"], "lamda");
 }
+
+#[test]
+fn a_run_that_diverges_is_a_result_of_the_sweep_not_a_failure() {
+    let root = fresh_dir("sweep_diverged");
+    let file = root.join("sweep.toml");
+    // lr = 1e30 breaks the weights on the first update (tests/train_cli.rs); 3e-4 trains.
+    let text = format!(
+        "out = \"{}\"\n[run]\nenv = \"Pendulum\"\ntotal_steps = 200\nlearning_starts = 50\n\
+         batch_size = 16\nhidden = [16]\neval_every = 100\neval_episodes = 1\n\
+         checkpoint_every = 50\n[grid]\nreg = [\"shannon\"]\nlambda = [0.1]\nlr = [1e30, 3e-4]\n",
+        root.join("runs").display()
+    );
+    std::fs::write(&file, text).unwrap();
+    let file = file.to_str().unwrap();
+    let err = stderr_of(&["sweep", "--config", file]);
+    assert!(
+        err.contains("diverged") && err.contains("1 runs diverged"),
+        "{err}"
+    );
+    assert!(!err.contains("FAILED"), "{err}");
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", file, "--list"]).stdout).to_string();
+    assert!(list.lines().all(|l| l.contains("\tDone\t")), "{list}");
+    let reasons: Vec<String> = list
+        .lines()
+        .map(|l| {
+            let dir = Path::new(l.rsplit('\t').next().unwrap());
+            let f: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(dir.join("finished.json")).unwrap())
+                    .unwrap();
+            f["reason"].as_str().unwrap().to_string()
+        })
+        .collect();
+    assert_eq!(reasons, ["non_finite", "total_steps"], "{list}");
+}

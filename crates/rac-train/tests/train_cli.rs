@@ -298,3 +298,91 @@ fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
             .unwrap();
     assert!(state["step"].as_u64().unwrap() > 0);
 }
+
+/// Runs a training job expected to diverge; returns (stderr, finished.json, the checkpoint's step).
+fn diverging_run(name: &str, args: &[&str]) -> (String, serde_json::Value, u64) {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut all = args.to_vec();
+    all.extend(["--eval-episodes", "1", "--run-dir", dir.to_str().unwrap()]);
+    let out = rac(&all);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let read = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(f)).unwrap()).unwrap()
+    };
+    let step = read("checkpoint/state.json")["step"].as_u64().unwrap();
+    (err, read("finished.json"), step)
+}
+
+#[test]
+fn a_non_finite_loss_stops_the_run_and_checkpoints_the_state_it_came_from() {
+    // exp's phi = e - e^x overflows on HalfCheetah's first batch (README, Regularizers compared).
+    let (err, finished, step) = diverging_run(
+        "diverge_loss",
+        &[
+            "--env",
+            "HalfCheetah",
+            "--reg",
+            "exp",
+            "--lambda",
+            "0.1",
+            "--learning-starts",
+            "100",
+            "--total-steps",
+            "400",
+            "--eval-every",
+            "200",
+            "--batch-size",
+            "64",
+            "--checkpoint-every",
+            "100",
+        ],
+    );
+    assert!(err.contains("critic loss is not finite"), "{err}");
+    assert!(
+        err.contains("the state before this step (step 100) is saved"),
+        "{err}"
+    );
+    assert_eq!(
+        finished,
+        serde_json::json!({"step": 100, "reason": "non_finite"})
+    );
+    assert_eq!(step, 100);
+}
+
+#[test]
+fn broken_weights_stop_the_run_and_keep_the_last_good_checkpoint() {
+    // A learning rate of 1e30 leaves finite losses but weights whose forward pass overflows: the
+    // first action after the first update is NaN. The step-50 checkpoint must survive.
+    let (err, finished, step) = diverging_run(
+        "diverge_weights",
+        &[
+            "--env",
+            "Pendulum",
+            "--reg",
+            "shannon",
+            "--lambda",
+            "0.1",
+            "--lr",
+            "1e30",
+            "--learning-starts",
+            "50",
+            "--total-steps",
+            "300",
+            "--eval-every",
+            "100",
+            "--hidden",
+            "16,16",
+            "--batch-size",
+            "16",
+            "--checkpoint-every",
+            "50",
+        ],
+    );
+    assert!(err.contains("is not finite"), "{err}");
+    assert!(err.contains("the checkpoint of step 50"), "{err}");
+    assert_eq!(finished["reason"], "non_finite", "{finished}");
+    assert_eq!(step, 50, "the good checkpoint was overwritten");
+}

@@ -78,7 +78,8 @@ fn spawn_and_wait(point: &Point) -> Result<()> {
 }
 
 /// Runs every point not done yet, `jobs` at a time; prints a line per run and a summary.
-/// Fails (after all runs) if any run failed.
+/// Fails (after all runs) if any run failed; a run that diverged (`finished.json` says
+/// `non_finite`) is a result and is listed, not counted as a failure.
 pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     sweep.write_run_files()?;
     let todo: Vec<&Point> = sweep
@@ -99,6 +100,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     }
     let next = AtomicUsize::new(0);
     let failed = Mutex::new(Vec::new());
+    let diverged = Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(todo.len().max(1)) {
             s.spawn(|| loop {
@@ -117,6 +119,15 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                         eprintln!("interrupted {} (checkpoint saved)", point.label())
                     }
                     Ok(()) => eprintln!("done {}", point.label()),
+                    // A run that stopped on a non-finite loss is a result, not a failure.
+                    Err(_) if point.diverged().is_some() => {
+                        let step = point.diverged().unwrap_or_default();
+                        eprintln!(
+                            "diverged {} after step {step} (a non-finite loss or weight; see its train.log; skipped when the sweep runs again)",
+                            point.label()
+                        );
+                        diverged.lock().unwrap().push(point.label());
+                    }
                     Err(e) => {
                         eprintln!("FAILED {}: {e:#}", point.label());
                         failed.lock().unwrap().push(point.label());
@@ -133,6 +144,10 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     }
     if !failed.is_empty() {
         bail!("{} runs failed: {}", failed.len(), failed.join(", "));
+    }
+    let diverged = diverged.into_inner().unwrap();
+    if !diverged.is_empty() {
+        eprintln!("{} runs diverged: {}", diverged.len(), diverged.join(", "));
     }
     eprintln!(
         "sweep done; plot it with `rac-train plot {}`",

@@ -80,6 +80,13 @@ impl Point {
         }
     }
 
+    /// `Some(step)` if the run stopped on a non-finite loss or weight after `step`.
+    pub fn diverged(&self) -> Option<usize> {
+        read_finished(&self.dir)
+            .filter(|f| f.reason == Reason::NonFinite)
+            .map(|f| f.step)
+    }
+
     /// Writes `DIR/run.toml`, the merged settings (creating the directory).
     pub fn write_run_file(&self) -> Result<()> {
         std::fs::create_dir_all(&self.dir)

@@ -116,6 +116,14 @@ impl Learner {
         }
     }
 
+    /// True if every network parameter is finite (asked after a divergence, before saving).
+    pub fn params_finite(&self) -> bool {
+        match self {
+            Learner::Continuous(rac) => rac.params_finite(),
+            Learner::Discrete(rac) => rac.params_finite(),
+        }
+    }
+
     /// A uniformly random action (the warm-up before learning starts).
     pub fn random_action(action_space: &Space, rng: &mut impl Rng) -> Action {
         match action_space {

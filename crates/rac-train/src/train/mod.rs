@@ -20,6 +20,7 @@ mod checkpoint;
 mod config;
 mod csv;
 mod device;
+mod diverged;
 mod env;
 mod eval;
 mod finished;

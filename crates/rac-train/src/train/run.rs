@@ -4,6 +4,7 @@ use super::buffer::{ReplayBuffer, Transition};
 use super::checkpoint::{self, LoopState};
 use super::config::RunConfig;
 use super::csv::Csv;
+use super::diverged::{check_action, stop_diverged};
 use super::env::make_env;
 use super::eval::evaluate;
 use super::finished::{clear_finished, write_finished, Reason};
@@ -155,12 +156,15 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
     )?;
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let mut first_step = 1;
+    // The step of the checkpoint on disk (kept when a run diverges with broken weights).
+    let mut last_saved = None;
     if resume {
         let (loaded, state) = checkpoint::load(&run_dir, learner)?;
         learner = loaded;
         learner.set_updates(state.updates);
         rng = state.rng()?;
         first_step = state.step + 1;
+        last_saved = Some(state.step);
         // A new episode and new network noise: the env and device states are not saved.
         base.seed(opts.seed.wrapping_add(state.step as u64));
         let refill = if checkpoint::load_buffer(&run_dir, &mut buffer)? {
@@ -207,6 +211,11 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
         } else {
             learner.act(&obs, Mode::Explore, &base, &mut rng)
         };
+        if let Err(e) = check_action(&action) {
+            log.flush()?;
+            progress.finish();
+            return Err(stop_diverged(&run_dir, None, t, last_saved, e));
+        }
         let step = env.step(&action)?;
         let stored = match &action {
             Action::Continuous(a) => a.clone(),
@@ -236,16 +245,13 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
                 let (m, sparsity) = match learner.update(sample, obs_dim, &learner_dev) {
                     Ok(result) => result,
                     Err(e) => {
-                        // The failed update changed nothing: the learner is the last good state.
-                        save(&learner, &buffer, t - 1, &rng)?;
+                        // A diverged run is a result: sweeps skip it (`--resume` still works).
                         log.flush()?;
                         progress.finish();
-                        // A diverged run is a result: sweeps skip it (`--resume` still works).
-                        write_finished(&run_dir, t - 1, Reason::NonFinite)?;
-                        return Err(e.context(format!(
-                            "step {t}: training stopped; the last good state is saved in {} (resume with --resume {})",
-                            checkpoint::checkpoint_dir(&run_dir).display(), run_dir.display()
-                        )));
+                        let save_state = |s| save(&learner, &buffer, s, &rng);
+                        let keep: Option<&dyn Fn(usize) -> Result<()>> =
+                            learner.params_finite().then_some(&save_state);
+                        return Err(stop_diverged(&run_dir, keep, t, last_saved, e));
                     }
                 };
                 if t % 1000 < opts.train_freq {
@@ -266,14 +272,23 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
         progress.step(t, sps);
         let mut reached = false;
         if t % opts.eval_every == 0 || t == opts.total_steps {
-            let returns = evaluate(
+            let returns = match evaluate(
                 &learner,
                 eval_env.as_mut(),
                 opts.eval_episodes,
                 opts.seed + 1_000_000,
                 &base,
                 &mut rng,
-            )?;
+            ) {
+                Ok(returns) => returns,
+                // A greedy action from broken weights fails in the env: a divergence too.
+                Err(e) if !learner.params_finite() => {
+                    log.flush()?;
+                    progress.finish();
+                    return Err(stop_diverged(&run_dir, None, t, last_saved, e));
+                }
+                Err(e) => return Err(e),
+            };
             let (mean, std) = mean_std(&returns);
             eval_csv.row(format_args!("{t},{mean},{std}"))?;
             log.scalar("eval/return", t, mean)?;
@@ -282,7 +297,15 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
             reached = opts.stop_return.is_some_and(|goal| mean >= goal);
         }
         if t % opts.checkpoint_every == 0 || t == opts.total_steps || reached {
+            // Never replace a good checkpoint with broken weights.
+            if !learner.params_finite() {
+                log.flush()?;
+                progress.finish();
+                let e = anyhow::anyhow!("a network weight is not finite at the checkpoint");
+                return Err(stop_diverged(&run_dir, None, t, last_saved, e));
+            }
             save(&learner, &buffer, t, &rng)?;
+            last_saved = Some(t);
         }
         if reached {
             progress.println(&format!(
