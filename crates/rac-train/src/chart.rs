@@ -26,7 +26,8 @@ pub struct Panel {
 }
 
 /// Draws `panels` on a grid of `cols` columns into a PNG at `path`, under a figure `title`.
-/// Log axes are drawn as linear axes over `log10` of the data, labelled `1e<k>`.
+/// Log axes are drawn as linear axes over `log10` of the data, labelled with the values. A
+/// curve's colour follows its name, so the same name has the same colour in every panel.
 pub fn draw(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Result<()> {
     let cols = cols.max(1).min(panels.len().max(1));
     let rows = panels.len().div_ceil(cols);
@@ -52,12 +53,26 @@ fn draw_on<DB: DrawingBackend>(
     let root = root
         .titled(title, ("sans-serif", 26))
         .map_err(|e| err(&e))?;
+    let names = series_names(panels);
+    let color = |name: &str| names.iter().position(|n| *n == name).unwrap_or(0);
     let areas = root.split_evenly((rows, cols));
     for (panel, area) in panels.iter().zip(areas) {
-        draw_panel(panel, &area).map_err(|e| err(&e))?;
+        draw_panel(panel, &area, &color).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// Every curve name in `panels`, once, in order of first appearance: a name's index is its
+/// colour in every panel.
+fn series_names(panels: &[Panel]) -> Vec<&str> {
+    let mut names: Vec<&str> = Vec::new();
+    for s in panels.iter().flat_map(|p| &p.series) {
+        if !names.contains(&s.name.as_str()) {
+            names.push(&s.name);
+        }
+    }
+    names
 }
 
 fn transform(v: f64, log: bool) -> Option<f64> {
@@ -83,6 +98,7 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
 fn draw_panel<'a, DB: DrawingBackend + 'a>(
     panel: &Panel,
     area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    color_of: &dyn Fn(&str) -> usize,
 ) -> Result<(), Box<dyn std::error::Error + 'a>> {
     let curves: Vec<Vec<(f64, f64)>> = panel
         .series
@@ -128,7 +144,7 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
     let fmt = |log: bool| {
         move |v: &f64| {
             if log {
-                format!("1e{v:.1}")
+                log_tick(*v)
             } else {
                 tick(*v)
             }
@@ -141,7 +157,12 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         .x_label_formatter(&fmt(panel.x_log))
         .y_label_formatter(&fmt(panel.y_log))
         .draw()?;
-    for (i, band) in bands.iter().enumerate().filter(|(_, b)| !b.is_empty()) {
+    for (series, band) in panel
+        .series
+        .iter()
+        .zip(&bands)
+        .filter(|(_, b)| !b.is_empty())
+    {
         let outline: Vec<(f64, f64)> = band
             .iter()
             .map(|&(x, _, hi)| (x, hi))
@@ -149,11 +170,11 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
             .collect();
         chart.draw_series(std::iter::once(Polygon::new(
             outline,
-            Palette99::pick(i).mix(0.2).filled(),
+            Palette99::pick(color_of(&series.name)).mix(0.2).filled(),
         )))?;
     }
-    for (i, (series, points)) in panel.series.iter().zip(curves).enumerate() {
-        let color = Palette99::pick(i).to_rgba();
+    for (series, points) in panel.series.iter().zip(curves) {
+        let color = Palette99::pick(color_of(&series.name)).to_rgba();
         let style = ShapeStyle::from(color).stroke_width(2);
         let drawn = if series.dashed {
             chart.draw_series(DashedLineSeries::new(points, 6, 4, style))?
@@ -171,6 +192,19 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         .label_font(("sans-serif", 12))
         .draw()?;
     Ok(())
+}
+
+/// A tick of a log axis at `log10(x) = v`, written as `x` with 3 significant digits (0.01,
+/// 0.0158, 1, 25.1).
+fn log_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    let decimals = (2 - x.log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 /// A short tick label: `20k` for 20000, `250` for 250.0, `0.25` for 0.25.
@@ -197,5 +231,41 @@ mod tests {
             .map(|&v| super::tick(v))
             .collect();
         assert_eq!(t, ["20k", "12.5k", "250", "0", "0.25", "0.012", "-1500"]);
+    }
+
+    #[test]
+    fn a_name_keeps_its_colour_across_panels() {
+        let series = |name: &str| super::Series {
+            name: name.into(),
+            points: vec![],
+            dashed: false,
+            band: vec![],
+        };
+        let panel = |names: &[&str]| super::Panel {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            x_log: false,
+            y_log: false,
+            series: names.iter().map(|n| series(n)).collect(),
+        };
+        // HalfCheetah has no exp curve, Hopper has: shannon is colour 1 in both.
+        let panels = [
+            panel(&["cos", "shannon", "tsallis"]),
+            panel(&["cos", "exp", "shannon", "tsallis"]),
+        ];
+        assert_eq!(
+            super::series_names(&panels),
+            ["cos", "shannon", "tsallis", "exp"]
+        );
+    }
+
+    #[test]
+    fn log_ticks_are_the_values_not_their_exponents() {
+        let t: Vec<String> = [-2.0, -1.8, -1.0, 0.0, 0.4, 1.4]
+            .iter()
+            .map(|&v| super::log_tick(v))
+            .collect();
+        assert_eq!(t, ["0.01", "0.0158", "0.1", "1", "2.51", "25.1"]);
     }
 }
