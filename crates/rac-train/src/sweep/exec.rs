@@ -120,18 +120,19 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                     }
                     Ok(()) => eprintln!("done {}", point.label()),
                     // A run that stopped on a non-finite loss is a result, not a failure.
-                    Err(_) if point.diverged().is_some() => {
-                        let step = point.diverged().unwrap_or_default();
-                        eprintln!(
-                            "diverged {} after step {step} (a non-finite loss or weight; see its train.log; skipped when the sweep runs again)",
-                            point.label()
-                        );
-                        diverged.lock().unwrap().push(point.label());
-                    }
-                    Err(e) => {
-                        eprintln!("FAILED {}: {e:#}", point.label());
-                        failed.lock().unwrap().push(point.label());
-                    }
+                    Err(e) => match point.diverged() {
+                        Some(step) => {
+                            eprintln!(
+                                "diverged {} after step {step} (a non-finite loss or weight; see its train.log; skipped when the sweep runs again)",
+                                point.label()
+                            );
+                            diverged.lock().unwrap().push(point.label());
+                        }
+                        None => {
+                            eprintln!("FAILED {}: {e:#}", point.label());
+                            failed.lock().unwrap().push(point.label());
+                        }
+                    },
                 }
             });
         }

@@ -3,6 +3,8 @@
 
 use super::checkpoint;
 use super::finished::{write_finished, Reason};
+use super::progress::Progress;
+use super::Logger;
 use anyhow::{anyhow, Result};
 use rac_envs::Action;
 use std::path::Path;
@@ -22,14 +24,19 @@ pub fn check_action(action: &Action) -> Result<()> {
 /// holds finite weights: it writes that state as the checkpoint of step `t - 1`, the state the
 /// failure came from. Otherwise (broken weights: a non-finite action, or a weight itself) the
 /// last checkpoint (`last_saved`) is kept as it was. `finished.json` records `non_finite`, so
-/// a sweep counts the run as a result.
+/// a sweep counts the run as a result. The logs are flushed and the progress bar closed first.
 pub fn stop_diverged(
+    (log, progress): (&mut Logger, &Progress),
     run_dir: &Path,
     save: Option<&dyn Fn(usize) -> Result<()>>,
     t: usize,
     last_saved: Option<usize>,
     cause: anyhow::Error,
 ) -> anyhow::Error {
+    if let Err(e) = log.flush() {
+        return e.context(format!("step {t}: training diverged ({cause:#})"));
+    }
+    progress.finish();
     let dir = checkpoint::checkpoint_dir(run_dir);
     let resume = format!("resume with --resume {}", run_dir.display());
     let kept = match (save, last_saved) {

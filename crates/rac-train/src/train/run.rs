@@ -212,9 +212,14 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
             learner.act(&obs, Mode::Explore, &base, &mut rng)
         };
         if let Err(e) = check_action(&action) {
-            log.flush()?;
-            progress.finish();
-            return Err(stop_diverged(&run_dir, None, t, last_saved, e));
+            return Err(stop_diverged(
+                (&mut log, &progress),
+                &run_dir,
+                None,
+                t,
+                last_saved,
+                e,
+            ));
         }
         let step = env.step(&action)?;
         let stored = match &action {
@@ -246,12 +251,17 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
                     Ok(result) => result,
                     Err(e) => {
                         // A diverged run is a result: sweeps skip it (`--resume` still works).
-                        log.flush()?;
-                        progress.finish();
                         let save_state = |s| save(&learner, &buffer, s, &rng);
                         let keep: Option<&dyn Fn(usize) -> Result<()>> =
                             learner.params_finite().then_some(&save_state);
-                        return Err(stop_diverged(&run_dir, keep, t, last_saved, e));
+                        return Err(stop_diverged(
+                            (&mut log, &progress),
+                            &run_dir,
+                            keep,
+                            t,
+                            last_saved,
+                            e,
+                        ));
                     }
                 };
                 if t % 1000 < opts.train_freq {
@@ -283,9 +293,14 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
                 Ok(returns) => returns,
                 // A greedy action from broken weights fails in the env: a divergence too.
                 Err(e) if !learner.params_finite() => {
-                    log.flush()?;
-                    progress.finish();
-                    return Err(stop_diverged(&run_dir, None, t, last_saved, e));
+                    return Err(stop_diverged(
+                        (&mut log, &progress),
+                        &run_dir,
+                        None,
+                        t,
+                        last_saved,
+                        e,
+                    ));
                 }
                 Err(e) => return Err(e),
             };
@@ -299,10 +314,15 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
         if t % opts.checkpoint_every == 0 || t == opts.total_steps || reached {
             // Never replace a good checkpoint with broken weights.
             if !learner.params_finite() {
-                log.flush()?;
-                progress.finish();
                 let e = anyhow::anyhow!("a network weight is not finite at the checkpoint");
-                return Err(stop_diverged(&run_dir, None, t, last_saved, e));
+                return Err(stop_diverged(
+                    (&mut log, &progress),
+                    &run_dir,
+                    None,
+                    t,
+                    last_saved,
+                    e,
+                ));
             }
             save(&learner, &buffer, t, &rng)?;
             last_saved = Some(t);
