@@ -1,10 +1,13 @@
 //! Line charts with plotters (PNG, or SVG when the path ends in `.svg`): titled panels, labelled
-//! axes, legends, optional log axes, optional shaded bands (mean +- std).
+//! axes, a legend beside each panel (never over its curves), optional log axes, optional shaded
+//! bands (mean +- std). A curve of one point (a run that stopped after its first evaluation) is
+//! drawn as a dot.
 
 use std::path::Path;
 
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One curve of a panel.
 pub struct Series {
@@ -25,13 +28,17 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
+/// Width in pixels of a panel's plot, and of the legend column to its right.
+const PLOT_W: u32 = 520;
+const LEGEND_W: u32 = 230;
+
 /// Draws `panels` on a grid of `cols` columns into a PNG at `path`, under a figure `title`.
 /// Log axes are drawn as linear axes over `log10` of the data, labelled with the values. A
 /// curve's colour follows its name, so the same name has the same colour in every panel.
 pub fn draw(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Result<()> {
     let cols = cols.max(1).min(panels.len().max(1));
     let rows = panels.len().div_ceil(cols);
-    let size = (520 * cols as u32, 400 * rows as u32 + 40);
+    let size = ((PLOT_W + LEGEND_W) * cols as u32, 400 * rows as u32 + 40);
     if path.extension().is_some_and(|e| e == "svg") {
         let root = SVGBackend::new(path, size).into_drawing_area();
         draw_on(root, path, title, panels, (rows, cols))
@@ -57,7 +64,9 @@ fn draw_on<DB: DrawingBackend>(
     let color = |name: &str| names.iter().position(|n| *n == name).unwrap_or(0);
     let areas = root.split_evenly((rows, cols));
     for (panel, area) in panels.iter().zip(areas) {
-        draw_panel(panel, &area, &color).map_err(|e| err(&e))?;
+        let (plot, legend) = area.split_horizontally(PLOT_W);
+        draw_panel(panel, &plot, &color).map_err(|e| err(&e))?;
+        draw_legend(&panel.series, &legend, &color).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
@@ -176,21 +185,39 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
     for (series, points) in panel.series.iter().zip(curves) {
         let color = Palette99::pick(color_of(&series.name)).to_rgba();
         let style = ShapeStyle::from(color).stroke_width(2);
-        let drawn = if series.dashed {
-            chart.draw_series(DashedLineSeries::new(points, 6, 4, style))?
+        if let [point] = points[..] {
+            chart.draw_series(std::iter::once(Circle::new(point, 4, color.filled())))?;
+        } else if series.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 6, 4, style))?;
         } else {
-            chart.draw_series(LineSeries::new(points, style))?
-        };
-        drawn
-            .label(series.name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+            chart.draw_series(LineSeries::new(points, style))?;
+        }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 12))
-        .draw()?;
+    Ok(())
+}
+
+/// The legend of a panel, in its own column: a line in each curve's colour (dashed if the
+/// curve is) and its name, one row per curve, from the top.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    series: &[Series],
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    color_of: &dyn Fn(&str) -> usize,
+) -> Result<(), Box<dyn std::error::Error + 'a>> {
+    const TOP: i32 = 40;
+    const ROW: i32 = 18;
+    for (i, s) in series.iter().enumerate() {
+        let y = TOP + ROW * i as i32;
+        let style = ShapeStyle::from(Palette99::pick(color_of(&s.name)).to_rgba()).stroke_width(2);
+        if s.dashed {
+            area.draw(&PathElement::new(vec![(4, y), (10, y)], style))?;
+            area.draw(&PathElement::new(vec![(16, y), (22, y)], style))?;
+        } else {
+            area.draw(&PathElement::new(vec![(4, y), (22, y)], style))?;
+        }
+        let font = ("sans-serif", 12).into_font().color(&BLACK);
+        let font = font.pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(s.name.clone(), (28, y), font))?;
+    }
     Ok(())
 }
 

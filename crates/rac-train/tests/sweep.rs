@@ -271,16 +271,24 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
 #[test]
 fn a_run_that_diverges_is_a_result_of_the_sweep_not_a_failure() {
     let root = fresh_dir("sweep_diverged");
-    let file = root.join("sweep.toml");
     // lr = 1e30 breaks the weights on the first update (tests/train_cli.rs); 3e-4 trains.
-    let text = format!(
-        "out = \"{}\"\n[run]\nenv = \"Pendulum\"\ntotal_steps = 200\nlearning_starts = 50\n\
-         batch_size = 16\nhidden = [16]\neval_every = 100\neval_episodes = 1\n\
-         checkpoint_every = 50\n[grid]\nreg = [\"shannon\"]\nlambda = [0.1]\nlr = [1e30, 3e-4]\n",
-        root.join("runs").display()
-    );
-    std::fs::write(&file, text).unwrap();
-    let file = file.to_str().unwrap();
+    let write = |name: &str| {
+        let text = format!(
+            "out = \"{}\"\n[run]\nenv = \"Pendulum\"\ntotal_steps = 200\nlearning_starts = 50\n\
+             batch_size = 16\nhidden = [16]\neval_every = 100\neval_episodes = 1\n\
+             checkpoint_every = 50\n[grid]\nreg = [\"shannon\"]\nlambda = [0.1]\nlr = [1e30, 3e-4]\n",
+            root.join(name).display()
+        );
+        let file = root.join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        file.to_str().unwrap().to_string()
+    };
+    // One Slurm task (--index) that diverges succeeds too, so the array does not count it failed.
+    let task = write("task");
+    let err = stderr_of(&["sweep", "--config", &task, "--index", "0"]);
+    assert!(err.contains("diverged"), "{err}");
+    let file = write("runs");
+    let file = file.as_str();
     let err = stderr_of(&["sweep", "--config", file]);
     assert!(
         err.contains("diverged") && err.contains("1 runs diverged"),

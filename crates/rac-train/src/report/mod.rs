@@ -66,7 +66,7 @@ pub fn plot(
                 .map(|g| {
                     let curve = g.curve(smooth);
                     Series {
-                        name: format!("{} lambda={} ({} seeds)", g.reg, g.lambda, g.runs.len()),
+                        name: format!("{} lambda={} ({})", g.reg, g.lambda, seeds(g.runs.len())),
                         points: curve.iter().map(|&(s, m, _)| (s, m)).collect(),
                         dashed: false,
                         band: curve.iter().map(|&(s, m, d)| (s, m - d, m + d)).collect(),
@@ -109,6 +109,14 @@ pub fn plot(
 }
 
 /// `mean +- std` of `xs` (`-` for none).
+/// "1 seed", "2 seeds".
+fn seeds(n: usize) -> String {
+    match n {
+        1 => "1 seed".into(),
+        n => format!("{n} seeds"),
+    }
+}
+
 fn pm(xs: &[f64], digits: usize) -> String {
     if xs.is_empty() {
         return "-".into();
@@ -179,5 +187,10 @@ mod tests {
         assert_eq!(pm_return(&[2.0, 3.0]), "2.50 ± 0.50");
         assert_eq!(pm_return(&[0.372]), "0.372 ± 0.000");
         assert_eq!(pm_return(&[]), "-");
+    }
+
+    #[test]
+    fn legend_counts_seeds_in_english() {
+        assert_eq!([seeds(1), seeds(2)], ["1 seed", "2 seeds"]);
     }
 }

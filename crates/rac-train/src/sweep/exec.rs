@@ -122,10 +122,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                     // A run that stopped on a non-finite loss is a result, not a failure.
                     Err(e) => match point.diverged() {
                         Some(step) => {
-                            eprintln!(
-                                "diverged {} after step {step} (a non-finite loss or weight; see its train.log; skipped when the sweep runs again)",
-                                point.label()
-                            );
+                            report_diverged(point, step);
                             diverged.lock().unwrap().push(point.label());
                         }
                         None => {
@@ -168,12 +165,29 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
         );
     };
     point.write_run_file()?;
-    match point.status() {
+    let result = match point.status() {
         Status::Done => {
             eprintln!("{}: finished already, skipped", point.label());
-            Ok(())
+            return Ok(());
         }
         Status::Resume => crate::train::train(&point.config, true),
         Status::Fresh => crate::train::train(&point.config, false),
+    };
+    // As in a local sweep, a run that diverged is a result: the task succeeds (a Slurm array
+    // does not mark it failed) and the sweep skips it when it runs again.
+    match (result, point.diverged()) {
+        (Err(e), Some(step)) => {
+            eprintln!("{e:#}");
+            report_diverged(point, step);
+            Ok(())
+        }
+        (result, _) => result,
     }
+}
+
+fn report_diverged(point: &Point, step: usize) {
+    eprintln!(
+        "diverged {} after step {step} (a non-finite loss or weight; see its train.log; skipped when the sweep runs again)",
+        point.label()
+    );
 }
