@@ -165,6 +165,8 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         .y_desc(&panel.y_label)
         .x_label_formatter(&fmt(panel.x_log))
         .y_label_formatter(&fmt(panel.y_log))
+        .x_labels(label_count(panel.x_log, x0, x1))
+        .y_labels(label_count(panel.y_log, y0, y1))
         .draw()?;
     for (series, band) in panel
         .series
@@ -219,6 +221,15 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
         area.draw(&Text::new(s.name.clone(), (28, y), font))?;
     }
     Ok(())
+}
+
+/// How many ticks an axis asks for: on a log axis about one per decade (0.01, 0.1, 1, not
+/// 0.0158, 0.0251, ...), else plotters' default of 10.
+fn label_count(log: bool, lo: f64, hi: f64) -> usize {
+    match log {
+        true => ((hi - lo).floor() as usize + 1).max(2),
+        false => 10,
+    }
 }
 
 /// A tick of a log axis at `log10(x) = v`, written as `x` with 3 significant digits (0.01,
@@ -294,5 +305,8 @@ mod tests {
             .map(|&v| super::log_tick(v))
             .collect();
         assert_eq!(t, ["0.01", "0.0158", "0.1", "1", "2.51", "25.1"]);
+        // lambda 0.01..1 with 5% padding: a tick per decade.
+        assert_eq!(super::label_count(true, -2.1, 0.1), 3);
+        assert_eq!(super::label_count(false, -2.1, 0.1), 10);
     }
 }
