@@ -122,7 +122,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                     // A run that stopped on a non-finite loss is a result, not a failure.
                     Err(e) => match point.diverged() {
                         Some(step) => {
-                            report_diverged(point, step);
+                            report_diverged(point, step, "see its train.log");
                             diverged.lock().unwrap().push(point.label());
                         }
                         None => {
@@ -178,16 +178,17 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
     match (result, point.diverged()) {
         (Err(e), Some(step)) => {
             eprintln!("{e:#}");
-            report_diverged(point, step);
+            report_diverged(point, step, "see the error above");
             Ok(())
         }
         (result, _) => result,
     }
 }
 
-fn report_diverged(point: &Point, step: usize) {
+/// The line a sweep prints for a run that diverged; `log` says where its diagnostic is.
+fn report_diverged(point: &Point, step: usize, log: &str) {
     eprintln!(
-        "diverged {} after step {step} (a non-finite loss or weight; see its train.log; skipped when the sweep runs again)",
+        "diverged {} after step {step} (a non-finite loss or weight; {log}; skipped when the sweep runs again)",
         point.label()
     );
 }
