@@ -108,7 +108,6 @@ pub fn plot(
     Ok(())
 }
 
-/// `mean +- std` of `xs` (`-` for none).
 /// "1 seed", "2 seeds".
 fn seeds(n: usize) -> String {
     match n {
@@ -117,6 +116,7 @@ fn seeds(n: usize) -> String {
     }
 }
 
+/// `mean +- std` of `xs` (`-` for none).
 fn pm(xs: &[f64], digits: usize) -> String {
     if xs.is_empty() {
         return "-".into();
