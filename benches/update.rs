@@ -28,7 +28,7 @@ use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::losses::{actor_loss, critic_loss, critic_target};
 use rac_agent::polyak::polyak_update;
-use rac_core::{parse_spec, SharedRegularizer};
+use rac_core::{parse_spec, DensityPhi, SharedRegularizer};
 
 const OBS: usize = 11;
 const ACT: usize = 3;
@@ -88,7 +88,7 @@ fn critic_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
             data.terminated.clone().inner(),
             next_q_min,
             next.log_prob,
-            rac.reg.as_ref(),
+            &DensityPhi::from(rac.reg.clone()),
             LAMBDA,
             gamma,
         );
@@ -112,7 +112,12 @@ fn actor_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
             .critic
             .valid()
             .min_q(data.obs.clone().inner(), sample.action.clone());
-        let loss = actor_loss(sample.log_prob, q_min, rac.reg.as_ref(), LAMBDA);
+        let loss = actor_loss(
+            sample.log_prob,
+            q_min,
+            &DensityPhi::from(rac.reg.clone()),
+            LAMBDA,
+        );
         assert!(first(loss.clone().inner()).is_finite());
         let grads = GradientsParams::from_grads(loss.backward(), &rac.actor);
         rac.actor = opt.step(rac.config.lr, rac.actor.clone(), grads);

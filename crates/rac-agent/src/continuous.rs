@@ -11,7 +11,7 @@ use crate::rac::{ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
-use rac_core::{RegularizerExt, SharedRegularizer};
+use rac_core::{DensityExtension, DensityPhi, SharedRegularizer};
 use serde::{Deserialize, Serialize};
 
 pub use crate::rac::NonFinite;
@@ -33,6 +33,11 @@ pub struct RacConfig {
     /// Update the target critics every this many updates (1 = Polyak every step, SAC; the
     /// paper's Atari runs copy them, `tau = 1`, every 10000 steps).
     pub target_update_interval: u64,
+    /// How `phi` is evaluated on densities above 1 (continuous actions only; see
+    /// `rac_core::regularizer::density`): the tangent extension (default) or the paper's
+    /// functions as they are.
+    #[serde(default)]
+    pub density_extension: DensityExtension,
 }
 
 impl Default for RacConfig {
@@ -44,6 +49,7 @@ impl Default for RacConfig {
             hidden: vec![256, 256],
             adam_eps: 1e-8,
             target_update_interval: 1,
+            density_extension: DensityExtension::Tangent,
         }
     }
 }
@@ -116,8 +122,8 @@ impl ContinuousRac {
     /// error says which loss.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateMetrics, NonFinite> {
         let (gamma, lambda) = (self.config.gamma, self.temperature.value());
-        let reg = self.reg.clone();
-        let reg = reg.as_ref();
+        let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
+        let phi = &phi;
         // The noise of both samples is drawn here, in a fixed order, so that a seed gives the
         // same run although the two halves run on two threads.
         let [b, act_dim] = batch.action.dims();
@@ -133,7 +139,7 @@ impl ContinuousRac {
                 batch.terminated.clone().inner(),
                 target.min_q(next_obs, next.action),
                 next.log_prob,
-                reg,
+                phi,
                 lambda,
                 gamma,
             );
@@ -147,10 +153,10 @@ impl ContinuousRac {
                 .valid()
                 .min_q(batch.obs.clone().inner(), sample.action.clone());
             let h_phi = scalar(
-                reg.phi_from_log_prob_t(sample.log_prob.clone().inner())
+                phi.phi_from_log_prob_t(sample.log_prob.clone().inner())
                     .mean(),
             );
-            let loss_pi = actor_loss(sample.log_prob, q_min, reg, lambda);
+            let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda);
             ActorHalf::new(loss_pi, actor, h_phi, None)
         };
         self.update_with(critic_half, actor_half).map(|(m, _)| m)

@@ -1,9 +1,10 @@
 //! RAC's losses as pure functions of tensors (Section 4 of the paper, with the
-//! reparameterization of Appendix H.3). `phi` is evaluated from the log-density
-//! (`Regularizer::phi_from_log_prob`), since a density can be far above 1.
+//! reparameterization of Appendix H.3). `phi` is evaluated from the log-density on the
+//! regularizer's continuous face ([`DensityPhi`]: the paper's `phi` on `(0, 1]`, extended
+//! beyond 1 as `rac_core::regularizer::density` documents), since a density can be far above 1.
 
 use burn::tensor::Tensor;
-use rac_core::{Regularizer, RegularizerExt};
+use rac_core::DensityPhi;
 
 /// The critic target (Section 4):
 /// `y = r + gamma (1 - terminated) (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`, `a' ~ pi(.|s')`.
@@ -15,11 +16,11 @@ pub fn critic_target(
     terminated: Tensor<1>,
     next_q_min: Tensor<1>,
     next_log_prob: Tensor<1>,
-    reg: &dyn Regularizer,
+    phi: &DensityPhi,
     lambda: f64,
     gamma: f64,
 ) -> Tensor<1> {
-    let bonus = reg.phi_from_log_prob_t(next_log_prob).mul_scalar(lambda);
+    let bonus = phi.phi_from_log_prob_t(next_log_prob).mul_scalar(lambda);
     let discount = terminated.neg().add_scalar(1.0).mul_scalar(gamma);
     (reward + discount * (next_q_min + bonus)).detach()
 }
@@ -35,8 +36,8 @@ pub fn critic_loss(q1: Tensor<1>, q2: Tensor<1>, target: Tensor<1>) -> Tensor<1>
 pub fn actor_loss(
     log_prob: Tensor<1>,
     q_min: Tensor<1>,
-    reg: &dyn Regularizer,
+    phi: &DensityPhi,
     lambda: f64,
 ) -> Tensor<1> {
-    (reg.phi_from_log_prob_t(log_prob).mul_scalar(-lambda) - q_min).mean()
+    (phi.phi_from_log_prob_t(log_prob).mul_scalar(-lambda) - q_min).mean()
 }

@@ -6,8 +6,10 @@
 //! shannon `H_phi` is the entropy and this is SAC's rule exactly.
 //!
 //! Targets (documented choices, see [`continuous_target`] and [`discrete_target`]):
-//! continuous actions use `E[phi(p(a))]` under the Gaussian `N(0, s^2 I)` whose differential
-//! entropy is `-dim(A)` (SAC's target entropy), so shannon gets `-dim(A)`; discrete actions use
+//! continuous actions use `E[phi~(p(a))]` on the continuous face `phi~` (the paper's `phi`
+//! extended beyond density 1, `rac_core::regularizer::density`) under the Gaussian
+//! `N(0, s^2 I)` whose differential entropy is `-dim(A)` (SAC's target entropy), so shannon
+//! gets exactly `-dim(A)`; discrete actions use
 //! `kappa * phi(1/|A|)`, a fraction of the largest possible `H_phi` (uniform policy; the proof
 //! of Theorem 4), which is `kappa * log|A|` for shannon.
 
@@ -16,7 +18,7 @@ use crate::continuous::scalar;
 use burn::module::{Module, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
-use rac_core::Regularizer;
+use rac_core::{DensityPhi, Regularizer};
 use serde::{Deserialize, Serialize};
 
 /// `log lambda`, the learned parameter (positivity by construction).
@@ -127,29 +129,59 @@ impl Temperature {
     }
 }
 
-/// The continuous target: `E[phi(p(a))]` for `a ~ N(0, s^2 I_d)`, `s = exp(-1) / sqrt(2 pi e)`
-/// (differential entropy `-d`, SAC's target), by Monte Carlo with a fixed seed (8192 samples)
-/// through the same tensor face the losses use (so saturation, e.g. of the exp family at huge
-/// densities, is the same). Shannon gives `-d` up to Monte-Carlo error.
-pub fn continuous_target(reg: &dyn Regularizer, act_dim: usize) -> f64 {
-    use rand::{Rng, SeedableRng};
-    use rand_distr::StandardNormal;
-    let s = (-1.0f64).exp() / (2.0 * std::f64::consts::PI * std::f64::consts::E).sqrt();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
-    let n = 8192;
-    let log_p: Vec<f32> = (0..n)
-        .map(|_| {
-            (0..act_dim)
-                .map(|_| {
-                    let z: f64 = rng.sample(StandardNormal);
-                    -0.5 * z * z - s.ln() - 0.5 * (2.0 * std::f64::consts::PI).ln()
-                })
-                .sum::<f64>() as f32
-        })
-        .collect();
-    let dev = Device::flex();
-    let phi = reg.phi_from_log_prob(Tensor::from_floats(log_p.as_slice(), &dev));
-    scalar(phi.mean())
+/// The width `s = exp(-1) / sqrt(2 pi e)` (about 0.0892) of the reference Gaussian
+/// `N(0, s^2 I_d)`, whose differential entropy is `-d` (SAC's target entropy).
+pub fn reference_width() -> f64 {
+    (-1.0f64).exp() / (2.0 * std::f64::consts::PI * std::f64::consts::E).sqrt()
+}
+
+/// The continuous target: `E[phi~(p(a))]` for `a ~ N(0, s^2 I_d)` at the
+/// [`reference_width`] `s`, on the regularizer's continuous face `phi~` (the one the losses use,
+/// see [`DensityPhi`]). Shannon gives exactly SAC's `-d`. See [`gaussian_h_phi`].
+pub fn continuous_target(phi: &DensityPhi, act_dim: usize) -> f64 {
+    gaussian_h_phi(phi, act_dim, reference_width())
+}
+
+/// `H_phi(N(0, s^2 I_d)) = E[phi~(p(a))]`, `a ~ N(0, s^2 I_d)`, by quadrature (deterministic).
+///
+/// `log p(a) = K - r^2/2` with `K = -d (ln s + ln(2 pi)/2)` and `r = |a| / s`, whose density is
+/// proportional to `r^(d-1) e^(-r^2/2)` (the chi distribution), so the expectation is a 1-D
+/// integral over `r` in `[0, sqrt(d) + 12]` (the tail beyond is below `e^-70`), computed with
+/// Simpson's rule on 4096 intervals and the weights normalized to sum to 1. `phi~` is evaluated
+/// through the tensor face. For a non-increasing `phi~` the value is non-decreasing in `s`
+/// (a wider policy has lower densities), which the automatic lambda needs.
+pub fn gaussian_h_phi(phi: &DensityPhi, act_dim: usize, width: f64) -> f64 {
+    let d = act_dim as f64;
+    let k = -d * (width.ln() + 0.5 * (2.0 * std::f64::consts::PI).ln());
+    let intervals = 4096;
+    let r_max = d.sqrt() + 12.0;
+    let h = r_max / intervals as f64;
+    let (mut log_p, mut weight) = (Vec::with_capacity(intervals + 1), Vec::new());
+    for i in 0..=intervals {
+        let r = i as f64 * h;
+        let simpson = match i {
+            0 => 1.0,
+            i if i == intervals => 1.0,
+            i if i % 2 == 1 => 4.0,
+            _ => 2.0,
+        };
+        let log_density_r = (d - 1.0) * r.max(f64::MIN_POSITIVE).ln() - 0.5 * r * r;
+        let w = if act_dim == 1 || i > 0 {
+            simpson * log_density_r.exp()
+        } else {
+            0.0
+        };
+        log_p.push((k - 0.5 * r * r) as f32);
+        weight.push(w);
+    }
+    let total: f64 = weight.iter().sum();
+    let values = phi
+        .phi_from_log_prob(Tensor::from_floats(log_p.as_slice(), &Device::flex()))
+        .into_data()
+        .convert::<f64>()
+        .try_to_vec::<f64>()
+        .unwrap_or_default();
+    values.iter().zip(&weight).map(|(v, w)| v * w).sum::<f64>() / total
 }
 
 /// `value` unless it is NaN (a value that cannot be read back), else `fallback`.

@@ -8,7 +8,7 @@ use rac_agent::actor::{tanh_gaussian_log_prob, TanhGaussianActor};
 use rac_agent::critic::TwinQ;
 use rac_agent::losses::{actor_loss, critic_loss, critic_target};
 use rac_agent::polyak::polyak_update;
-use rac_core::parse_spec;
+use rac_core::{parse_spec, DensityPhi};
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap()
@@ -167,7 +167,7 @@ fn losses_match_hand_computed_values_and_shannon_is_sac() {
         t1(&terminated, &dev),
         t1(&next_q_min, &dev),
         t1(&next_log_prob, &dev),
-        shannon.as_ref(),
+        &DensityPhi::from(shannon.clone()),
         lambda,
         gamma,
     ));
@@ -196,7 +196,7 @@ fn losses_match_hand_computed_values_and_shannon_is_sac() {
     let got = values(actor_loss(
         t1(&log_prob, &dev),
         t1(&q_min, &dev),
-        shannon.as_ref(),
+        &DensityPhi::from(shannon.clone()),
         lambda,
     ))[0];
     let sac: f64 = (0..3).map(|i| lambda * log_prob[i] - q_min[i]).sum::<f64>() / 3.0;
@@ -209,7 +209,7 @@ fn losses_match_hand_computed_values_and_shannon_is_sac() {
     let got = values(actor_loss(
         t1(&log_prob, &dev),
         t1(&q_min, &dev),
-        tsallis.as_ref(),
+        &DensityPhi::from(tsallis.clone()),
         lambda,
     ))[0];
     let want: f64 = (0..3)

@@ -16,7 +16,10 @@ pub mod regularizer;
 pub mod tabular;
 
 pub use greedy::{greedy_step, greedy_step_batch, GreedyError, GreedyStep};
-pub use regularizer::{parse_spec, validate, Regularizer, RegularizerExt, SharedRegularizer};
+pub use regularizer::{
+    parse_spec, validate, DensityExtension, DensityPhi, Regularizer, RegularizerExt,
+    SharedRegularizer,
+};
 
 /// Re-export of the tensor types used by the tensor faces, so users need not depend on burn
 /// directly.

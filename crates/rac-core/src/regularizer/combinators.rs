@@ -102,6 +102,13 @@ impl Regularizer for WeightedSum {
     fn phi_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
         self.combine_tensor(|r| r.phi_from_log_prob(log_p.clone()))
     }
+    /// The weighted sum of the parts' extensions (a shannon part stays `-ln x`).
+    fn phi_density(&self, x: f64) -> f64 {
+        self.combine(|r| r.phi_density(x))
+    }
+    fn phi_density_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
+        self.combine_tensor(|r| r.phi_density_from_log_prob(log_p.clone()))
+    }
 }
 
 /// `phi = min(phi_1, phi_2)` (Proposition 1). At a crossing point `phi` is not differentiable:
@@ -170,5 +177,15 @@ impl Regularizer for Min {
         self.a
             .phi_from_log_prob(log_p.clone())
             .min_pair(self.b.phi_from_log_prob(log_p))
+    }
+    /// The minimum of the parts' extensions (still non-increasing, and `x phi~(x)` is a
+    /// minimum of concave functions, so concave).
+    fn phi_density(&self, x: f64) -> f64 {
+        self.a.phi_density(x).min(self.b.phi_density(x))
+    }
+    fn phi_density_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
+        self.a
+            .phi_density_from_log_prob(log_p.clone())
+            .min_pair(self.b.phi_density_from_log_prob(log_p))
     }
 }

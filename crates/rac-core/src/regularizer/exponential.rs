@@ -9,6 +9,9 @@ use super::{check_param, Regularizer, EXP_MAX, P_MIN};
 ///
 /// `f'(x) = q - (k+1) x^k q^x - x^(k+1) q^x ln q`, `f'(0) = q - 1` if `k = 0` else `q`: always
 /// finite, so the policy can be sparse (Theorem 2). No closed-form `g`.
+///
+/// On densities above 1 the raw face is doubly exponential in `log p`; the continuous face (see
+/// [`super::density`]) is the tangent `phi(1) + phi'(1)(x - 1)`, `-e (x - 1)` for the preset.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Exponential {
     k: f64,
@@ -106,7 +109,7 @@ impl Regularizer for Exponential {
     /// Evaluated as `q - exp(k log p + p ln q)` with that exponent clamped to
     /// `[-EXP_MAX, EXP_MAX]`: at densities where `p^k q^p > e^60` phi saturates at `q - e^60`
     /// (gradient 0 there) instead of overflowing. This is the regime in which the paper found
-    /// the exponential family unstable on MuJoCo.
+    /// the exponential family unstable on MuJoCo; it is the `raw` continuous face only.
     fn phi_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
         let log_p = log_p.clamp(-EXP_MAX, EXP_MAX);
         let density = log_p.clone().exp();

@@ -10,12 +10,16 @@
 //! - scalar (`f64`): [`Regularizer::phi`], [`Regularizer::f`], [`Regularizer::f_prime`],
 //!   [`Regularizer::f_second`], [`Regularizer::f_prime_at_zero`], [`Regularizer::g`], ...
 //! - tensor (Burn, differentiable): [`Regularizer::phi_tensor`], [`Regularizer::f_tensor`] on
-//!   probabilities in `[0, 1]`, and [`Regularizer::phi_from_log_prob`] on log-densities.
+//!   probabilities in `[0, 1]`, and [`Regularizer::phi_from_log_prob`] on log-densities;
+//! - continuous (densities on `(0, inf)`): [`Regularizer::phi_density`] and
+//!   [`Regularizer::phi_density_from_log_prob`], the paper's `phi` extended beyond `x = 1`
+//!   (see [`density`]), chosen through [`DensityPhi`] and [`DensityExtension`].
 //!
 //! A user regularizer implements `name`, `phi` and `phi_tensor`; every other method has a
 //! numerical default (see [`numeric`]). Check it with [`validate`].
 
 pub mod combinators;
+pub mod density;
 pub mod exponential;
 pub mod numeric;
 pub mod presets;
@@ -31,12 +35,13 @@ use std::sync::Arc;
 use burn::tensor::Tensor;
 
 pub use combinators::{Min, WeightedSum};
+pub use density::{DensityExtension, DensityPhi};
 pub use exponential::Exponential;
 pub use shannon::Shannon;
 pub use spec::{parse_spec, SpecError};
 pub use trig::{Cosine, Sine};
 pub use tsallis::Tsallis;
-pub use validate::{validate, AssumptionError, Violation};
+pub use validate::{validate, AssumptionError, Face, Violation};
 
 /// A regularizer shared between threads and components (agents, solvers, combinators).
 pub type SharedRegularizer = Arc<dyn Regularizer>;
@@ -154,10 +159,26 @@ pub trait Regularizer: Send + Sync + fmt::Debug {
         p.clone() * self.phi_tensor(p.clamp_min(P_MIN))
     }
 
-    /// `phi(p)` evaluated from `log p` (continuous policies: a density may be far above 1).
-    /// Default: `phi_tensor(exp(log_p))` with `log_p` clamped to `[-EXP_MAX, EXP_MAX]`.
+    /// The paper's `phi(p)` evaluated from `log p`, as it is on densities above 1 (the `raw`
+    /// continuous face). Default: `phi_tensor(exp(log_p))` with `log_p` clamped to
+    /// `[-EXP_MAX, EXP_MAX]`.
     fn phi_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
         self.phi_tensor(log_p.clamp(-EXP_MAX, EXP_MAX).exp())
+    }
+
+    /// The continuous face `phi~(x)` on a density `x > 0`: `phi` on `(0, 1]`, extended beyond 1
+    /// so that it stays non-increasing with `x phi~(x)` strictly concave (see [`density`]).
+    /// Default: the C^1 tangent continuation [`density::tangent_phi`], from `phi(1)` and
+    /// `phi'(1)`.
+    fn phi_density(&self, x: f64) -> f64 {
+        density::tangent_phi(self, x)
+    }
+
+    /// [`phi_density`](Self::phi_density) as a differentiable tensor op on `log p`, finite in
+    /// value and gradient for every finite `log p`. Default:
+    /// [`density::tangent_from_log_prob`] (the raw face on `log p <= 0`).
+    fn phi_density_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
+        density::tangent_from_log_prob(self, log_p)
     }
 }
 
@@ -178,6 +199,12 @@ pub trait RegularizerExt: Regularizer {
     fn phi_from_log_prob_t<const R: usize>(&self, log_p: Tensor<R>) -> Tensor<R> {
         let dims = log_p.dims();
         self.phi_from_log_prob(log_p.reshape([-1])).reshape(dims)
+    }
+    /// [`Regularizer::phi_density_from_log_prob`] on a tensor of any rank.
+    fn phi_density_from_log_prob_t<const R: usize>(&self, log_p: Tensor<R>) -> Tensor<R> {
+        let dims = log_p.dims();
+        self.phi_density_from_log_prob(log_p.reshape([-1]))
+            .reshape(dims)
     }
     /// Checks Assumptions 1 and 2 numerically; see [`validate`].
     fn validate(&self) -> Result<(), AssumptionError> {

@@ -51,4 +51,12 @@ impl Regularizer for Shannon {
     fn phi_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
         log_p.neg()
     }
+    /// Shannon is its own extension: `-ln x` on all of `(0, inf)` (SAC), unchanged.
+    fn phi_density(&self, x: f64) -> f64 {
+        -x.ln()
+    }
+    /// `-log p`, exactly as [`Regularizer::phi_from_log_prob`] (SAC).
+    fn phi_density_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
+        log_p.neg()
+    }
 }

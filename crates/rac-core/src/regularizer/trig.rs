@@ -9,9 +9,9 @@ use super::{check_param, ParamError, Regularizer};
 ///
 /// `f'(x) = cos(theta x) - cos(theta) - theta x sin(theta x)`,
 /// `f''(x) = -2 theta sin(theta x) - theta^2 x cos(theta x)`, `f'(0) = 1 - cos(theta)`: sparse.
-/// On densities above 1 (continuous actions) phi is evaluated as is: it is bounded, so it never
-/// overflows, but it is no longer monotone past `x = pi/theta` (the paper found `cos` unstable
-/// on MuJoCo).
+/// On densities above 1 the raw face is periodic, not monotone past `x = pi/theta` (the paper
+/// found `cos` unstable on MuJoCo); the continuous face (see [`super::density`]) is the tangent
+/// `-theta sin(theta) (x - 1)` there, `-(pi/2)(x - 1)` for the preset.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cosine {
     theta: f64,

@@ -2,6 +2,7 @@
 
 use burn::tensor::Tensor;
 
+use super::density::{log_tail, tangent_from_log_prob, LOG_X_MAX};
 use super::{check_param, ClosedForm, ParamError, Regularizer, EXP_MAX, P_MIN};
 
 /// The (general) Tsallis entropy `phi(x) = k/(q-1) (1 - x^(q-1))`, `k > 0`, `q > 0`, `q != 1`
@@ -109,5 +110,22 @@ impl Regularizer for Tsallis {
             .clamp(-EXP_MAX, EXP_MAX)
             .exp();
         pow.neg().add_scalar(1.0).mul_scalar(self.c())
+    }
+    /// For `q = 2`, `k (1 - p)` is already linear, so the tangent extension keeps its formula:
+    /// the same ops as [`Regularizer::phi_from_log_prob`] (bit for bit below `log p = L`),
+    /// plus the `ln x` tail beyond `e^L`. Other `q`: the generic tangent extension.
+    fn phi_density_from_log_prob(&self, log_p: Tensor<1>) -> Tensor<1> {
+        if self.q != 2.0 {
+            return tangent_from_log_prob(self, log_p);
+        }
+        let linear = log_p
+            .clone()
+            .mul_scalar(self.q - 1.0)
+            .clamp(-EXP_MAX, LOG_X_MAX)
+            .exp()
+            .neg()
+            .add_scalar(1.0)
+            .mul_scalar(self.c());
+        linear + log_tail(log_p, -self.k)
     }
 }

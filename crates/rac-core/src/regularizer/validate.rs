@@ -1,14 +1,35 @@
-//! A numerical check of Assumption 1 and Assumption 2.
+//! A numerical check of Assumption 1 and Assumption 2, on both faces of a regularizer: the
+//! paper's `phi` on probabilities `(0, 1]` and its continuous extension on densities
+//! `(0, inf)` ([`super::density`]).
 
 use std::fmt;
 
 use super::Regularizer;
+
+/// Which face of a regularizer a condition was checked on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Face {
+    /// `phi` on probabilities in `(0, 1]` (discrete actions, tabular MDPs).
+    Probabilities,
+    /// The continuous face [`Regularizer::phi_density`] on densities in `(0, e^50]`.
+    Densities,
+}
+
+impl fmt::Display for Face {
+    fn fmt(&self, out: &mut fmt::Formatter<'_>) -> fmt::Result {
+        out.write_str(match self {
+            Face::Probabilities => "on probabilities (0, 1]",
+            Face::Densities => "on densities (the continuous face, phi extended beyond x = 1)",
+        })
+    }
+}
 
 /// One failed condition, with where it fails.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Violation {
     /// Assumption 1(1), monotonicity: `phi` increases between `x0` and `x1`.
     NotNonIncreasing {
+        face: Face,
         x0: f64,
         x1: f64,
         phi0: f64,
@@ -18,14 +39,19 @@ pub enum Violation {
     PhiAtOneNotZero { phi1: f64 },
     /// Assumption 1(3), differentiability (checked as finiteness): `phi` or `f'` is not finite.
     NotFinite {
+        face: Face,
         x: f64,
         what: &'static str,
         value: f64,
     },
     /// Assumption 1(4), expected concavity: `f(x) = x phi(x)` is convex near `x`.
-    NotConcave { x: f64, second_difference: f64 },
+    NotConcave {
+        face: Face,
+        x: f64,
+        second_difference: f64,
+    },
     /// Assumption 1(4): `f''(x) >= 0` (not strictly concave) at grid points in `[x0, x1]`.
-    NotStrictlyConcave { x0: f64, x1: f64 },
+    NotStrictlyConcave { face: Face, x0: f64, x1: f64 },
     /// Assumption 2: `x phi(x)` does not go to 0 as `x -> 0+`.
     FAtZeroNotZero { x: f64, f: f64 },
 }
@@ -33,32 +59,45 @@ pub enum Violation {
 impl fmt::Display for Violation {
     fn fmt(&self, out: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Violation::NotNonIncreasing { x0, x1, phi0, phi1 } => write!(
+            Violation::NotNonIncreasing {
+                face,
+                x0,
+                x1,
+                phi0,
+                phi1,
+            } => write!(
                 out,
-                "Assumption 1(1) monotonicity fails: phi must be non-increasing on (0, 1], but \
-                 phi({x0:.4}) = {phi0:.6} < phi({x1:.4}) = {phi1:.6}"
+                "Assumption 1(1) monotonicity fails {face}: phi must be non-increasing, but \
+                 phi({x0:.6e}) = {phi0:.6e} < phi({x1:.6e}) = {phi1:.6e}"
             ),
             Violation::PhiAtOneNotZero { phi1 } => write!(
                 out,
                 "Assumption 1(2) non-negativity fails: phi(1) must be 0, but phi(1) = {phi1} \
                  (subtract phi(1) from phi)"
             ),
-            Violation::NotFinite { x, what, value } => write!(
+            Violation::NotFinite {
+                face,
+                x,
+                what,
+                value,
+            } => write!(
                 out,
-                "Assumption 1(3) differentiability fails: {what} at x = {x:e} is {value}"
+                "Assumption 1(3) differentiability fails {face}: {what} at x = {x:e} is {value}"
             ),
             Violation::NotConcave {
+                face,
                 x,
                 second_difference,
             } => write!(
                 out,
-                "Assumption 1(4) expected concavity fails: x*phi(x) must be strictly concave, but \
-                 it is convex near x = {x:.4} (second difference {second_difference:e} > 0)"
+                "Assumption 1(4) expected concavity fails {face}: x*phi(x) must be strictly \
+                 concave, but it is convex near x = {x:.6e} (second difference \
+                 {second_difference:e} > 0)"
             ),
-            Violation::NotStrictlyConcave { x0, x1 } => write!(
+            Violation::NotStrictlyConcave { face, x0, x1 } => write!(
                 out,
-                "Assumption 1(4) expected concavity fails: x*phi(x) must be strictly concave, but \
-                 f''(x) >= 0 at points of [{x0:.4}, {x1:.4}]"
+                "Assumption 1(4) expected concavity fails {face}: x*phi(x) must be strictly \
+                 concave, but it is linear on [{x0:.6e}, {x1:.6e}]"
             ),
             Violation::FAtZeroNotZero { x, f } => write!(
                 out,
@@ -93,6 +132,77 @@ impl fmt::Display for AssumptionError {
 /// Number of grid intervals on `(0, 1]` used by the check.
 const GRID: usize = 2000;
 
+/// `ln x` of the continuous face's grid runs over `[-LOG_DENSITY_MAX, LOG_DENSITY_MAX]`.
+pub const LOG_DENSITY_MAX: f64 = 50.0;
+
+/// Step of the continuous face's log-spaced grid in `ln x`.
+const LOG_DENSITY_STEP: f64 = 0.05;
+
+/// Assumption 1 on the continuous face [`Regularizer::phi_density`]: finite and non-increasing
+/// on a log-spaced grid `x = e^t`, `t` in `[-50, 50]` step 0.05; `x phi~(x)` strictly concave on
+/// its points from `x = 1/2` (so across the joint at 1; below, the probability grid checks it).
+/// Concavity on the uneven grid is checked on the slopes `s_i = (f_{i+1} - f_i)/(x_{i+1} - x_i)`,
+/// which must decrease: a rise above `1e-9 (1 + |s_i| + |s_{i+1}|)` is convexity, and 3
+/// consecutive slopes that do not fall by that much are a linear stretch (not strict).
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn check_densities<R: Regularizer + ?Sized>(reg: &R, violations: &mut Vec<Violation>) {
+    let face = Face::Densities;
+    let n = (LOG_DENSITY_MAX / LOG_DENSITY_STEP).round() as i64;
+    let xs: Vec<f64> = (-n..=n)
+        .map(|i| (i as f64 * LOG_DENSITY_STEP).exp())
+        .collect();
+    let phi: Vec<f64> = xs.iter().map(|&x| reg.phi_density(x)).collect();
+    if let Some(i) = phi.iter().position(|v| !v.is_finite()) {
+        violations.push(Violation::NotFinite {
+            face,
+            x: xs[i],
+            what: "phi~(x)",
+            value: phi[i],
+        });
+        return;
+    }
+    if let Some(i) = (0..xs.len() - 1).find(|&i| phi[i + 1] > phi[i] + 1e-10 * (1.0 + phi[i].abs()))
+    {
+        violations.push(Violation::NotNonIncreasing {
+            face,
+            x0: xs[i],
+            x1: xs[i + 1],
+            phi0: phi[i],
+            phi1: phi[i + 1],
+        });
+    }
+    let start = xs.iter().position(|&x| x >= 0.5).unwrap_or(0);
+    let (xs, phi) = (&xs[start..], &phi[start..]);
+    let slopes: Vec<f64> = (0..xs.len() - 1)
+        .map(|i| (xs[i + 1] * phi[i + 1] - xs[i] * phi[i]) / (xs[i + 1] - xs[i]))
+        .collect();
+    let mut flat = 0;
+    for i in 0..slopes.len() - 1 {
+        let (s0, s1) = (slopes[i], slopes[i + 1]);
+        let tol = 1e-9 * (1.0 + s0.abs() + s1.abs());
+        if s1 - s0 > tol {
+            violations.push(Violation::NotConcave {
+                face,
+                x: xs[i + 1],
+                second_difference: s1 - s0,
+            });
+            return;
+        }
+        flat = if !(s1 - s0 < -tol) { flat + 1 } else { 0 };
+        if flat >= 3 {
+            let end = (i + 1..slopes.len() - 1)
+                .find(|&j| slopes[j + 1] - slopes[j] < -tol)
+                .unwrap_or(slopes.len() - 1);
+            violations.push(Violation::NotStrictlyConcave {
+                face,
+                x0: xs[i + 1 - flat + 1],
+                x1: xs[end],
+            });
+            return;
+        }
+    }
+}
+
 /// Checks Assumption 1 (phi non-increasing on `(0, 1]`, `phi(1) = 0`, finite `phi` and `f'`,
 /// `x phi(x)` strictly concave) and Assumption 2 (`x phi(x) -> 0`) on a uniform grid of 2000
 /// intervals plus a log grid down to `1e-12`.
@@ -101,6 +211,10 @@ const GRID: usize = 2000;
 /// points; a second difference of `f` above `1e-12 (1 + max|f|)` (convexity), or
 /// `f''(x) >= 0` at 3 consecutive grid points (not strict); Assumption 2 needs `|f(1e-12)| <= 1e-3` or
 /// `|f|` strictly decreasing towards 0 with `|f(1e-12)| <= |f(1e-4)| / 2`.
+///
+/// Then the same conditions of Assumption 1 on the continuous face, the extension
+/// [`Regularizer::phi_density`] on densities up to `e^50` (see [`check_densities`]); each
+/// violation names its [`Face`] and the point.
 // The negated comparisons are deliberate: a NaN must count as a violation.
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError> {
@@ -112,7 +226,12 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
     for &x in near_zero.iter().chain(&uniform) {
         for (what, value) in [("phi(x)", reg.phi(x)), ("f'(x)", reg.f_prime(x))] {
             if !value.is_finite() {
-                violations.push(Violation::NotFinite { x, what, value });
+                violations.push(Violation::NotFinite {
+                    face: Face::Probabilities,
+                    x,
+                    what,
+                    value,
+                });
                 break;
             }
         }
@@ -133,6 +252,7 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
         let (p0, p1) = (reg.phi(w[0]), reg.phi(w[1]));
         if p1 > p0 + 1e-10 * (1.0 + p0.abs()) {
             violations.push(Violation::NotNonIncreasing {
+                face: Face::Probabilities,
                 x0: w[0],
                 x1: w[1],
                 phi0: p0,
@@ -151,6 +271,7 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
         let d2 = f[i - 1] - 2.0 * f[i] + f[i + 1];
         if d2 > 1e-12 * scale {
             violations.push(Violation::NotConcave {
+                face: Face::Probabilities,
                 x: i as f64 / GRID as f64,
                 second_difference: d2,
             });
@@ -178,7 +299,11 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
                     .take_while(|u| !(reg.f_second(*u) < 0.0))
                     .last()
                     .unwrap_or(x);
-                violations.push(Violation::NotStrictlyConcave { x0: run[0], x1 });
+                violations.push(Violation::NotStrictlyConcave {
+                    face: Face::Probabilities,
+                    x0: run[0],
+                    x1,
+                });
             }
             break;
         }
@@ -194,6 +319,8 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
             f: reg.f(1e-12),
         });
     }
+
+    check_densities(reg, &mut violations);
 
     if violations.is_empty() {
         Ok(())

@@ -58,6 +58,10 @@ pub struct RunConfig {
     pub lambda_target: Option<f64>,
     /// With `lambda = "auto"` and discrete actions: the fraction of the uniform policy's H_phi.
     pub target_kappa: f64,
+    /// Continuous actions: how phi is evaluated on densities above 1 (`tangent`, the C^1
+    /// extension of `rac_core::regularizer::density`, or `raw`, the paper's functions). A saved
+    /// config.json without this key was written before the extension existed: it reads as `raw`.
+    pub density_extension: rac_core::DensityExtension,
     pub total_steps: usize,
     pub seed: u64,
     /// Where everything of the run goes; default `runs/<env>-<reg>-s<seed>`.
@@ -106,6 +110,7 @@ impl Default for RunConfig {
             lambda_init: 1.0,
             lambda_target: None,
             target_kappa: 0.5,
+            density_extension: rac_core::DensityExtension::Tangent,
             total_steps: 1_000_000,
             seed: 0,
             run_dir: None,
@@ -140,6 +145,7 @@ impl RunConfig {
             hidden: self.hidden.clone(),
             adam_eps: self.adam_eps,
             target_update_interval: self.target_update_interval,
+            density_extension: self.density_extension,
         }
     }
 
@@ -166,6 +172,10 @@ impl RunConfig {
         })?;
         let mut c: RunConfig = serde_json::from_str(&text)
             .with_context(|| format!("{} is not a rac run config", path.display()))?;
+        if !text.contains("\"density_extension\"") {
+            // Written before the continuous face was extended: the run used the raw face.
+            c.density_extension = rac_core::DensityExtension::Raw;
+        }
         c.run_dir = Some(run_dir.to_path_buf());
         Ok(c)
     }

@@ -15,7 +15,7 @@ use crate::stats::mean_std;
 use crate::tabular::{check_lambda, parse_regularizer};
 use anyhow::{bail, Context, Result};
 use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
-use rac_core::{RegularizerExt, SharedRegularizer};
+use rac_core::{DensityPhi, RegularizerExt, SharedRegularizer};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Action, Env, Space};
 use rand::SeedableRng;
@@ -133,7 +133,10 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
         None => {
             let target = opts.lambda_target.unwrap_or_else(|| match &action_space {
                 Space::Discrete { n } => discrete_target(reg.as_ref(), *n, opts.target_kappa),
-                Space::Box(b) => continuous_target(reg.as_ref(), b.flat_dim()),
+                Space::Box(b) => continuous_target(
+                    &DensityPhi::new(reg.clone(), opts.density_extension),
+                    b.flat_dim(),
+                ),
             });
             LambdaSetting::Auto {
                 init: opts.lambda_init,
