@@ -50,6 +50,11 @@ pub struct TrainArgs {
     /// With --lambda auto, discrete actions: target = kappa * phi(1/|A|) [0.5].
     #[arg(long)]
     pub target_kappa: Option<f64>,
+    /// Continuous actions: phi on densities above 1, `tangent` (the C^1 extension that keeps
+    /// Assumption 1 on all densities; shannon is unchanged) or `raw` (the paper's functions
+    /// as they are, e.g. to reproduce exp's divergence) [tangent].
+    #[arg(long)]
+    pub density_extension: Option<rac_core::DensityExtension>,
     /// Environment steps [1000000].
     #[arg(long)]
     pub total_steps: Option<usize>,
@@ -134,25 +139,10 @@ pub enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
-    /// Learning curves (PNG and SVG) and a markdown table of every run under RUNS_DIR.
-    Plot {
-        /// A directory holding run directories (each with config.json and eval.csv).
-        runs_dir: PathBuf,
-        /// Where curves.png, curves.svg and summary.md go [RUNS_DIR].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Trailing moving average over this many evaluations before averaging seeds [1].
-        #[arg(long, default_value_t = 1)]
-        smooth: usize,
-        /// Leave out runs whose last evaluation is before this step (unfinished runs) [0].
-        #[arg(long, default_value_t = 0)]
-        min_steps: usize,
-        /// `eval`: the greedy evaluations (eval.csv); `train`: the training episodes' returns
-        /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md
-        /// [eval].
-        #[arg(long, value_enum, default_value_t = crate::report::Curve::Eval)]
-        curve: crate::report::Curve,
-    },
+    /// Learning curves (PNG and SVG), summary.md and summary.json (mean, sample std, 95%
+    /// bootstrap CI and IQM per setting; each regularizer against --baseline) of every run
+    /// under RUNS_DIR.
+    Plot(crate::report::PlotArgs),
     /// A grid of training runs from a sweep file (see configs/sweep-*.toml): local parallel
     /// jobs, resumable (finished runs skipped, killed ones resumed), or a Slurm job array.
     Sweep {
@@ -330,6 +320,7 @@ fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
         lambda,
         lambda_init,
         target_kappa,
+        density_extension,
         total_steps,
         seed,
         eval_every,
@@ -385,13 +376,7 @@ pub fn run(cli: Cli) -> Result<()> {
             episodes,
             seed,
         } => crate::train::eval_checkpoint(&checkpoint, episodes, seed),
-        Command::Plot {
-            runs_dir,
-            out,
-            smooth,
-            min_steps,
-            curve,
-        } => crate::report::plot(&runs_dir, out.as_deref(), smooth, min_steps, curve),
+        Command::Plot(args) => crate::report::plot(&args),
         Command::Sweep {
             config,
             jobs,

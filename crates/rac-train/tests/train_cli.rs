@@ -299,6 +299,70 @@ fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
     assert!(state["step"].as_u64().unwrap() > 0);
 }
 
+/// A short exp run on HalfCheetah whose first batches hold densities far above 1.
+const EXP_ON_HALFCHEETAH: &[&str] = &[
+    "--env",
+    "HalfCheetah",
+    "--reg",
+    "exp",
+    "--lambda",
+    "0.1",
+    "--learning-starts",
+    "100",
+    "--total-steps",
+    "400",
+    "--eval-every",
+    "200",
+    "--batch-size",
+    "64",
+    "--checkpoint-every",
+    "100",
+];
+
+/// The same exp run with the default continuous face (the tangent extension of phi beyond
+/// density 1) trains to the end: every logged loss finite, and config.json records the
+/// extension.
+#[test]
+fn exp_on_halfcheetah_trains_with_the_tangent_extension() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("exp_tangent");
+    let _ = std::fs::remove_dir_all(&dir);
+    // Losses are logged every 1000 steps: run to 1000.
+    let mut args: Vec<&str> = EXP_ON_HALFCHEETAH
+        .iter()
+        .map(|a| if *a == "400" { "1000" } else { a })
+        .collect();
+    args.extend(["--eval-episodes", "1", "--run-dir", dir.to_str().unwrap()]);
+    let out = rac(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let finished = std::fs::read_to_string(dir.join("finished.json")).unwrap();
+    assert!(finished.contains("total_steps"), "{finished}");
+    let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+    let losses: Vec<f64> = metrics
+        .lines()
+        .filter(|l| l.contains("train/critic_loss") || l.contains("train/actor_loss"))
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        !losses.is_empty() && losses.iter().all(|v| v.is_finite()),
+        "{losses:?}"
+    );
+    let config: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
+    assert_eq!(config["density_extension"], "tangent");
+}
+
+#[test]
+fn a_bad_density_extension_is_a_one_line_error() {
+    assert_one_line_error(
+        &["--env", "Pendulum", "--density-extension", "linear"],
+        "unknown density extension 'linear': use 'tangent' (the default) or 'raw'",
+    );
+}
+
 /// Runs a training job expected to diverge; returns (stderr, finished.json, the checkpoint's step).
 fn diverging_run(name: &str, args: &[&str]) -> (String, serde_json::Value, u64) {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -318,27 +382,10 @@ fn diverging_run(name: &str, args: &[&str]) -> (String, serde_json::Value, u64) 
 
 #[test]
 fn a_non_finite_loss_stops_the_run_and_checkpoints_the_state_it_came_from() {
-    // exp's phi = e - e^x overflows on HalfCheetah's first batch (README, Regularizers compared).
+    // exp's raw phi = e - e^x overflows on HalfCheetah's first batch (docs/regularizers.md).
     let (err, finished, step) = diverging_run(
         "diverge_loss",
-        &[
-            "--env",
-            "HalfCheetah",
-            "--reg",
-            "exp",
-            "--lambda",
-            "0.1",
-            "--learning-starts",
-            "100",
-            "--total-steps",
-            "400",
-            "--eval-every",
-            "200",
-            "--batch-size",
-            "64",
-            "--checkpoint-every",
-            "100",
-        ],
+        &[EXP_ON_HALFCHEETAH, &["--density-extension", "raw"]].concat(),
     );
     assert!(err.contains("critic loss is not finite"), "{err}");
     assert!(

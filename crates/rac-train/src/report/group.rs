@@ -1,7 +1,6 @@
 //! Runs grouped by (env, regularizer, lambda), their curves averaged over seeds.
 
 use super::runs::Run;
-use crate::stats::mean_std;
 use std::collections::BTreeMap;
 
 /// The runs of one (env, reg, lambda) setting, one per seed.
@@ -13,9 +12,14 @@ pub struct Group<'a> {
 }
 
 impl Group<'_> {
-    /// `(step, mean, std)` over seeds at the steps every run has evaluated, after a trailing
-    /// moving average of `smooth` evaluations within each run (1 = none).
-    pub fn curve(&self, smooth: usize) -> Vec<(f64, f64, f64)> {
+    /// The seeds of the runs, in the order of every per-run list here (ascending).
+    pub fn seeds(&self) -> Vec<u64> {
+        self.runs.iter().map(|r| r.config.seed).collect()
+    }
+
+    /// `(step, values)`: one value per run at each step every run has evaluated, after a
+    /// trailing moving average of `smooth` evaluations within each run (1 = none).
+    pub fn curve(&self, smooth: usize) -> Vec<(f64, Vec<f64>)> {
         let smoothed: Vec<BTreeMap<usize, f64>> = self
             .runs
             .iter()
@@ -27,15 +31,11 @@ impl Group<'_> {
         first
             .keys()
             .filter(|s| smoothed.iter().all(|m| m.contains_key(s)))
-            .map(|&s| {
-                let values: Vec<f64> = smoothed.iter().map(|m| m[&s]).collect();
-                let (mean, std) = mean_std(&values);
-                (s as f64, mean, std)
-            })
+            .map(|&s| (s as f64, smoothed.iter().map(|m| m[&s]).collect()))
             .collect()
     }
 
-    /// Final evaluation return of each run (unsmoothed).
+    /// Final return of each run (unsmoothed): its last point of the curve.
     pub fn finals(&self) -> Vec<f64> {
         self.runs
             .iter()
@@ -43,8 +43,8 @@ impl Group<'_> {
             .collect()
     }
 
-    /// Area under the evaluation curve of each run, divided by its step span (so: the average
-    /// return over training, trapezoids between evaluations).
+    /// Area under the curve of each run, divided by its step span (so: the average return over
+    /// training, trapezoids between evaluations; the report's "AUC").
     pub fn mean_over_training(&self) -> Vec<f64> {
         self.runs
             .iter()
@@ -108,7 +108,8 @@ pub fn moving_average(points: &[(usize, f64)], k: usize) -> Vec<(usize, f64)> {
         .collect()
 }
 
-/// Groups `runs` by (env, reg, lambda), in a stable order (env, then reg, then lambda).
+/// Groups `runs` by (env, reg, lambda), in a stable order (env, then reg, then lambda), the
+/// runs of a group by seed (runs of the same seed in the order given).
 pub fn group(runs: &[Run]) -> Vec<Group<'_>> {
     let mut map: BTreeMap<(String, String, String), Vec<&Run>> = BTreeMap::new();
     for run in runs {
@@ -118,6 +119,9 @@ pub fn group(runs: &[Run]) -> Vec<Group<'_>> {
             run.lambda_label(),
         );
         map.entry(key).or_default().push(run);
+    }
+    for runs in map.values_mut() {
+        runs.sort_by_key(|r| r.config.seed);
     }
     map.into_iter()
         .map(|((env, reg, lambda), runs)| Group {

@@ -1,14 +1,20 @@
 //! Lambda sensitivity: the final return against lambda, one line per (env, regularizer), and
 //! the best lambda of each (the highest mean final return over seeds).
 
+use super::band::Band;
 use super::group::Group;
+use super::tables::{pm, return_digits};
 use crate::chart::{Panel, Series};
-use crate::stats::mean_std;
+use crate::stats::{mean, sample_std};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-/// `(lambda, mean final return, its std over seeds)`.
-type LambdaPoint = (f64, f64, f64);
+/// A lambda and the final returns of its seeds.
+struct LambdaPoint {
+    lambda: f64,
+    finals: Vec<f64>,
+    mean: f64,
+}
 
 /// The points of each (env, reg), lambdas in increasing order; `auto` and other non-numeric
 /// lambdas are left out, and so are lambdas at which every run diverged (see [`diverged`]).
@@ -21,20 +27,23 @@ fn by_reg<'a>(groups: &'a [Group]) -> BTreeMap<(&'a str, &'a str), Vec<LambdaPoi
         if finals.is_empty() || g.all_diverged() {
             continue;
         }
-        let (m, s) = mean_std(&finals);
         map.entry((g.env.as_str(), g.reg.as_str()))
             .or_default()
-            .push((lambda, m, s));
+            .push(LambdaPoint {
+                lambda,
+                mean: mean(&finals),
+                finals,
+            });
     }
     for points in map.values_mut() {
-        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        points.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
     }
     map
 }
 
-/// One panel per env: final return (mean, std band over seeds) against lambda on a log axis;
-/// `label` names the returns. `None` if no (env, reg) has two lambdas or more.
-pub fn panels(groups: &[Group], label: &str) -> Option<Vec<Panel>> {
+/// One panel per env: final return (the mean over seeds, `band` shaded) against lambda on a
+/// log axis; `label` names the returns. `None` if no (env, reg) has two lambdas or more.
+pub fn panels(groups: &[Group], label: &str, band: Band) -> Option<Vec<Panel>> {
     let map = by_reg(groups);
     if !map.values().any(|p| p.len() >= 2) {
         return None;
@@ -44,7 +53,7 @@ pub fn panels(groups: &[Group], label: &str) -> Option<Vec<Panel>> {
     Some(
         envs.iter()
             .map(|env| Panel {
-                title: format!("{env}: final return vs lambda"),
+                title: format!("{env}: final return vs lambda ({})", band.short()),
                 x_label: "lambda".into(),
                 y_label: format!("final {label}"),
                 x_log: true,
@@ -54,9 +63,15 @@ pub fn panels(groups: &[Group], label: &str) -> Option<Vec<Panel>> {
                     .filter(|((e, _), _)| e == env)
                     .map(|((_, reg), pts)| Series {
                         name: reg.to_string(),
-                        points: pts.iter().map(|&(l, m, _)| (l, m)).collect(),
+                        points: pts.iter().map(|p| (p.lambda, p.mean)).collect(),
                         dashed: false,
-                        band: pts.iter().map(|&(l, m, s)| (l, m - s, m + s)).collect(),
+                        band: pts
+                            .iter()
+                            .map(|p| {
+                                let (lo, hi) = band.at(&p.finals);
+                                (p.lambda, lo, hi)
+                            })
+                            .collect(),
                     })
                     .collect(),
             })
@@ -77,8 +92,9 @@ fn diverged<'a>(groups: &'a [Group]) -> BTreeMap<(&'a str, &'a str), Vec<f64>> {
     map
 }
 
-/// The markdown table of the best lambda per (env, regularizer), with the spread of the mean
-/// final return over the lambdas tried (max - min: how sensitive the regularizer is to lambda).
+/// The markdown table of the best lambda per (env, regularizer), its final return as mean ±
+/// sample std over seeds (`-` for one seed), with the spread of the mean final return over the
+/// lambdas tried (max - min: how sensitive the regularizer is to lambda).
 /// Lambdas at which every run diverged are named in their own column and take no part in the
 /// best lambda or the range; a regularizer that diverged at every lambda gets a row of `-`.
 pub fn best_table(groups: &[Group]) -> String {
@@ -100,25 +116,27 @@ pub fn best_table(groups: &[Group]) -> String {
             let l: Vec<String> = lost.iter().map(|l| format!("{l}")).collect();
             l.join(", ")
         };
-        let Some(best) = pts.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+        let Some(best) = pts.iter().max_by(|a, b| a.mean.total_cmp(&b.mean)) else {
             let _ = writeln!(t, "| {env} | {reg} | - | - | - | - | {lost} |");
             continue;
         };
-        let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-        let tried: Vec<String> = pts.iter().map(|p| format!("{}", p.0)).collect();
-        let d = super::return_digits(best.1);
+        let lo = pts.iter().map(|p| p.mean).fold(f64::INFINITY, f64::min);
+        let tried: Vec<String> = pts.iter().map(|p| format!("{}", p.lambda)).collect();
         let range = if pts.len() < 2 {
             "-".to_string()
         } else {
-            let range = best.1 - lo;
-            format!("{range:.0$}", super::return_digits(range))
+            let range = best.mean - lo;
+            format!("{range:.0$}", return_digits(range))
         };
         let _ = writeln!(
             t,
-            "| {env} | {reg} | {} | {:.d$} ± {:.d$} | {} | {range} | {lost} |",
-            best.0,
-            best.1,
-            best.2,
+            "| {env} | {reg} | {} | {} | {} | {range} | {lost} |",
+            best.lambda,
+            pm(
+                best.mean,
+                sample_std(&best.finals),
+                return_digits(best.mean)
+            ),
             tried.join(", "),
         );
     }
@@ -129,17 +147,17 @@ pub fn best_table(groups: &[Group]) -> String {
 mod tests {
     use super::super::group::group;
     use super::super::runs::Run;
+    use super::super::runs::RunInfo;
     use super::*;
-    use crate::train::{LambdaArg, RunConfig};
 
     fn run(reg: &str, lambda: f64, seed: u64, last: f64) -> Run {
         Run {
-            config: RunConfig {
+            config: RunInfo {
                 env: "Hopper".into(),
                 reg: reg.into(),
-                lambda: LambdaArg::Value(lambda),
+                lambda: lambda.into(),
                 seed,
-                ..RunConfig::default()
+                eval_every: 5000,
             },
             eval: vec![(5000, 0.0), (10000, last)],
             sps: None,
@@ -161,10 +179,10 @@ mod tests {
         ];
         let groups = group(&runs);
         let table = best_table(&groups);
-        // tsallis: means 310 (0.1) and 120 (1): best 0.1, std over seeds (population) 10,
-        // range 190. shannon: 60 and 200: best 0.1, std 0, range 140.
+        // tsallis: means 310 (0.1) and 120 (1): best 0.1, sample std over seeds
+        // 20 / sqrt(2) = 14.1, range 190. shannon: 60 and 200: best 0.1, std 0, range 140.
         assert!(
-            table.contains("| Hopper | tsallis | 0.1 | 310.0 ± 10.0 | 0.1, 1 | 190.0 |"),
+            table.contains("| Hopper | tsallis | 0.1 | 310.0 ± 14.1 | 0.1, 1 | 190.0 |"),
             "{table}"
         );
         assert!(
@@ -188,7 +206,7 @@ mod tests {
         let groups = group(&runs);
         let table = best_table(&groups);
         assert!(
-            table.contains("| Hopper | exp | 0.1 | 20.0 ± 10.0 | 0.1 | - | 1 |"),
+            table.contains("| Hopper | exp | 0.1 | 20.0 ± 14.1 | 0.1 | - | 1 |"),
             "{table}"
         );
         assert!(
@@ -199,7 +217,8 @@ mod tests {
         assert_eq!(exp01.unwrap().diverged_label(), "1/2 after step 7000");
         let tsallis = groups.iter().find(|g| g.reg == "tsallis").unwrap();
         assert_eq!(tsallis.diverged_label(), "-");
-        let panels = panels(&groups, "greedy eval return").expect("two lambdas per regularizer");
+        let panels =
+            panels(&groups, "greedy eval return", Band::Std).expect("two lambdas per regularizer");
         assert_eq!(panels.len(), 1);
         let tsallis = panels[0]
             .series
@@ -208,14 +227,18 @@ mod tests {
             .unwrap();
         assert_eq!(tsallis.points, vec![(0.1, 310.0), (1.0, 120.0)]);
         assert!(panels[0].x_log);
+        // The band: +- the sample std of 300 and 320 at lambda 0.1.
+        let s = 20.0 / 2f64.sqrt();
+        let (l, lo, hi) = tsallis.band[0];
+        assert!(l == 0.1 && (lo - (310.0 - s)).abs() < 1e-9 && (hi - (310.0 + s)).abs() < 1e-9);
         // One lambda per regularizer: nothing to plot, no range.
         assert!(panels_of_one_lambda().is_none());
         let one = vec![run("tsallis", 0.1, 0, 1.0)];
-        assert!(best_table(&group(&one)).contains("| 0.1 | - |"));
+        assert!(best_table(&group(&one)).contains("| 0.1 | 1.00 ± - | 0.1 | - |"));
     }
 
     fn panels_of_one_lambda() -> Option<Vec<Panel>> {
         let runs = vec![run("tsallis", 0.1, 0, 1.0), run("shannon", 0.2, 0, 2.0)];
-        panels(&group(&runs), "greedy eval return")
+        panels(&group(&runs), "greedy eval return", Band::Ci)
     }
 }

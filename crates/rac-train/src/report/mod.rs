@@ -1,39 +1,78 @@
-//! `rac-train plot RUNS_DIR`: learning curves (mean over seeds, one standard deviation shaded)
-//! per env, a lambda-sensitivity plot (final return vs lambda per regularizer, when several
-//! lambdas were run), and markdown tables: per run setting (final return, area under the curve
-//! as the mean return over training, steps/s) and the best lambda per regularizer; from the
-//! `config.json` and `eval.csv` of every run directory under `RUNS_DIR`; with `--curve train`
-//! the same from the training episodes' returns (`metrics.csv`) into `*-train.*` files.
+//! `rac-train plot RUNS_DIR`: learning curves (the mean over seeds, with a 95% confidence band
+//! of the mean or one standard deviation shaded), a lambda-sensitivity plot (final return vs
+//! lambda per regularizer, when several lambdas were run), `summary.md` and `summary.json`:
+//! per run setting the final return and the area under the curve (the mean return over
+//! training) as mean, sample std, 95% bootstrap CI and IQM; each regularizer against a baseline
+//! (`--baseline`, default `shannon`) at the same env and lambda; and the best lambda per
+//! regularizer. Read from the `config.json` and `eval.csv` of every run directory under
+//! `RUNS_DIR` (`runs.rs` documents the minimal format, in which other programs' runs can be
+//! written too);
+//! with `--curve train` the same from the training episodes' returns (`metrics.csv`) into
+//! `*-train.*` files. Statistics after Agarwal et al. 2021 (rliable) and Welch 1947; see
+//! [`crate::stats`].
 
+mod band;
 mod group;
 mod lambda;
 mod runs;
+mod summary;
+mod tables;
 
 use crate::chart::{draw, Panel, Series};
-use crate::stats::mean_std;
 use anyhow::{bail, Context, Result};
+pub use band::Band;
 use group::{group, Group};
 pub use runs::Curve;
-use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use summary::Summary;
 
-/// Writes `curves.png`, `curves.svg` and `summary.md` into `out` (default: `runs_dir`) and prints
-/// the table (`curves-train.png`, ... for [`Curve::Train`]). Runs whose last point is before
-/// `min_steps` (unfinished ones) are left out and named on stderr.
-pub fn plot(
-    runs_dir: &Path,
-    out: Option<&Path>,
-    smooth: usize,
-    min_steps: usize,
-    curve: Curve,
-) -> Result<()> {
+/// The baseline regularizer when `--baseline` is not given: SAC's entropy.
+pub const DEFAULT_BASELINE: &str = "shannon";
+
+/// The options of `rac-train plot`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlotArgs {
+    /// A directory holding run directories (each with config.json and eval.csv).
+    pub runs_dir: PathBuf,
+    /// Where curves.png, curves.svg, summary.md and summary.json go [RUNS_DIR].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Trailing moving average over this many evaluations before averaging seeds [1].
+    #[arg(long, default_value_t = 1)]
+    pub smooth: usize,
+    /// Leave out runs whose last evaluation is before this step (unfinished runs) [0].
+    #[arg(long, default_value_t = 0)]
+    pub min_steps: usize,
+    /// `eval`: the greedy evaluations (eval.csv); `train`: the training episodes' returns
+    /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md
+    /// [eval].
+    #[arg(long, value_enum, default_value_t = Curve::Eval)]
+    pub curve: Curve,
+    /// The regularizer every other one is compared with at the same env and lambda (a `reg`
+    /// of the runs' config.json, e.g. `sb3-sac` for Stable-Baselines3 runs) [shannon].
+    #[arg(long)]
+    pub baseline: Option<String>,
+    /// The shaded band of the curves: `ci`, the 95% bootstrap confidence interval of the mean;
+    /// `std`, +- one sample standard deviation over seeds [ci].
+    #[arg(long, value_enum, default_value_t = Band::Ci)]
+    pub band: Band,
+}
+
+/// Writes `curves.png`, `curves.svg`, `summary.md` and `summary.json` into `--out` (default:
+/// the runs directory) and prints the tables (`curves-train.png`, ... for [`Curve::Train`]).
+/// Runs whose last point is before `--min-steps` (unfinished ones) are left out and named on
+/// stderr. A `--baseline` that no run has is an error; the default one missing is a note on
+/// stderr (no comparisons).
+pub fn plot(args: &PlotArgs) -> Result<()> {
+    let (runs_dir, curve) = (args.runs_dir.as_path(), args.curve);
     let (runs, unfinished): (Vec<_>, Vec<_>) = runs::find_runs(runs_dir, curve)?
         .into_iter()
-        .partition(|r| r.eval.last().is_some_and(|e| e.0 >= min_steps));
+        .partition(|r| r.eval.last().is_some_and(|e| e.0 >= args.min_steps));
     for r in &unfinished {
         eprintln!(
-            "left out (curve up to step {} < --min-steps {min_steps}): {} {} lambda={} seed {}",
+            "left out (curve up to step {} < --min-steps {}): {} {} lambda={} seed {}",
             r.eval.last().map_or(0, |e| e.0),
+            args.min_steps,
             r.config.env,
             r.config.reg,
             r.lambda_label(),
@@ -47,15 +86,81 @@ pub fn plot(
             unfinished.len()
         );
     }
-    let out = out.unwrap_or(runs_dir);
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let groups = group(&runs);
+    let baseline = args.baseline.as_deref().unwrap_or(DEFAULT_BASELINE);
+    check_baseline(&groups, baseline, args.baseline.is_some(), runs_dir)?;
+    let out = args.out.as_deref().unwrap_or(runs_dir);
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let suffix = curve.file_suffix();
+    let mut wrote = Vec::new();
+    let title = format!("learning curves ({})", runs_dir.display());
+    let panels = curve_panels(&groups, args.smooth, curve, args.band);
+    for ext in ["png", "svg"] {
+        let name = format!("curves{suffix}.{ext}");
+        draw(&out.join(&name), &title, &panels, 2)?;
+        wrote.push(name);
+    }
+    if let Some(panels) = lambda::panels(&groups, curve.label(), args.band) {
+        let title = format!("lambda sensitivity ({})", runs_dir.display());
+        for ext in ["png", "svg"] {
+            let name = format!("lambda{suffix}.{ext}");
+            draw(&out.join(&name), &title, &panels, 2)?;
+            wrote.push(name);
+        }
+    }
+    let summary = Summary::of(&groups, baseline, curve);
+    let text = format!(
+        "{}\n{}\n{}",
+        tables::groups_table(&summary, &groups, curve.label()),
+        tables::comparisons_table(&summary),
+        lambda::best_table(&groups)
+    );
+    let md = format!("summary{suffix}.md");
+    let json = format!("summary{suffix}.json");
+    std::fs::write(out.join(&md), &text)?;
+    std::fs::write(
+        out.join(&json),
+        serde_json::to_string_pretty(&summary)? + "\n",
+    )?;
+    print!("{text}");
+    eprintln!(
+        "wrote {}/{}, {md} and {json} ({} runs)",
+        out.display(),
+        wrote.join(", "),
+        runs.len()
+    );
+    Ok(())
+}
+
+/// A baseline no group has: an error if the user named it, else a note on stderr.
+fn check_baseline(groups: &[Group], baseline: &str, explicit: bool, dir: &Path) -> Result<()> {
+    if groups.iter().any(|g| g.reg == baseline) {
+        return Ok(());
+    }
+    let mut regs: Vec<&str> = groups.iter().map(|g| g.reg.as_str()).collect();
+    regs.sort();
+    regs.dedup();
+    let regs = regs.join(", ");
+    if explicit {
+        bail!(
+            "--baseline {baseline}: no run under {} has reg = \"{baseline}\"; the regularizers present: {regs}",
+            dir.display()
+        );
+    }
+    eprintln!(
+        "no comparisons: no {baseline} runs (the default --baseline) under {}; pass --baseline with one of: {regs}",
+        dir.display()
+    );
+    Ok(())
+}
+
+/// One panel per env: each group's mean curve over seeds with its `band`.
+fn curve_panels(groups: &[Group], smooth: usize, curve: Curve, band: Band) -> Vec<Panel> {
     let mut envs: Vec<&str> = groups.iter().map(|g| g.env.as_str()).collect();
     envs.dedup();
-    let panels: Vec<Panel> = envs
-        .iter()
+    envs.iter()
         .map(|env| Panel {
-            title: format!("{env} (mean +- std over seeds)"),
+            title: format!("{env} (mean over seeds; {})", band.describe()),
             x_label: "env steps".into(),
             y_label: curve.label().into(),
             x_log: false,
@@ -64,48 +169,26 @@ pub fn plot(
                 .iter()
                 .filter(|g| g.env == *env)
                 .map(|g| {
-                    let curve = g.curve(smooth);
+                    let points = g.curve(smooth);
                     Series {
                         name: format!("{} lambda={} ({})", g.reg, g.lambda, seeds(g.runs.len())),
-                        points: curve.iter().map(|&(s, m, _)| (s, m)).collect(),
+                        points: points
+                            .iter()
+                            .map(|(s, v)| (*s, crate::stats::mean(v)))
+                            .collect(),
                         dashed: false,
-                        band: curve.iter().map(|&(s, m, d)| (s, m - d, m + d)).collect(),
+                        band: points
+                            .iter()
+                            .map(|(s, v)| {
+                                let (lo, hi) = band.at(v);
+                                (*s, lo, hi)
+                            })
+                            .collect(),
                     }
                 })
                 .collect(),
         })
-        .collect();
-    let title = format!("learning curves ({})", runs_dir.display());
-    let suffix = curve.file_suffix();
-    let mut wrote = Vec::new();
-    for ext in ["png", "svg"] {
-        let name = format!("curves{suffix}.{ext}");
-        draw(&out.join(&name), &title, &panels, 2)?;
-        wrote.push(name);
-    }
-    if let Some(panels) = lambda::panels(&groups, curve.label()) {
-        let title = format!("lambda sensitivity ({})", runs_dir.display());
-        for ext in ["png", "svg"] {
-            let name = format!("lambda{suffix}.{ext}");
-            draw(&out.join(&name), &title, &panels, 2)?;
-            wrote.push(name);
-        }
-    }
-    let table = format!(
-        "{}\n{}",
-        table(&groups, curve.label()),
-        lambda::best_table(&groups)
-    );
-    let summary = format!("summary{suffix}.md");
-    std::fs::write(out.join(&summary), &table)?;
-    print!("{table}");
-    eprintln!(
-        "wrote {}/{} and {summary} ({} runs)",
-        out.display(),
-        wrote.join(", "),
-        runs.len()
-    );
-    Ok(())
+        .collect()
 }
 
 /// "1 seed", "2 seeds".
@@ -116,78 +199,9 @@ fn seeds(n: usize) -> String {
     }
 }
 
-/// `mean +- std` of `xs` (`-` for none).
-fn pm(xs: &[f64], digits: usize) -> String {
-    if xs.is_empty() {
-        return "-".into();
-    }
-    let (m, s) = mean_std(xs);
-    format!("{m:.digits$} ± {s:.digits$}")
-}
-
-/// Decimals for a return of this size: 1 from 10 up, 2 from 1, 3 below (MinAtar's returns
-/// are fractions of a point early in training).
-fn return_digits(x: f64) -> usize {
-    match x.abs() {
-        a if a >= 10.0 => 1,
-        a if a >= 1.0 => 2,
-        _ => 3,
-    }
-}
-
-/// [`pm`] of returns, with [`return_digits`] of the mean.
-fn pm_return(xs: &[f64]) -> String {
-    let digits = if xs.is_empty() {
-        1
-    } else {
-        return_digits(mean_std(xs).0)
-    };
-    pm(xs, digits)
-}
-
-/// The markdown table, one row per (env, reg, lambda); `label` names the curve's values. The
-/// final return of a run that diverged is its last evaluation before the loss went non-finite
-/// (`steps` shows how far the shortest run got; the last column says which diverged).
-fn table(groups: &[Group], label: &str) -> String {
-    let mut t = format!(
-        "| env | regularizer | lambda | seeds | steps | final {label} | mean {label} over training (area under the curve / steps) | steps/s | diverged (non-finite loss) |\n|---|---|---|---|---|---|---|---|---|\n",
-    );
-    for g in groups {
-        let steps = g
-            .runs
-            .iter()
-            .filter_map(|r| r.eval.last().map(|e| e.0))
-            .min()
-            .unwrap_or(0);
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            g.env,
-            g.reg,
-            g.lambda,
-            g.runs.len(),
-            steps,
-            pm_return(&g.finals()),
-            pm_return(&g.mean_over_training()),
-            pm(&g.sps(), 0),
-            g.diverged_label()
-        );
-    }
-    t
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn small_returns_get_more_decimals() {
-        assert_eq!(pm_return(&[150.0, 250.0]), "200.0 ± 50.0");
-        assert_eq!(pm_return(&[-12.0, -8.0]), "-10.0 ± 2.0");
-        assert_eq!(pm_return(&[2.0, 3.0]), "2.50 ± 0.50");
-        assert_eq!(pm_return(&[0.372]), "0.372 ± 0.000");
-        assert_eq!(pm_return(&[]), "-");
-    }
 
     #[test]
     fn legend_counts_seeds_in_english() {

@@ -1,9 +1,23 @@
 //! Finding finished (or running) training runs under a directory and reading their logs:
 //! `config.json`, `eval.csv` (or the `rollout/ep_return` rows of `metrics.csv`) and the
 //! `perf/sps` rows of `metrics.csv`.
+//!
+//! A run directory need not come from rac: a script that writes another library's run (a
+//! Stable-Baselines3 SAC, say, as `"reg": "sb3-sac"`) in this format is read the same way, and
+//! compared with rac's runs at the same env and lambda. What the reader needs:
+//!
+//! - `config.json`: an object with `env` (string), `reg` (string), `lambda` (a number, or
+//!   `"auto"`; a number written as a string is read as that number) and `seed` (an integer),
+//!   e.g. `{"env": "Hopper", "reg": "sb3-sac", "lambda": 0.1, "seed": 0}`. Optional:
+//!   `eval_every` (default 5000; only `--curve train` uses it). Every other key is ignored.
+//! - `eval.csv`: a header line, then `step,mean_return[,...]` rows in increasing step order.
+//! - Optional: `metrics.csv` (`step,tag,value` rows: `perf/sps` gives steps/s,
+//!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
+//!   on a non-finite loss). Without them steps/s is `-` and the run counts as not diverged.
 
-use crate::train::{read_finished, Reason, RunConfig};
+use crate::train::{read_finished, Reason};
 use anyhow::{Context, Result};
+use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// Which learning curve is read from a run.
@@ -34,9 +48,41 @@ impl Curve {
     }
 }
 
+/// What a report reads of a run's `config.json` (see the module doc); unknown keys ignored.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct RunInfo {
+    pub env: String,
+    pub reg: String,
+    /// A number, `"auto"`, or a number as a string.
+    pub lambda: serde_json::Value,
+    pub seed: u64,
+    /// Env steps per window of the `--curve train` curve.
+    #[serde(default = "default_eval_every")]
+    pub eval_every: usize,
+}
+
+fn default_eval_every() -> usize {
+    5000
+}
+
+impl RunInfo {
+    /// Reads `DIR/config.json`.
+    pub fn from_run_dir(dir: &Path) -> Result<Self> {
+        let path = dir.join("config.json");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        serde_json::from_str(&text).with_context(|| {
+            format!(
+                "{} is not a run config (want at least {{\"env\": \"Hopper\", \"reg\": \"shannon\", \"lambda\": 0.1, \"seed\": 0}})",
+                path.display()
+            )
+        })
+    }
+}
+
 /// One run: its config and its learning curve.
 pub struct Run {
-    pub config: RunConfig,
+    pub config: RunInfo,
     /// `(step, mean_return)`: the rows of `eval.csv`, or the training returns by window.
     pub eval: Vec<(usize, f64)>,
     /// The last `perf/sps` of `metrics.csv` (the loop's steps/s), if logged.
@@ -46,12 +92,25 @@ pub struct Run {
 }
 
 impl Run {
-    /// The lambda as written in the config (`0.1`, `auto`).
+    /// The lambda as the shortest decimal that reads back as the same f64 (`0.1`, `1` for
+    /// `1.0`, so that a run written by another program with `"lambda": 1.0` or `"1"` groups
+    /// with rac's `1`), `auto` for `"auto"`, or any other string as written.
     pub fn lambda_label(&self) -> String {
-        match self.config.lambda.fixed() {
-            Ok(Some(v)) => format!("{v}"),
-            _ => "auto".into(),
-        }
+        lambda_label(&self.config.lambda)
+    }
+}
+
+/// See [`Run::lambda_label`].
+fn lambda_label(lambda: &serde_json::Value) -> String {
+    let number = match lambda {
+        serde_json::Value::Number(n) => n.as_f64(),
+        serde_json::Value::String(s) => s.trim().parse::<f64>().ok(),
+        _ => None,
+    };
+    match (number, lambda) {
+        (Some(v), _) => format!("{v}"),
+        (None, serde_json::Value::String(s)) => s.trim().to_string(),
+        (None, other) => other.to_string(),
     }
 }
 
@@ -80,7 +139,7 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
 }
 
 fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
-    let config = RunConfig::from_run_dir(dir)?;
+    let config = RunInfo::from_run_dir(dir)?;
     let metrics_path = dir.join("metrics.csv");
     let metrics = std::fs::read_to_string(&metrics_path).ok();
     let eval = match (curve, &metrics) {
@@ -160,6 +219,44 @@ fn read_train(text: &str, path: &Path, window: usize) -> Result<Vec<(usize, f64)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_of_another_program_needs_env_reg_lambda_and_seed_only() {
+        let dir = crate::scratch::Scratch::new("report-runs-sb3");
+        std::fs::write(
+            dir.join("config.json"),
+            r#"{"env": "Hopper", "reg": "sb3-sac", "lambda": 0.1, "seed": 3,
+                "algo": "stable_baselines3.SAC", "ent_coef": 0.1, "device": "cuda"}"#,
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("eval.csv"),
+            "step,mean_return\n5000,12.5\n10000,30\n",
+        )
+        .unwrap();
+        let run = read_run(&dir, Curve::Eval).unwrap();
+        assert_eq!((run.config.env.as_str(), run.config.seed), ("Hopper", 3));
+        assert_eq!(run.lambda_label(), "0.1");
+        assert_eq!(run.eval, vec![(5000, 12.5), (10000, 30.0)]);
+        assert_eq!((run.sps, run.diverged_after), (None, None));
+        // A key the reader needs is named in the error.
+        std::fs::write(
+            dir.join("config.json"),
+            r#"{"env": "Hopper", "reg": "x", "seed": 0}"#,
+        )
+        .unwrap();
+        let err = format!("{:#}", read_run(&dir, Curve::Eval).err().unwrap());
+        assert!(err.contains("missing field `lambda`"), "{err}");
+    }
+
+    #[test]
+    fn lambda_labels_agree_across_writers() {
+        let label = |text: &str| lambda_label(&serde_json::from_str(text).unwrap());
+        assert_eq!([label("0.1"), label("\"0.1\""), label("0.10")], ["0.1"; 3]);
+        assert_eq!([label("1.0"), label("1"), label("\"1\"")], ["1"; 3]);
+        assert_eq!([label("0.01"), label("1e-2")], ["0.01"; 2]);
+        assert_eq!(label("\"auto\""), "auto");
+    }
 
     #[test]
     fn training_returns_are_averaged_per_window_ending_at_its_last_step() {

@@ -231,4 +231,22 @@ mod tests {
             None
         );
     }
+
+    #[test]
+    fn a_saved_config_without_density_extension_reads_as_raw() {
+        let dir = crate::scratch::Scratch::new("config_density");
+        let mut saved = serde_json::to_value(RunConfig {
+            env: "Hopper".into(),
+            ..RunConfig::default()
+        })
+        .unwrap();
+        assert_eq!(saved["density_extension"], "tangent", "new runs record it");
+        std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
+        let now = RunConfig::from_run_dir(&dir).unwrap();
+        assert_eq!(now.density_extension, rac_core::DensityExtension::Tangent);
+        saved.as_object_mut().unwrap().remove("density_extension");
+        std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
+        let old = RunConfig::from_run_dir(&dir).unwrap();
+        assert_eq!(old.density_extension, rac_core::DensityExtension::Raw);
+    }
 }
