@@ -16,13 +16,7 @@ cd "$(dirname "$0")/.."
 STEPS=${STEPS:-3000}
 WARMUP=${WARMUP:-5000}
 ROUNDS=${ROUNDS:-2}
-VENV=.venv-sb3
-if ! "$VENV/bin/python" -c "import stable_baselines3, torch, gymnasium, imageio, packaging" 2>/dev/null; then
-  echo "compare_sb3: installing stable-baselines3 and torch into $VENV (large download)"
-  python3 -m venv "$VENV"
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check \
-    stable-baselines3==2.9.2 torch==2.15.0 "gymnasium[mujoco]==1.4.0" mujoco==3.17.0
-fi
+source benches/sb3_venv.sh
 [ -f .mujoco/lib/libmujoco.so ] || bash scripts/setup.sh
 cargo build -p rac-train
 BIN=target/debug/rac-train

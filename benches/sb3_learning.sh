@@ -49,13 +49,7 @@ LEARNING_STARTS=${LEARNING_STARTS:-5000}
 JOBS=${JOBS:-2}
 OUT=${OUT:-results/sb3-hopper-100k}
 OVERWRITE=${OVERWRITE:-0}
-VENV=.venv-sb3
-if ! "$VENV/bin/python" -c "import stable_baselines3, torch, gymnasium, mujoco" 2>/dev/null; then
-  echo "sb3_learning: installing stable-baselines3 and torch into $VENV (large download)"
-  python3 -m venv "$VENV"
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check \
-    stable-baselines3==2.9.2 torch==2.15.0 "gymnasium[mujoco]==1.4.0" mujoco==3.17.0
-fi
+source benches/sb3_venv.sh
 
 run_seed() {
   local seed=$1 extra=()

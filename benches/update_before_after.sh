@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The update bench (benches/update.rs) of the working tree against an earlier commit, in one run:
+# both bench binaries are built first (the earlier one in a temporary git worktree that shares
+# this target directory, so burn is not rebuilt), then run alternately A B A B (ROUNDS rounds)
+# so that a slow period of the machine hits both alike. Prints each run's table of medians.
+#   bash benches/update_before_after.sh BASE_REV        # e.g. 04c406f; ROUNDS=2
+# Compare the rows of the same regularizer; the spread table of each run gives its noise.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BASE=${1:?usage: update_before_after.sh BASE_REV}
+ROUNDS=${ROUNDS:-2}
+root=$(pwd)
+work=$(mktemp -d)
+trap 'git -C "$root" worktree remove --force "$work/base" >/dev/null 2>&1 || true; rm -rf "$work"' EXIT
+git worktree add --detach "$work/base" "$BASE" >/dev/null
+build() { # prints the bench executable built in $1
+  (cd "$1" && CARGO_TARGET_DIR="$root/target" MUJOCO_DYNAMIC_LINK_DIR="$root/.mujoco/lib" \
+    cargo bench -p rac-agent --bench update --profile dev --no-run --message-format json 2>/dev/null) |
+    python3 -c 'import json,sys
+for l in sys.stdin:
+    m = json.loads(l)
+    if m.get("reason") == "compiler-artifact" and m.get("executable") and m["target"]["name"] == "update":
+        print(m["executable"])' | tail -n 1
+}
+before=$(build "$work/base")
+after=$(build "$root")
+[ -n "$before" ] && [ -n "$after" ] || { echo "update_before_after: a build failed" >&2; exit 2; }
+cp "$before" "$work/update-before"
+cp "$after" "$work/update-after"
+for r in $(seq 1 "$ROUNDS"); do
+  for side in before after; do
+    echo "### round $r: $side ($([ $side = before ] && echo "$BASE" || echo "working tree"))"
+    "$work/update-$side" 2>/dev/null
+  done
+done
