@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Peak memory of a Hopper-v5 run with a full-size replay buffer (1e6 transitions), against issue
-# 6's bound: peak RSS <= 1.2 x the buffer's raw bytes + 300 MB. The buffer's storage is written
+# Peak memory of a Hopper-v5 run with a full-size replay buffer (1e6 transitions), against the
+# bound peak RSS <= 1.2 x the buffer's raw bytes + 300 MB. The buffer's storage is written
 # when it is allocated (all resident from step 0), so a short run shows the peak of a long one:
 # 1000 random steps, learning until the first evaluation at step 3000 (2000 updates), then
 # --stop-return ends the run (a checkpoint is written, as at the end of every run).

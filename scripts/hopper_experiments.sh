@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 4's Hopper-v5 experiments (the paper's MuJoCo runs at this machine's scale):
+# The Hopper-v5 experiments (the paper's MuJoCo runs at this machine's scale):
 # shannon lambda 0.2 (= SAC, alpha 0.2), tsallis 0.1 and exp 0.1, seeds 0 and 1, 100k steps each,
 # JOBS runs at a time (default 1: a run already uses both cores of a 2-core machine). Each run
 # goes to $OUT/<reg>-l<lambda>-s<seed>/; finished runs are skipped, a killed one resumes from its

@@ -9,95 +9,14 @@ use crate::critic::TwinQ;
 use crate::losses::{actor_loss, critic_target};
 use crate::rac::{ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
+use crate::update::scalar;
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
-use rac_core::{DensityExtension, DensityPhi, SharedRegularizer};
-use serde::{Deserialize, Serialize};
+use rac_core::{DensityPhi, SharedRegularizer};
 
+pub use crate::config::RacConfig;
 pub use crate::rac::NonFinite;
-
-/// Hyperparameters of the learner (SAC's published defaults).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RacConfig {
-    /// Discount `gamma`.
-    pub gamma: f64,
-    /// Polyak coefficient `tau` of the target critics.
-    pub tau: f64,
-    /// Adam learning rate of actor and critics.
-    pub lr: f64,
-    /// Hidden sizes of actor and critics.
-    pub hidden: Vec<usize>,
-    /// Adam's epsilon (PyTorch's and SAC's 1e-8; the paper's Atari runs use 1.5e-3).
-    pub adam_eps: f64,
-    /// Update the target critics every this many updates (1 = Polyak every step, SAC; the
-    /// paper's Atari runs copy them, `tau = 1`, every 10000 steps).
-    pub target_update_interval: u64,
-    /// How `phi` is evaluated on densities above 1 (continuous actions only; see
-    /// `rac_core::regularizer::density`): the tangent extension (default) or the paper's
-    /// functions as they are.
-    #[serde(default)]
-    pub density_extension: DensityExtension,
-}
-
-impl Default for RacConfig {
-    fn default() -> Self {
-        RacConfig {
-            gamma: 0.99,
-            tau: 0.005,
-            lr: 3e-4,
-            hidden: vec![256, 256],
-            adam_eps: 1e-8,
-            target_update_interval: 1,
-            density_extension: DensityExtension::Tangent,
-        }
-    }
-}
-
-/// Counts updates and says when the target critics are due (every `interval` updates).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct UpdateCounter {
-    /// Updates done so far.
-    pub done: u64,
-}
-
-impl UpdateCounter {
-    /// Counts one update; true if the target update is due after it.
-    pub fn tick(&mut self, interval: u64) -> bool {
-        self.done += 1;
-        self.done.is_multiple_of(interval.max(1))
-    }
-}
-
-/// A minibatch on the learner's (autodiff) device. `terminated` is 1 for a terminal transition
-/// (no bootstrap) and 0 otherwise, including time-limit truncations.
-#[derive(Debug, Clone)]
-pub struct Batch {
-    pub obs: Tensor<2>,
-    pub action: Tensor<2>,
-    pub reward: Tensor<1>,
-    pub next_obs: Tensor<2>,
-    pub terminated: Tensor<1>,
-}
-
-/// What one update measured.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct UpdateMetrics {
-    pub critic_loss: f64,
-    pub actor_loss: f64,
-    pub q_mean: f64,
-    pub lambda: f64,
-}
-
-/// The first value of a tensor as `f64` (NaN if it cannot be read).
-pub(crate) fn scalar(t: Tensor<1>) -> f64 {
-    t.into_data()
-        .convert::<f64>()
-        .try_to_vec::<f64>()
-        .ok()
-        .and_then(|v| v.first().copied())
-        .unwrap_or(f64::NAN)
-}
+pub use crate::update::{Batch, UpdateCounter, UpdateMetrics};
 
 /// The continuous-action RAC learner.
 pub type ContinuousRac = Rac<TanhGaussianActor, TwinQ>;

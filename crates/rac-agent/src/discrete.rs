@@ -2,10 +2,12 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::continuous::{scalar, NonFinite, RacConfig, UpdateMetrics};
+use crate::config::RacConfig;
 use crate::encoder::Network;
+use crate::rac::NonFinite;
 use crate::rac::{ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
+use crate::update::{scalar, UpdateMetrics};
 use burn::module::Module;
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Int, Tensor};

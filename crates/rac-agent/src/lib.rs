@@ -11,11 +11,15 @@
 //! - [`rac`]: what both learners share (state, the order of an update), [`threads`]: its two
 //!   halves side by side.
 //! - [`continuous`] and [`discrete`]: the learners (Algorithm 1), [`temperature`]: lambda,
-//!   fixed or learned, [`checkpoint`]: saving and loading their state.
+//!   fixed or learned, [`checkpoint`]: saving and loading their state; [`config`] and [`update`]:
+//!   the hyperparameters, the minibatch and the metrics both share.
+
+#![warn(missing_docs)]
 
 pub mod actor;
 pub mod adam;
 pub mod checkpoint;
+pub mod config;
 pub mod continuous;
 pub mod critic;
 pub mod discrete;
@@ -27,3 +31,4 @@ pub mod polyak;
 pub mod rac;
 pub mod temperature;
 pub mod threads;
+pub mod update;

@@ -12,11 +12,12 @@
 //! On a non-finite loss nothing is changed and the error names the loss.
 
 use crate::adam::{AdamConstants, FusedAdam};
-use crate::continuous::{scalar, RacConfig, UpdateCounter, UpdateMetrics};
+use crate::config::RacConfig;
 use crate::losses::critic_loss;
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
 use crate::threads::side_by_side;
+use crate::update::{scalar, UpdateCounter, UpdateMetrics};
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};

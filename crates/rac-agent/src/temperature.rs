@@ -14,7 +14,7 @@
 //! of Theorem 4), which is `kappa * log|A|` for shannon.
 
 use crate::adam::{AdamConstants, FusedAdam};
-use crate::continuous::scalar;
+use crate::update::scalar;
 use burn::module::{Module, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};

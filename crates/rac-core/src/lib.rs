@@ -11,6 +11,8 @@
 //! - [`tabular`]: tabular regularized MDPs, exact policy evaluation, regularized value iteration
 //!   and regularized policy iteration (Appendix F).
 
+#![warn(missing_docs)]
+
 pub mod greedy;
 pub mod regularizer;
 pub mod tabular;

@@ -136,10 +136,10 @@ fn theorem5_performance_error_on_random_mdp() {
     }
 }
 
-/// Lemma 3 (policy improvement): `V^{pi_{k+1}}_lambda >= V^{pi_k}_lambda` for every state along
+/// Lemma 7 (policy improvement, Appendix G): `V^{pi_{k+1}}_lambda >= V^{pi_k}_lambda` for every state along
 /// the RPI iterates (tolerance 1e-9), on both environments.
 #[test]
-fn lemma3_rpi_improves_monotonically() {
+fn lemma7_rpi_improves_monotonically() {
     let envs = [
         random_mdp(RandomMdpConfig::default(), 0),
         gridworld(5, 0.99),

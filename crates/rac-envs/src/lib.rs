@@ -12,6 +12,8 @@
 //!   (`BreakoutNoFrameskip-v4`, `ALE/Breakout-v5`) and as the DQN stack (`Breakout`).
 //! - [`wrappers`], [`vec_env`], and [`checker`] (Gymnasium's env checker).
 
+#![warn(missing_docs)]
+
 pub mod atari;
 pub mod checker;
 pub mod classic;
@@ -20,10 +22,10 @@ pub mod minatar;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
 pub mod numpy;
-pub mod numpy_seed;
 pub mod registry;
 pub mod seeding;
 pub mod spaces;
+pub mod suggest;
 pub mod vec_env;
 pub mod wrappers;
 

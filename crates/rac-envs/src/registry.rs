@@ -2,9 +2,11 @@
 //! same env, wrapped in its `TimeLimit`; an unknown name is an error listing the known ones with
 //! the nearest match.
 
+pub use crate::atari::AtariVariant;
 use crate::classic::{CartPole, MountainCarContinuous, Pendulum};
 use crate::env::{Env, EnvError};
 use crate::minatar::{Asterix, Breakout, Freeway, MinAtar, Seaquest, SpaceInvaders};
+use crate::suggest::nearest;
 use crate::wrappers::TimeLimit;
 use std::sync::OnceLock;
 
@@ -28,18 +30,6 @@ pub enum EnvKind {
         rom: &'static str,
         variant: AtariVariant,
     },
-}
-
-/// How an Atari game is presented.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AtariVariant {
-    /// `<Game>NoFrameskip-v4`: ale-py's env, frame skip 1, no sticky actions, RGB frames.
-    NoFrameskipV4,
-    /// `ALE/<Game>-v5`: frame skip 4, sticky actions 0.25, RGB frames.
-    V5,
-    /// `<Game>` (id `<Game>-dqn`) and `<Game>-dqn-sticky`: the DQN training stack on
-    /// `<Game>NoFrameskip-v4` (see `atari::make_dqn`), optionally with sticky actions 0.25.
-    Dqn { sticky: bool },
 }
 
 /// The MinAtar games.
@@ -70,13 +60,23 @@ pub struct EnvSpec {
     pub needs_atari: bool,
 }
 
+impl EnvKind {
+    /// Whether envs of this kind run on MuJoCo.
+    pub const fn needs_mujoco(self) -> bool {
+        matches!(
+            self,
+            Self::Hopper | Self::Walker2d | Self::HalfCheetah | Self::Ant
+        )
+    }
+}
+
+/// A row of [`ENV_SPECS`]: an env with a time limit (`max_episode_steps = steps`).
 const fn spec(
     id: &'static str,
     name: &'static str,
     kind: EnvKind,
     steps: usize,
     threshold: Option<f64>,
-    mj: bool,
 ) -> EnvSpec {
     EnvSpec {
         id,
@@ -84,12 +84,13 @@ const fn spec(
         kind,
         max_episode_steps: Some(steps),
         reward_threshold: threshold,
-        needs_mujoco: mj,
+        needs_mujoco: kind.needs_mujoco(),
         needs_atari: false,
     }
 }
 
-/// A MinAtar game as the `minatar` package registers it: no time limit, no reward threshold.
+/// A row of [`ENV_SPECS`]: a MinAtar game as the `minatar` package registers it (no time limit,
+/// no reward threshold); `minimal`: the minimal action set (`-v1`).
 const fn minatar(
     id: &'static str,
     name: &'static str,
@@ -107,118 +108,31 @@ const fn minatar(
     }
 }
 
-/// Every registered environment. Where two versions share a short name, the later one is listed
-/// first, so that the short name finds it (`gym.make` resolves an unversioned id to the latest).
+/// Every registered environment but the Atari games (see [`specs`]), one row each with
+/// Gymnasium's `max_episode_steps` and `reward_threshold`. Where two versions share a short
+/// name, the later one is listed first, so that the short name finds it (`gym.make` resolves an
+/// unversioned id to the latest).
+#[rustfmt::skip]
 pub const ENV_SPECS: &[EnvSpec] = &[
-    spec(
-        "Hopper-v5",
-        "Hopper",
-        EnvKind::Hopper,
-        1000,
-        Some(3800.0),
-        true,
-    ),
-    spec(
-        "Walker2d-v5",
-        "Walker2d",
-        EnvKind::Walker2d,
-        1000,
-        None,
-        true,
-    ),
-    spec(
-        "HalfCheetah-v5",
-        "HalfCheetah",
-        EnvKind::HalfCheetah,
-        1000,
-        Some(4800.0),
-        true,
-    ),
-    spec("Ant-v5", "Ant", EnvKind::Ant, 1000, Some(6000.0), true),
-    spec(
-        "Pendulum-v1",
-        "Pendulum",
-        EnvKind::Pendulum,
-        200,
-        None,
-        false,
-    ),
-    spec(
-        "CartPole-v1",
-        "CartPole",
-        EnvKind::CartPole,
-        500,
-        Some(475.0),
-        false,
-    ),
-    spec(
-        "MountainCarContinuous-v0",
-        "MountainCarContinuous",
-        EnvKind::MountainCarContinuous,
-        999,
-        Some(90.0),
-        false,
-    ),
-    minatar(
-        "MinAtar/Breakout-v1",
-        "MinAtar/Breakout",
-        MinAtarGame::Breakout,
-        true,
-    ),
-    minatar(
-        "MinAtar/Breakout-v0",
-        "MinAtar/Breakout",
-        MinAtarGame::Breakout,
-        false,
-    ),
-    minatar(
-        "MinAtar/Asterix-v1",
-        "MinAtar/Asterix",
-        MinAtarGame::Asterix,
-        true,
-    ),
-    minatar(
-        "MinAtar/Asterix-v0",
-        "MinAtar/Asterix",
-        MinAtarGame::Asterix,
-        false,
-    ),
-    minatar(
-        "MinAtar/Freeway-v1",
-        "MinAtar/Freeway",
-        MinAtarGame::Freeway,
-        true,
-    ),
-    minatar(
-        "MinAtar/Freeway-v0",
-        "MinAtar/Freeway",
-        MinAtarGame::Freeway,
-        false,
-    ),
-    minatar(
-        "MinAtar/Seaquest-v1",
-        "MinAtar/Seaquest",
-        MinAtarGame::Seaquest,
-        true,
-    ),
-    minatar(
-        "MinAtar/Seaquest-v0",
-        "MinAtar/Seaquest",
-        MinAtarGame::Seaquest,
-        false,
-    ),
-    minatar(
-        "MinAtar/SpaceInvaders-v1",
-        "MinAtar/SpaceInvaders",
-        MinAtarGame::SpaceInvaders,
-        true,
-    ),
-    minatar(
-        "MinAtar/SpaceInvaders-v0",
-        "MinAtar/SpaceInvaders",
-        MinAtarGame::SpaceInvaders,
-        false,
-    ),
+    //   id                          short name                kind                            steps  threshold
+    spec("Hopper-v5",                "Hopper",                 EnvKind::Hopper,                1000, Some(3800.0)),
+    spec("Walker2d-v5",              "Walker2d",               EnvKind::Walker2d,              1000, None),
+    spec("HalfCheetah-v5",           "HalfCheetah",            EnvKind::HalfCheetah,           1000, Some(4800.0)),
+    spec("Ant-v5",                   "Ant",                    EnvKind::Ant,                   1000, Some(6000.0)),
+    spec("Pendulum-v1",              "Pendulum",               EnvKind::Pendulum,               200, None),
+    spec("CartPole-v1",              "CartPole",               EnvKind::CartPole,               500, Some(475.0)),
+    spec("MountainCarContinuous-v0", "MountainCarContinuous",  EnvKind::MountainCarContinuous,  999, Some(90.0)),
+    //      id                          short name                game                         minimal
+    minatar("MinAtar/Breakout-v1",      "MinAtar/Breakout",       MinAtarGame::Breakout,       true),
+    minatar("MinAtar/Breakout-v0",      "MinAtar/Breakout",       MinAtarGame::Breakout,       false),
+    minatar("MinAtar/Asterix-v1",       "MinAtar/Asterix",        MinAtarGame::Asterix,        true),
+    minatar("MinAtar/Asterix-v0",       "MinAtar/Asterix",        MinAtarGame::Asterix,        false),
+    minatar("MinAtar/Freeway-v1",       "MinAtar/Freeway",        MinAtarGame::Freeway,        true),
+    minatar("MinAtar/Freeway-v0",       "MinAtar/Freeway",        MinAtarGame::Freeway,        false),
+    minatar("MinAtar/Seaquest-v1",      "MinAtar/Seaquest",       MinAtarGame::Seaquest,       true),
+    minatar("MinAtar/Seaquest-v0",      "MinAtar/Seaquest",       MinAtarGame::Seaquest,       false),
+    minatar("MinAtar/SpaceInvaders-v1", "MinAtar/SpaceInvaders",  MinAtarGame::SpaceInvaders,  true),
+    minatar("MinAtar/SpaceInvaders-v0", "MinAtar/SpaceInvaders",  MinAtarGame::SpaceInvaders,  false),
 ];
 
 /// The Atari specs: for each game ALE 0.6 knows, `<Game>` (`<Game>-dqn`),
@@ -303,34 +217,6 @@ fn unknown(name: &str) -> EnvError {
         suggestion,
         known,
     }
-}
-
-/// The candidate closest to `name` in edit distance (case-insensitive), if any is close enough
-/// to be a plausible typo (distance at most a third of the longer name, and at least 3).
-pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let lower = name.to_ascii_lowercase();
-    candidates
-        .into_iter()
-        .map(|c| (levenshtein(&lower, &c.to_ascii_lowercase()), c))
-        .min_by_key(|&(d, _)| d)
-        .filter(|&(d, c)| d <= (c.len().max(name.len()) / 3).max(3))
-        .map(|(_, c)| c)
-}
-
-/// The edit distance (insertions, deletions, substitutions) between two strings.
-pub fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 /// The env without wrappers (Gymnasium's `env.unwrapped`): no time limit, steps go on after a
@@ -458,12 +344,5 @@ mod tests {
             msg.contains("cargo feature `atari`") && msg.contains("MontezumaRevenge"),
             "{msg}"
         );
-    }
-
-    #[test]
-    fn levenshtein_distances() {
-        assert_eq!(levenshtein("kitten", "sitting"), 3);
-        assert_eq!(levenshtein("", "abc"), 3);
-        assert_eq!(levenshtein("same", "same"), 0);
     }
 }

@@ -127,7 +127,7 @@ pub enum Command {
     /// Tabular regularized MDPs: the greedy step, exact solves and the paper's figures.
     Tabular {
         #[command(subcommand)]
-        command: TabularCommand,
+        command: crate::commands::tabular::TabularCommand,
     },
     /// Run a saved policy: prints {"mean_return", "std_return", "episodes"} of greedy episodes.
     Eval {
@@ -172,7 +172,7 @@ pub enum Command {
         #[arg(long)]
         json: bool,
         #[command(subcommand)]
-        command: Option<EnvsCommand>,
+        command: Option<crate::commands::envs::EnvsCommand>,
     },
 }
 
@@ -181,127 +181,6 @@ pub enum Command {
 pub enum Emit {
     /// A Slurm job-array script.
     Slurm,
-}
-
-#[derive(Debug, Subcommand)]
-pub enum EnvsCommand {
-    /// Uniform random policy: prints {"mean_return", "std_return", "mean_length", "std_length", "episodes"}.
-    Random {
-        /// Environment name, e.g. Hopper or Hopper-v5 (`rac-train envs` lists them).
-        #[arg(long)]
-        env: String,
-        #[arg(long, default_value_t = 10)]
-        episodes: usize,
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-    },
-    /// Replay a JSON list of actions on the unwrapped env; prints one JSON line per step
-    /// {"obs", "reward", "terminated", "truncated"}, continuing past terminations.
-    Rollout {
-        #[arg(long)]
-        env: String,
-        /// JSON list of actions: arrays of numbers (Box) or integers (Discrete).
-        #[arg(long)]
-        actions: PathBuf,
-        /// Start state: {"qpos": [...], "qvel": [...]} (MuJoCo) or {"state": [...]} (classic control).
-        #[arg(long)]
-        init_state: Option<PathBuf>,
-        /// Seed of the reset that precedes the replay.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-    },
-}
-
-#[derive(Debug, Subcommand)]
-pub enum TabularCommand {
-    /// One regularized greedy step (Theorem 1): prints {"policy": [...], "mu": x, "value": x}.
-    Greedy {
-        /// Regularizer spec, e.g. `tsallis`, `cos(theta=1.2)`, `0.5*tsallis + shannon`.
-        #[arg(long)]
-        reg: String,
-        /// Regularization coefficient lambda > 0.
-        #[arg(long, allow_negative_numbers = true)]
-        lambda: f64,
-        /// Action values, comma separated: `--q 1,0.9,0.5`.
-        #[arg(
-            long,
-            value_delimiter = ',',
-            allow_hyphen_values = true,
-            required = true
-        )]
-        q: Vec<f64>,
-    },
-    /// Solve a tabular regularized MDP exactly (RPI by default) and print or write JSON
-    /// {"policy", "v", "q", "iterations", "sparsity", "bellman_residual"}.
-    Solve(SolveArgs),
-    /// Reproduce Section 5.1 and Appendix H: CSVs, PNG plots and summary.json in DIR.
-    Figures(FiguresArgs),
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TabularEnv {
-    /// Appendix H.1's random MDP (S = --size or 50, A = 10).
-    RandomMdp,
-    /// The (2N-1)x(2N-1) gridworld, N = --size or 5.
-    Gridworld,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Method {
-    /// Regularized policy iteration (Appendix F).
-    Rpi,
-    /// Regularized value iteration.
-    Vi,
-}
-
-#[derive(Debug, clap::Args)]
-pub struct SolveArgs {
-    /// An MDP JSON file {"gamma": g, "transitions": [S][A][S'], "rewards": [S][A]}.
-    #[arg(long, conflicts_with = "env", required_unless_present = "env")]
-    pub mdp: Option<PathBuf>,
-    /// A built-in environment instead of --mdp.
-    #[arg(long, value_enum)]
-    pub env: Option<TabularEnv>,
-    /// Seed of the random MDP.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Gridworld N (grid of (2N-1)^2 states), or the random MDP's number of states.
-    #[arg(long)]
-    pub size: Option<usize>,
-    /// Discount of a built-in environment.
-    #[arg(long, default_value_t = 0.99)]
-    pub gamma: f64,
-    /// Regularizer spec.
-    #[arg(long)]
-    pub reg: String,
-    /// Regularization coefficient lambda > 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub lambda: f64,
-    /// Solver.
-    #[arg(long, value_enum, default_value_t = Method::Rpi)]
-    pub method: Method,
-    /// Write the JSON here instead of printing it.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-}
-
-#[derive(Debug, clap::Args)]
-pub struct FiguresArgs {
-    /// Output directory (created).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Number of log-spaced lambdas in [1e-3, 1e2] (at least 40).
-    #[arg(long, default_value_t = 41)]
-    pub lambdas: usize,
-    /// Gridworld N.
-    #[arg(long, default_value_t = 5)]
-    pub size: usize,
-    /// Seed of the random MDP.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Lambda of the RPI convergence panel.
-    #[arg(long, default_value_t = 0.1)]
-    pub convergence_lambda: f64,
 }
 
 /// Defaults, then the config file, then the flags.
@@ -366,11 +245,7 @@ pub fn run(cli: Cli) -> Result<()> {
         return crate::train::train(&resolve(cli.train)?, resume);
     };
     match command {
-        Command::Tabular { command } => match command {
-            TabularCommand::Greedy { reg, lambda, q } => crate::tabular::greedy(&reg, lambda, &q),
-            TabularCommand::Solve(args) => crate::tabular::solve(&args),
-            TabularCommand::Figures(args) => crate::tabular::figures::run(&args),
-        },
+        Command::Tabular { command } => crate::commands::tabular::run(command),
         Command::Eval {
             checkpoint,
             episodes,
@@ -406,19 +281,6 @@ pub fn run(cli: Cli) -> Result<()> {
                 crate::sweep::run_local(&sweep, jobs)
             }
         }
-        Command::Envs { json, command } => match command {
-            None => crate::envs::list(json),
-            Some(EnvsCommand::Random {
-                env,
-                episodes,
-                seed,
-            }) => crate::envs::random_baseline(&env, episodes, seed),
-            Some(EnvsCommand::Rollout {
-                env,
-                actions,
-                init_state,
-                seed,
-            }) => crate::envs::rollout(&env, &actions, init_state.as_deref(), seed),
-        },
+        Command::Envs { json, command } => crate::commands::envs::run(json, command),
     }
 }

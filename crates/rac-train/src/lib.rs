@@ -6,13 +6,15 @@
 //! see [`train`]), `rac-train eval --checkpoint DIR`, `rac-train sweep --config FILE` and `rac-train plot
 //! RUNS_DIR`.
 
+#![warn(missing_docs)]
+
 pub mod chart;
 pub mod cli;
-pub mod envs;
+pub mod commands;
 pub mod report;
 #[cfg(test)]
 mod scratch;
+pub mod spec;
 pub mod stats;
 pub mod sweep;
-pub mod tabular;
 pub mod train;

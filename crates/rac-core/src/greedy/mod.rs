@@ -9,7 +9,7 @@
 //!
 //! with `mu` the unique root of `sum_a pi(a) = 1` (Lemma 1), and the maximum is the smoothed
 //! max `T_lambda = sum_a pi(a) (q_a + lambda phi(pi(a))) = sum_a pi(a) q_a + lambda sum_a f(pi(a))`
-//! (eq. (8)). The KKT conditions (Appendix A, eq. (14)): `q_a + lambda f'(pi(a)) = mu` on the
+//! (eq. (7)). The KKT conditions (Appendix B, eq. (14)): `q_a + lambda f'(pi(a)) = mu` on the
 //! support, `q_a <= mu - lambda f'(0)` off it.
 
 mod closed_form;

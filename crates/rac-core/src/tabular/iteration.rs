@@ -47,7 +47,7 @@ pub struct TabularSolution {
 /// Regularized policy iteration (Appendix F): from the uniform policy, alternate exact
 /// evaluation of `Q^pi_lambda` (eq. (16)-(17), by [`evaluate_policy`]) and the improvement
 /// `pi_new(.|s) = argmax_pi E_{a~pi}[Q^{pi_old}_lambda(s, a) + lambda phi(pi(a|s))]` (eq. (18),
-/// the greedy step of Theorem 1). Lemma 3: `Q^{pi_k}_lambda` increases monotonically; Theorem 6:
+/// the greedy step of Theorem 1). Lemma 7 (Appendix G): `Q^{pi_k}_lambda` increases monotonically; Theorem 6:
 /// the iterates converge to `pi*_lambda`.
 pub fn regularized_policy_iteration(
     mdp: &TabularMdp,

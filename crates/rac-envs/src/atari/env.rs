@@ -10,7 +10,7 @@
 use super::ale::{Ale, RAM_SIZE};
 use super::roms::{game_name, rom_id, rom_path};
 use crate::env::{discrete_action, Action, Env, EnvError, Info, Obs, Step};
-use crate::numpy_seed::generate_state;
+use crate::numpy::seed_sequence::generate_state;
 use crate::seeding::Seeder;
 use crate::spaces::{BoxSpace, DType, Space};
 use rand::Rng;

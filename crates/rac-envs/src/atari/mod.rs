@@ -34,10 +34,19 @@ pub use preprocessing::{AtariPreprocessing, Preprocessing};
 pub use resize::AreaResize;
 
 #[cfg(feature = "atari")]
-use crate::{
-    env::{Env, EnvError},
-    registry::AtariVariant,
-};
+use crate::env::{Env, EnvError};
+
+/// How an Atari game is presented.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AtariVariant {
+    /// `<Game>NoFrameskip-v4`: ale-py's env, frame skip 1, no sticky actions, RGB frames.
+    NoFrameskipV4,
+    /// `ALE/<Game>-v5`: frame skip 4, sticky actions 0.25, RGB frames.
+    V5,
+    /// `<Game>` (id `<Game>-dqn`) and `<Game>-dqn-sticky`: the DQN training stack on
+    /// `<Game>NoFrameskip-v4` (see `atari::make_dqn`), optionally with sticky actions 0.25.
+    Dqn { sticky: bool },
+}
 
 /// Frames stacked by the DQN stack.
 pub const FRAME_STACK: usize = 4;

@@ -6,7 +6,7 @@
 //! does not know, so a game is checked against [`ALE_06_GAMES`] before it is loaded.
 
 use crate::env::EnvError;
-use crate::registry::nearest;
+use crate::suggest::nearest;
 use std::path::PathBuf;
 
 /// Overrides the folder holding the `<game>.bin` ROM files.

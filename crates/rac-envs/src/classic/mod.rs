@@ -41,7 +41,6 @@ macro_rules! id_and_spaces {
 
 mod cartpole;
 mod mountain_car;
-mod nep50;
 mod pendulum;
 
 pub use cartpole::CartPole;

@@ -1,10 +1,10 @@
 //! `MountainCarContinuous-v0` (gymnasium/envs/classic_control/continuous_mountain_car.py).
 
-use super::nep50::{Kind, Scalar};
 use super::{py_square, to_f32};
 use crate::env::{
     classic_state, continuous_action, Action, Env, EnvError, EnvState, Info, Obs, Step,
 };
+use crate::numpy::nep50::{Kind, Scalar};
 use crate::seeding::Seeder;
 use crate::spaces::{BoxSpace, DType, Space};
 use rand::Rng;

@@ -4,7 +4,7 @@
 //! One engine ([`MujocoEnv`]) drives every task; a [`Task`] holds the per-env facts read from
 //! Gymnasium's `hopper_v5.py`, `walker2d_v5.py`, `half_cheetah_v5.py` and `ant_v5.py`:
 //! model file, frame skip, observation layout, reward weights, health check, reset noise.
-//! `tests/differential_mujoco.rs` checks every step against Gymnasium (bitwise in practice).
+//! `crates/rac-envs/tests/differential.rs` checks every step against Gymnasium (bitwise in practice).
 
 mod assets;
 mod engine;

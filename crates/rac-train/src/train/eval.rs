@@ -4,8 +4,8 @@ use super::checkpoint;
 use super::config::RunConfig;
 use super::env::make_env;
 use super::learner::{Learner, Mode};
+use crate::spec::parse_regularizer;
 use crate::stats::mean_std;
-use crate::tabular::parse_regularizer;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
 use rac_agent::temperature::LambdaSetting;
@@ -40,7 +40,7 @@ pub fn evaluate(
         for _ in 0..EVAL_MAX_STEPS {
             let step = env.step(&learner.act(&obs, Mode::Greedy, dev, rng))?;
             ret += step.reward;
-            if super::run::stop_requested() {
+            if super::stop::stop_requested() {
                 break;
             }
             if step.done() {

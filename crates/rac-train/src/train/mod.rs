@@ -29,6 +29,8 @@ mod logger;
 use logger::Logger;
 mod progress;
 mod run;
+mod session;
+mod stop;
 
 pub use config::{LambdaArg, RunConfig};
 pub use device::DeviceArg;

@@ -26,8 +26,8 @@ use rac_core::tabular::{
 use rayon::prelude::*;
 use serde_json::json;
 
+use super::FiguresArgs;
 use crate::chart::{draw, Panel, Series};
-use crate::cli::FiguresArgs;
 
 /// One environment of the figures, with the states whose policy is plotted.
 struct FigureEnv {
@@ -47,7 +47,7 @@ pub fn run(args: &FiguresArgs) -> Result<()> {
     if args.lambdas < 40 {
         bail!("--lambdas must be at least 40 (got {})", args.lambdas);
     }
-    super::check_lambda(args.convergence_lambda)?;
+    crate::spec::check_lambda(args.convergence_lambda)?;
     let started = Instant::now();
     let out = &args.out;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;

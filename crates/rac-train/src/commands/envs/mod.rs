@@ -1,7 +1,10 @@
 //! `rac-train envs`: list the environments, measure the random-policy baseline, replay actions.
 
+mod args;
 mod random;
 mod rollout;
+
+pub use args::EnvsCommand;
 
 pub use random::random_baseline;
 pub use rollout::rollout;
@@ -96,4 +99,22 @@ fn dqn_observation_space() -> Space {
         &[side, side, rac_envs::atari::FRAME_STACK],
         DType::Uint8,
     ))
+}
+
+/// Runs `rac-train envs [COMMAND]` (`None`: the list).
+pub fn run(json: bool, command: Option<EnvsCommand>) -> Result<()> {
+    match command {
+        None => list(json),
+        Some(EnvsCommand::Random {
+            env,
+            episodes,
+            seed,
+        }) => random_baseline(&env, episodes, seed),
+        Some(EnvsCommand::Rollout {
+            env,
+            actions,
+            init_state,
+            seed,
+        }) => rollout(&env, &actions, init_state.as_deref(), seed),
+    }
 }

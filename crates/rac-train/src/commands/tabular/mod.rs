@@ -1,41 +1,20 @@
 //! `rac-train tabular ...`: the greedy step, exact solves, and the paper's figures.
 
+mod args;
 pub mod figures;
+
+pub use args::{FiguresArgs, Method, SolveArgs, TabularCommand, TabularEnv};
 
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use rac_core::regularizer::{parse_spec, RegularizerExt, SharedRegularizer};
 use rac_core::tabular::{
     gridworld, random_mdp, regularized_policy_iteration, regularized_value_iteration,
     RandomMdpConfig, RpiOptions, TabularMdp, TabularSolution,
 };
 use serde_json::json;
 
-use crate::cli::{Method, SolveArgs, TabularEnv};
-
-/// Parses a spec and checks Assumptions 1 and 2, with errors that say how to fix the input.
-pub fn parse_regularizer(spec: &str) -> Result<SharedRegularizer> {
-    let reg = parse_spec(spec).map_err(|e| {
-        anyhow::anyhow!(
-            "--reg {spec:?}: {e}\n  examples: shannon, tsallis(k=0.5, q=2), cos(theta=1.2), \
-             0.5*tsallis + shannon, min(shannon, tsallis(k=2))"
-        )
-    })?;
-    reg.validate()?;
-    Ok(reg)
-}
-
-/// Rejects lambda <= 0 (or non-finite) with a clear message.
-pub fn check_lambda(lambda: f64) -> Result<()> {
-    if !(lambda > 0.0 && lambda.is_finite()) {
-        bail!(
-            "--lambda must be a finite number > 0, got {lambda} (lambda -> 0 is the unregularized \
-             MDP; try --lambda 0.1)"
-        );
-    }
-    Ok(())
-}
+use crate::spec::{check_lambda, parse_regularizer};
 
 pub fn greedy(spec: &str, lambda: f64, q: &[f64]) -> Result<()> {
     check_lambda(lambda)?;
@@ -121,4 +100,13 @@ pub fn solution_json(mdp: &TabularMdp, s: &TabularSolution) -> serde_json::Value
         "sparsity": s.sparsity,
         "bellman_residual": s.bellman_residual,
     })
+}
+
+/// Runs `rac-train tabular COMMAND`.
+pub fn run(command: TabularCommand) -> Result<()> {
+    match command {
+        TabularCommand::Greedy { reg, lambda, q } => greedy(&reg, lambda, &q),
+        TabularCommand::Solve(args) => solve(&args),
+        TabularCommand::Figures(args) => figures::run(&args),
+    }
 }

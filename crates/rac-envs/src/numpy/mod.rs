@@ -1,4 +1,9 @@
-//! NumPy's floating-point reductions, reproduced so that rewards match Gymnasium bit for bit.
+//! NumPy's numerics, reproduced so that rac's envs match Gymnasium's and ale-py's bit for bit:
+//! the floating-point reductions here (rewards), [`nep50`]'s scalar promotion (classic control)
+//! and [`seed_sequence`]'s `SeedSequence` (the ALE seed of an Atari reset).
+
+pub mod nep50;
+pub mod seed_sequence;
 
 /// `np.sum` of a contiguous float64 array: NumPy's pairwise summation (`pairwise_sum` in
 /// `loops_utils.h`): below 8 elements a plain loop, up to 128 eight interleaved accumulators

@@ -1,0 +1,50 @@
+//! What both learners' updates share: the minibatch, the update counter that schedules the target
+//! critics, and the metrics an update reports.
+
+use burn::tensor::Tensor;
+use serde::Serialize;
+
+/// Counts updates and says when the target critics are due (every `interval` updates).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UpdateCounter {
+    /// Updates done so far.
+    pub done: u64,
+}
+
+impl UpdateCounter {
+    /// Counts one update; true if the target update is due after it.
+    pub fn tick(&mut self, interval: u64) -> bool {
+        self.done += 1;
+        self.done.is_multiple_of(interval.max(1))
+    }
+}
+
+/// A minibatch on the learner's (autodiff) device. `terminated` is 1 for a terminal transition
+/// (no bootstrap) and 0 otherwise, including time-limit truncations.
+#[derive(Debug, Clone)]
+pub struct Batch {
+    pub obs: Tensor<2>,
+    pub action: Tensor<2>,
+    pub reward: Tensor<1>,
+    pub next_obs: Tensor<2>,
+    pub terminated: Tensor<1>,
+}
+
+/// What one update measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct UpdateMetrics {
+    pub critic_loss: f64,
+    pub actor_loss: f64,
+    pub q_mean: f64,
+    pub lambda: f64,
+}
+
+/// The first value of a tensor as `f64` (NaN if it cannot be read).
+pub(crate) fn scalar(t: Tensor<1>) -> f64 {
+    t.into_data()
+        .convert::<f64>()
+        .try_to_vec::<f64>()
+        .ok()
+        .and_then(|v| v.first().copied())
+        .unwrap_or(f64::NAN)
+}

@@ -1,0 +1,471 @@
+//! One training run as a value: what the loop reads and writes ([`Session`]), its named steps
+//! (collect, update, evaluate, checkpoint) and the one place a run ends ([`Session::finish`]).
+//!
+//! A step either goes on, ends the run ([`End`]: total steps, `stop_return`, Ctrl-C) or halts it
+//! ([`Halt`]: a divergence, which still ends with `finished.json` and the last good checkpoint,
+//! or an I/O error).
+
+use super::buffer::{ReplayBuffer, Transition};
+use super::checkpoint::{self, LoopState};
+use super::config::RunConfig;
+use super::csv::Csv;
+use super::diverged::{check_action, stop_diverged};
+use super::env::make_env;
+use super::eval::evaluate;
+use super::finished::{clear_finished, write_finished, Reason};
+use super::learner::{Learner, Mode};
+use super::progress::Progress;
+use super::Logger;
+use crate::stats::mean_std;
+use anyhow::{bail, Context, Result};
+use burn::tensor::Device;
+use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
+use rac_core::{DensityPhi, SharedRegularizer};
+use rac_envs::wrappers::RecordEpisodeStatistics;
+use rac_envs::{Action, Env, Obs, Space};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// How a run ends without an error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum End {
+    /// It ran `total_steps`.
+    TotalSteps,
+    /// The evaluation of step `.0` reached `stop_return`.
+    StopReturn(usize),
+    /// Ctrl-C after step `.0`.
+    Interrupted(usize),
+}
+
+/// Why a step could not go on.
+pub(super) enum Halt {
+    /// Training went non-finite at step `step`. `weights_finite`: the learner refused the update
+    /// and still holds finite weights (its state before the step is saved); otherwise the weights
+    /// are broken and the last checkpoint is kept as it was.
+    Diverged {
+        step: usize,
+        weights_finite: bool,
+        cause: anyhow::Error,
+    },
+    /// Anything else (I/O, a failing env): the run stops with this error.
+    Error(anyhow::Error),
+}
+
+impl From<anyhow::Error> for Halt {
+    fn from(e: anyhow::Error) -> Self {
+        Halt::Error(e)
+    }
+}
+
+/// A step's result: `Ok(())` goes on.
+pub(super) type Step<T = ()> = std::result::Result<T, Halt>;
+
+/// Everything one run holds between steps.
+pub(super) struct Session<'a> {
+    opts: &'a RunConfig,
+    run_dir: PathBuf,
+    env: RecordEpisodeStatistics<Box<dyn Env>>,
+    eval_env: Box<dyn Env>,
+    action_space: Space,
+    obs_dim: usize,
+    /// The acting device (`valid()` copies) and the learner's autodiff device.
+    base: Device,
+    learner_dev: Device,
+    learner: Learner,
+    buffer: ReplayBuffer,
+    /// The loop's random stream: warm-up actions, exploration, minibatches, evaluation noise.
+    rng: ChaCha8Rng,
+    log: Logger,
+    eval_csv: Csv,
+    progress: Progress,
+    /// The observation the next action is taken in.
+    obs: Obs,
+    /// The first step this process runs (1, or the checkpoint's step + 1 on resume).
+    pub(super) first_step: usize,
+    /// The step of the checkpoint on disk (kept when a run diverges with broken weights).
+    last_saved: Option<usize>,
+    /// Updates start once the buffer holds this many transitions.
+    min_fill: usize,
+    start: Instant,
+}
+
+impl<'a> Session<'a> {
+    /// Builds the run (envs, learner, buffer, logs, `config.json`) or, with `resume`, restores it
+    /// from `RUN_DIR/checkpoint/`. `fixed_lambda` is the checked `--lambda` (`None`: auto).
+    pub(super) fn open(
+        opts: &'a RunConfig,
+        reg: SharedRegularizer,
+        fixed_lambda: Option<f64>,
+        resume: bool,
+    ) -> Result<Self> {
+        let run_dir = opts.resolved_run_dir();
+        let env = RecordEpisodeStatistics::new(make_env(&opts.env)?);
+        let eval_env = make_env(&opts.env)?;
+        let obs_dim = env.observation_space().flat_dim();
+        let action_space = env.action_space().clone();
+        let act_dim = Learner::stored_action_dim(&action_space);
+        let base = opts.device.device()?;
+
+        std::fs::create_dir_all(&run_dir)
+            .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
+        // Written again when this run is over (a resumed run with more steps is not finished).
+        clear_finished(&run_dir);
+        let resolved = RunConfig {
+            run_dir: Some(run_dir.clone()),
+            ..opts.clone()
+        };
+        std::fs::write(
+            run_dir.join("config.json"),
+            serde_json::to_string_pretty(&resolved)?,
+        )?;
+        let eval_csv = Csv::open(
+            run_dir.join("eval.csv"),
+            "step,mean_return,std_return",
+            resume,
+        )?;
+        let log = if resume {
+            Logger::resume(&run_dir)?
+        } else {
+            Logger::new(&run_dir)?
+        };
+
+        base.seed(opts.seed);
+        let learner_dev = base.clone().autodiff();
+        let lambda = lambda_setting(opts, &reg, fixed_lambda, &action_space);
+        let mut learner = Learner::new(
+            env.observation_space(),
+            &action_space,
+            reg,
+            lambda,
+            opts.rac_config(),
+            &learner_dev,
+        );
+        let mut buffer = ReplayBuffer::for_space(
+            opts.buffer_size.min(opts.total_steps).max(1),
+            env.observation_space(),
+            act_dim,
+        )?;
+        let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+        let mut first_step = 1;
+        let mut last_saved = None;
+        if resume {
+            let (loaded, state) = checkpoint::load(&run_dir, learner)?;
+            learner = loaded;
+            learner.set_updates(state.updates);
+            rng = state.rng()?;
+            first_step = state.step + 1;
+            last_saved = Some(state.step);
+            // A new episode and new network noise: the env and device states are not saved.
+            base.seed(opts.seed.wrapping_add(state.step as u64));
+            let refill = if checkpoint::load_buffer(&run_dir, &mut buffer)? {
+                format!("{} transitions restored", buffer.len())
+            } else {
+                "the replay buffer refills first".into()
+            };
+            eprintln!(
+                "resuming {} at step {first_step} ({refill})",
+                run_dir.display()
+            );
+        }
+        if first_step > opts.total_steps {
+            bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", first_step - 1, opts.total_steps);
+        }
+        let mut env = env;
+        let (obs, _) = env.reset(Some(opts.seed.wrapping_add(first_step as u64 - 1)));
+        eprintln!(
+            "training {} with {} (lambda {:?}) on {:?} for {} steps -> {} (replay buffer {:.1} MB)",
+            env.id(),
+            opts.reg,
+            lambda,
+            opts.device,
+            opts.total_steps,
+            run_dir.display(),
+            buffer.bytes() as f64 / 1e6
+        );
+        Ok(Session {
+            opts,
+            run_dir,
+            env,
+            eval_env,
+            action_space,
+            obs_dim,
+            base,
+            learner_dev,
+            learner,
+            buffer,
+            rng,
+            log,
+            eval_csv,
+            progress: Progress::new(first_step - 1, opts.total_steps),
+            obs,
+            first_step,
+            last_saved,
+            min_fill: opts.batch_size.min(opts.learning_starts).max(1),
+            start: Instant::now(),
+        })
+    }
+
+    /// 1. Collect: act (uniform random for the first `learning_starts` steps, then a sample of
+    ///    the policy), step the env, store the transition with `terminated` (a truncation still
+    ///    bootstraps), reset at the end of an episode.
+    pub(super) fn collect(&mut self, t: usize) -> Step {
+        let action = if t <= self.opts.learning_starts {
+            Learner::random_action(&self.action_space, &mut self.rng)
+        } else {
+            self.learner
+                .act(&self.obs, Mode::Explore, &self.base, &mut self.rng)
+        };
+        check_action(&action).map_err(|cause| Halt::Diverged {
+            step: t,
+            weights_finite: false,
+            cause,
+        })?;
+        let step = self.env.step(&action).map_err(anyhow::Error::from)?;
+        let stored = match &action {
+            Action::Continuous(a) => a.clone(),
+            Action::Discrete(i) => vec![*i as f64],
+        };
+        self.buffer.push(&Transition {
+            obs: &self.obs,
+            action: &stored,
+            reward: step.reward,
+            next_obs: &step.obs,
+            terminated: step.terminated,
+        });
+        if let Some(ep) = step.info.episode {
+            self.log.scalar("rollout/ep_return", t, ep.ret)?;
+            self.log.scalar("rollout/ep_length", t, ep.length as f64)?;
+            self.progress.episode(ep.ret);
+        }
+        self.obs = if step.done() {
+            self.env.reset(None).0
+        } else {
+            step.obs
+        };
+        Ok(())
+    }
+
+    /// 2. Update: every `train_freq` steps after `learning_starts`, `gradient_steps` minibatch
+    ///    updates of the learner (Algorithm 1); a non-finite loss is refused by the learner and
+    ///    halts the run.
+    pub(super) fn update(&mut self, t: usize) -> Step {
+        let o = self.opts;
+        if !(t > o.learning_starts && self.buffer.len() >= self.min_fill && t % o.train_freq == 0) {
+            return Ok(());
+        }
+        for _ in 0..o.gradient_steps {
+            let sample = self.buffer.sample(o.batch_size, &mut self.rng);
+            let (m, sparsity) = self
+                .learner
+                .update(sample, self.obs_dim, &self.learner_dev)
+                .map_err(|cause| Halt::Diverged {
+                    step: t,
+                    weights_finite: self.learner.params_finite(),
+                    cause,
+                })?;
+            if t % 1000 < o.train_freq {
+                if let Some(sparsity) = sparsity {
+                    self.log.scalar("train/policy_sparsity", t, sparsity)?;
+                }
+                self.log.scalar("train/critic_loss", t, m.critic_loss)?;
+                self.log.scalar("train/actor_loss", t, m.actor_loss)?;
+                self.log.scalar("train/q_mean", t, m.q_mean)?;
+                self.log.scalar("train/lambda", t, m.lambda)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// 3. Evaluate: every `eval_every` steps and at the last, `eval_episodes` greedy episodes on
+    ///    the evaluation env (episode k reset with seed `seed + 1000000 + k`), a row of
+    ///    `eval.csv`. Returns whether the mean reached `stop_return`.
+    pub(super) fn evaluate(&mut self, t: usize) -> Step<bool> {
+        let sps = (t + 1 - self.first_step) as f64 / self.start.elapsed().as_secs_f64();
+        if t % 1000 == 0 {
+            self.log.scalar("perf/sps", t, sps)?;
+        }
+        self.progress.step(t, sps);
+        if !(t % self.opts.eval_every == 0 || t == self.opts.total_steps) {
+            return Ok(false);
+        }
+        let returns = evaluate(
+            &self.learner,
+            self.eval_env.as_mut(),
+            self.opts.eval_episodes,
+            self.opts.seed + 1_000_000,
+            &self.base,
+            &mut self.rng,
+        )
+        .map_err(|cause| {
+            // A greedy action from broken weights fails in the env: a divergence too.
+            if self.learner.params_finite() {
+                Halt::Error(cause)
+            } else {
+                Halt::Diverged {
+                    step: t,
+                    weights_finite: false,
+                    cause,
+                }
+            }
+        })?;
+        let (mean, std) = mean_std(&returns);
+        self.eval_csv.row(format_args!("{t},{mean},{std}"))?;
+        self.log.scalar("eval/return", t, mean)?;
+        self.log.flush()?;
+        self.progress.eval(
+            mean,
+            &format!(
+                "step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({sps:.0} steps/s, {} transitions stored)",
+                self.buffer.len()
+            ),
+        );
+        Ok(self.opts.stop_return.is_some_and(|goal| mean >= goal))
+    }
+
+    /// 4. Checkpoint: every `checkpoint_every` steps, at the last step and when `force`d (the run
+    ///    ends here). Broken weights never replace a good checkpoint: they halt the run.
+    pub(super) fn checkpoint(&mut self, t: usize, force: bool) -> Step {
+        if !(force || t % self.opts.checkpoint_every == 0 || t == self.opts.total_steps) {
+            return Ok(());
+        }
+        if !self.learner.params_finite() {
+            return Err(Halt::Diverged {
+                step: t,
+                weights_finite: false,
+                cause: anyhow::anyhow!("a network weight is not finite at the checkpoint"),
+            });
+        }
+        self.save(t)?;
+        self.last_saved = Some(t);
+        Ok(())
+    }
+
+    /// Writes `RUN_DIR/checkpoint/` as of step `t`.
+    fn save(&self, t: usize) -> Result<()> {
+        Snapshot {
+            opts: self.opts,
+            run_dir: &self.run_dir,
+            learner: &self.learner,
+            buffer: &self.buffer,
+            rng: &self.rng,
+        }
+        .save(t)
+    }
+
+    /// 5. Stop: the one place a run ends. Flushes the logs, closes the progress bar and writes
+    ///    `finished.json` (total steps, `stop_return`, or `non_finite` with the last good
+    ///    checkpoint); an interrupted run is not finished and says how to resume it.
+    pub(super) fn finish(mut self, outcome: Step<End>) -> Result<()> {
+        let end = match outcome {
+            Ok(end) => end,
+            Err(Halt::Error(e)) => return Err(e),
+            Err(Halt::Diverged {
+                step,
+                weights_finite,
+                cause,
+            }) => {
+                let Session {
+                    ref mut log,
+                    ref progress,
+                    ref run_dir,
+                    last_saved,
+                    ..
+                } = self;
+                let snapshot = Snapshot {
+                    opts: self.opts,
+                    run_dir,
+                    learner: &self.learner,
+                    buffer: &self.buffer,
+                    rng: &self.rng,
+                };
+                let save_before = |s| snapshot.save(s);
+                let keep: Option<&dyn Fn(usize) -> Result<()>> =
+                    weights_finite.then_some(&save_before);
+                return Err(stop_diverged(
+                    (log, progress),
+                    run_dir,
+                    keep,
+                    step,
+                    last_saved,
+                    cause,
+                ));
+            }
+        };
+        match end {
+            End::TotalSteps => {
+                self.progress.finish();
+                self.log.flush()?;
+                write_finished(&self.run_dir, self.opts.total_steps, Reason::TotalSteps)
+            }
+            End::StopReturn(t) => {
+                self.progress.println(&format!(
+                    "step {t}: the eval return reached stop_return = {}; stopping (checkpoint saved)",
+                    self.opts.stop_return.unwrap_or_default()
+                ));
+                self.progress.finish();
+                self.log.flush()?;
+                write_finished(&self.run_dir, t, Reason::StopReturn)
+            }
+            End::Interrupted(t) => {
+                self.save(t)?;
+                self.log.flush()?;
+                self.progress.finish();
+                eprintln!(
+                    "interrupted at step {t}: checkpoint saved; continue with `rac-train --resume {}`",
+                    self.run_dir.display()
+                );
+                Ok(())
+            }
+        }
+    }
+}
+
+/// What a checkpoint holds, borrowed from a [`Session`].
+struct Snapshot<'s> {
+    opts: &'s RunConfig,
+    run_dir: &'s PathBuf,
+    learner: &'s Learner,
+    buffer: &'s ReplayBuffer,
+    rng: &'s ChaCha8Rng,
+}
+
+impl Snapshot<'_> {
+    /// Writes `RUN_DIR/checkpoint/` as of step `t` (the buffer too with `save_buffer`).
+    fn save(&self, t: usize) -> Result<()> {
+        let state = LoopState::capture(t, self.learner, self.rng);
+        checkpoint::save(
+            self.run_dir,
+            self.learner,
+            &state,
+            self.opts.save_buffer.then_some(self.buffer),
+        )
+    }
+}
+
+/// Lambda as the run uses it: `--lambda X` fixed, or `auto` with `--lambda-target` or the
+/// default target of the action space (`discrete_target`, `continuous_target`).
+fn lambda_setting(
+    opts: &RunConfig,
+    reg: &SharedRegularizer,
+    fixed_lambda: Option<f64>,
+    action_space: &Space,
+) -> LambdaSetting {
+    match fixed_lambda {
+        Some(value) => LambdaSetting::Fixed(value),
+        None => {
+            let target = opts.lambda_target.unwrap_or_else(|| match action_space {
+                Space::Discrete { n } => discrete_target(reg.as_ref(), *n, opts.target_kappa),
+                Space::Box(b) => continuous_target(
+                    &DensityPhi::new(reg.clone(), opts.density_extension),
+                    b.flat_dim(),
+                ),
+            });
+            LambdaSetting::Auto {
+                init: opts.lambda_init,
+                target,
+            }
+        }
+    }
+}
