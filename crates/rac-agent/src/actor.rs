@@ -10,6 +10,7 @@ use std::f64::consts::{LN_2, PI};
 
 /// `log sigma` is clamped to `[LOG_STD_MIN, LOG_STD_MAX]` (SAC's published bounds).
 pub const LOG_STD_MIN: f64 = -20.0;
+/// Upper clamp of `log sigma`.
 pub const LOG_STD_MAX: f64 = 2.0;
 
 /// A tanh-Gaussian policy head on an MLP that outputs `[mean, log_std]`.
@@ -29,6 +30,7 @@ pub struct ActorSample {
 }
 
 impl TanhGaussianActor {
+    /// A freshly initialized actor: an MLP `obs_dim -> hidden -> 2 act_dim` (mean and `log sigma`).
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], device: &Device) -> Self {
         TanhGaussianActor {
             net: MlpConfig::new(obs_dim, hidden, 2 * act_dim).init(device),
@@ -89,6 +91,7 @@ impl TanhGaussianActor {
         self.valid().sample(obs).action
     }
 
+    /// Action dimension `dim(A)`.
     pub fn act_dim(&self) -> usize {
         self.act_dim
     }

@@ -21,12 +21,16 @@ use std::path::Path;
 /// Adam's constants (PyTorch's defaults; `eps` from the config).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdamConstants {
+    /// First-moment decay `b1` (0.9).
     pub beta_1: f32,
+    /// Second-moment decay `b2` (0.999).
     pub beta_2: f32,
+    /// `eps` of the denominator.
     pub epsilon: f32,
 }
 
 impl AdamConstants {
+    /// `b1 = 0.9`, `b2 = 0.999` and the given `eps`.
     pub fn new(epsilon: f64) -> Self {
         AdamConstants {
             beta_1: 0.9,
@@ -44,7 +48,7 @@ struct Moments {
     time: i64,
 }
 
-/// The fused Adam of one module: one [`Moments`] per float parameter, in visiting order.
+/// The fused Adam of one module: one `Moments` per float parameter, in visiting order.
 #[derive(Debug, Clone)]
 pub struct FusedAdam {
     constants: AdamConstants,

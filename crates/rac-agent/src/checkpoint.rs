@@ -9,7 +9,9 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 #[error("checkpoint file {path}: {reason}")]
 pub struct CheckpointError {
+    /// The file.
     pub path: String,
+    /// Why it failed.
     pub reason: String,
 }
 

@@ -12,6 +12,7 @@ pub struct TwinQ {
 }
 
 impl TwinQ {
+    /// Two freshly initialized MLPs `obs_dim + act_dim -> hidden -> 1`.
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], device: &Device) -> Self {
         let config = MlpConfig::new(obs_dim + act_dim, hidden, 1);
         TwinQ {

@@ -84,6 +84,7 @@ impl DiscreteActor {
         normalized.mask_where(empty.expand([batch, n]), soft)
     }
 
+    /// Number of actions `|A|`.
     pub fn n_actions(&self) -> usize {
         self.n_actions
     }
@@ -161,10 +162,15 @@ pub fn discrete_actor_loss(
 /// A discrete minibatch: `action` holds action indices.
 #[derive(Debug, Clone)]
 pub struct DiscreteBatch {
+    /// Observations `s`, `[batch, obs_dim]` (grids flattened).
     pub obs: Tensor<2>,
+    /// Action indices `a`, `[batch]`.
     pub action: Tensor<1, Int>,
+    /// Rewards `r`, `[batch]`.
     pub reward: Tensor<1>,
+    /// Next observations `s'`, like `obs`.
     pub next_obs: Tensor<2>,
+    /// 1 for a terminal transition, else 0, `[batch]`.
     pub terminated: Tensor<1>,
 }
 

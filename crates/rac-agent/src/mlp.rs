@@ -9,12 +9,16 @@ use serde::{Deserialize, Serialize};
 /// The shape of an [`Mlp`]: `input -> hidden[0] -> ... -> output`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MlpConfig {
+    /// Input width.
     pub input: usize,
+    /// Hidden layer widths.
     pub hidden: Vec<usize>,
+    /// Output width.
     pub output: usize,
 }
 
 impl MlpConfig {
+    /// The shape `input -> hidden -> output`.
     pub fn new(input: usize, hidden: &[usize], output: usize) -> Self {
         MlpConfig {
             input,

@@ -25,14 +25,19 @@ use rac_core::SharedRegularizer;
 
 /// A RAC learner: actor `A`, twin critics `C` and their target copy.
 pub struct Rac<A, C> {
+    /// The policy network `pi`.
     pub actor: A,
+    /// The twin critics `Q_1`, `Q_2`.
     pub critic: C,
+    /// The target critics (Polyak averages of `critic`).
     pub critic_target: C,
     pub(crate) actor_opt: FusedAdam,
     pub(crate) critic_opt: FusedAdam,
+    /// The regularizer `phi`.
     pub reg: SharedRegularizer,
     /// Lambda, fixed or learned.
     pub temperature: Temperature,
+    /// Hyperparameters.
     pub config: RacConfig,
     /// Updates done (restored from the loop state on resume).
     pub updates: UpdateCounter,
@@ -99,7 +104,9 @@ impl ActorHalf {
 #[derive(Debug, thiserror::Error)]
 #[error("{what} is not finite ({value}); the last finite parameters are kept")]
 pub struct NonFinite {
+    /// Which loss or value.
     pub what: &'static str,
+    /// Its value.
     pub value: f64,
 }
 

@@ -30,10 +30,13 @@ pub struct LogLambda {
 /// How lambda is set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum LambdaSetting {
+    /// A fixed lambda (as in the paper).
     Fixed(f64),
     /// Learned from `init` towards keeping `H_phi` at `target`.
     Auto {
+        /// Initial lambda.
         init: f64,
+        /// Target of `H_phi = E[phi(pi(a|s))]`.
         target: f64,
     },
 }
@@ -51,6 +54,7 @@ pub struct Temperature {
 }
 
 impl Temperature {
+    /// A fixed lambda, or `log lambda` with its Adam (eps 1e-8) when learned.
     pub fn new(setting: LambdaSetting, device: &Device) -> Self {
         match setting {
             LambdaSetting::Fixed(lambda) => Temperature {

@@ -23,19 +23,28 @@ impl UpdateCounter {
 /// (no bootstrap) and 0 otherwise, including time-limit truncations.
 #[derive(Debug, Clone)]
 pub struct Batch {
+    /// Observations `s`, `[batch, obs_dim]`.
     pub obs: Tensor<2>,
+    /// Actions `a`, `[batch, act_dim]`.
     pub action: Tensor<2>,
+    /// Rewards `r`, `[batch]`.
     pub reward: Tensor<1>,
+    /// Next observations `s'`, `[batch, obs_dim]`.
     pub next_obs: Tensor<2>,
+    /// 1 for a terminal transition, else 0, `[batch]`.
     pub terminated: Tensor<1>,
 }
 
 /// What one update measured.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct UpdateMetrics {
+    /// The twin-critic loss `L_Q`.
     pub critic_loss: f64,
+    /// The policy loss `J_pi`.
     pub actor_loss: f64,
+    /// Mean of `(Q_1 + Q_2) / 2` on the batch.
     pub q_mean: f64,
+    /// Lambda used in this update.
     pub lambda: f64,
 }
 

@@ -10,7 +10,9 @@ use rand::{Rng, SeedableRng};
 /// What the checker looked at.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CheckReport {
+    /// Random steps taken in the first rollout.
     pub steps: usize,
+    /// Episodes that ended in it.
     pub episodes: usize,
     /// Every problem found; empty means the env passed.
     pub problems: Vec<String>,

@@ -11,7 +11,9 @@ pub type Obs = Vec<f64>;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Action {
+    /// A vector in a `Box` action space.
     Continuous(Vec<f64>),
+    /// An index into a `Discrete` action space.
     Discrete(usize),
 }
 
@@ -19,9 +21,13 @@ pub enum Action {
 /// (`reward_ctrl` and `reward_contact` are minus the costs).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct RewardTerms {
+    /// `forward_reward_weight * x_velocity`.
     pub reward_forward: f64,
+    /// `-ctrl_cost_weight * sum(action^2)`.
     pub reward_ctrl: f64,
+    /// `healthy_reward` while healthy, else 0 (0 for tasks without one).
     pub reward_survive: f64,
+    /// `-contact_cost_weight * sum(clip(cfrc_ext)^2)` (0 for tasks without a contact cost).
     pub reward_contact: f64,
 }
 
@@ -59,10 +65,15 @@ pub struct Info {
 /// `truncated` means the episode was cut off from outside, e.g. by a time limit (bootstrap).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Step {
+    /// Observation after the step.
     pub obs: Obs,
+    /// Reward of the step.
     pub reward: f64,
+    /// The MDP reached a terminal state.
     pub terminated: bool,
+    /// The episode was cut off from outside (time limit).
     pub truncated: bool,
+    /// Step information.
     pub info: Info,
 }
 
@@ -78,27 +89,61 @@ impl Step {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged, deny_unknown_fields)]
 pub enum EnvState {
-    Mujoco { qpos: Vec<f64>, qvel: Vec<f64> },
-    Classic { state: Vec<f64> },
+    /// A MuJoCo state.
+    Mujoco {
+        /// Generalized positions `qpos`.
+        qpos: Vec<f64>,
+        /// Generalized velocities `qvel`.
+        qvel: Vec<f64>,
+    },
+    /// A classic-control state vector (the env's `state`).
+    Classic {
+        /// The state vector.
+        state: Vec<f64>,
+    },
 }
 
 /// What can go wrong when making or driving an env.
 #[derive(Debug, thiserror::Error)]
 pub enum EnvError {
+    /// No registered env has this name.
     #[error("unknown environment '{name}'{suggestion}. Known environments: {known}")]
     UnknownEnv {
+        /// The name asked for.
         name: String,
+        /// ` (did you mean '...'?)`, or empty.
         suggestion: String,
+        /// The known names, comma separated.
         known: String,
     },
+    /// An action of the wrong kind or size.
     #[error("invalid action for {env}: {reason}")]
-    InvalidAction { env: String, reason: String },
+    InvalidAction {
+        /// Which env (usually its id).
+        env: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A simulator state of the wrong kind or size.
     #[error("invalid state for {env}: {reason}")]
-    InvalidState { env: String, reason: String },
+    InvalidState {
+        /// Which env (usually its id).
+        env: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Something this env, or this build, does not support.
     #[error("{env} does not support {what}")]
-    Unsupported { env: String, what: String },
+    Unsupported {
+        /// Which env (usually its id).
+        env: String,
+        /// What is not supported.
+        what: String,
+    },
+    /// MuJoCo failed (model file missing or not loadable); the message.
     #[error("{0}")]
     Mujoco(String),
+    /// `step()` before the first `reset()`; the env id.
     #[error("step() called before reset() on {0}: call reset() first")]
     NotReset(String),
 }
@@ -111,7 +156,9 @@ pub enum EnvError {
 pub trait Env: Send {
     /// The registered id, e.g. `Hopper-v5`.
     fn id(&self) -> &str;
+    /// The space of observations.
     fn observation_space(&self) -> &Space;
+    /// The space of actions.
     fn action_space(&self) -> &Space;
     /// Starts a new episode.
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info);

@@ -13,21 +13,32 @@ use std::sync::OnceLock;
 /// What builds an env.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EnvKind {
+    /// MuJoCo `Hopper-v5`.
     Hopper,
+    /// MuJoCo `Walker2d-v5`.
     Walker2d,
+    /// MuJoCo `HalfCheetah-v5`.
     HalfCheetah,
+    /// MuJoCo `Ant-v5`.
     Ant,
+    /// Classic control `Pendulum-v1`.
     Pendulum,
+    /// Classic control `CartPole-v1`.
     CartPole,
+    /// Classic control `MountainCarContinuous-v0`.
     MountainCarContinuous,
     /// A MinAtar game; `minimal`: the minimal action set (`-v1`).
     MinAtar {
+        /// Which game.
         game: MinAtarGame,
+        /// Whether the action set is the game's minimal one.
         minimal: bool,
     },
     /// A real Atari game on ALE 0.6 (`rom`: ALE's snake_case name, e.g. `ms_pacman`).
     Atari {
+        /// ALE's ROM name.
         rom: &'static str,
+        /// How the game is presented.
         variant: AtariVariant,
     },
 }
@@ -35,10 +46,15 @@ pub enum EnvKind {
 /// The MinAtar games.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MinAtarGame {
+    /// MinAtar Asterix.
     Asterix,
+    /// MinAtar Breakout.
     Breakout,
+    /// MinAtar Freeway.
     Freeway,
+    /// MinAtar Seaquest.
     Seaquest,
+    /// MinAtar Space Invaders.
     SpaceInvaders,
 }
 
@@ -49,6 +65,7 @@ pub struct EnvSpec {
     pub id: &'static str,
     /// The short name, e.g. `Hopper`.
     pub name: &'static str,
+    /// What builds it.
     pub kind: EnvKind,
     /// The `TimeLimit` that [`make`] applies (`None`: none, as for MinAtar).
     pub max_episode_steps: Option<usize>,

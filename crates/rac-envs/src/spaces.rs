@@ -9,7 +9,9 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DType {
+    /// `float32` values.
     Float32,
+    /// `float64` values.
     Float64,
     /// Values 0 and 1 only (MinAtar's boolean grids; Gymnasium's `Box(..., dtype=bool)`).
     Bool,
@@ -24,11 +26,15 @@ pub enum DType {
 /// written once as a number.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoxSpace {
+    /// Lower bounds, one per value.
     #[serde(serialize_with = "bounds")]
     pub low: Vec<f64>,
+    /// Upper bounds, one per value.
     #[serde(serialize_with = "bounds")]
     pub high: Vec<f64>,
+    /// Shape, e.g. `[10, 10, 4]`.
     pub shape: Vec<usize>,
+    /// Declared element type.
     pub dtype: DType,
 }
 
@@ -36,8 +42,13 @@ pub struct BoxSpace {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type")]
 pub enum Space {
+    /// A `Box` space.
     Box(BoxSpace),
-    Discrete { n: usize },
+    /// The integers `0..n`.
+    Discrete {
+        /// Number of actions or values `n`.
+        n: usize,
+    },
 }
 
 /// Above this many values, a uniform bound is serialized as one number.

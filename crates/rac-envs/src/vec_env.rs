@@ -54,6 +54,7 @@ impl VecEnv {
         Ok(VecEnv { envs })
     }
 
+    /// Number of envs.
     pub fn num_envs(&self) -> usize {
         self.envs.len()
     }
@@ -127,12 +128,15 @@ impl VecEnv {
             .collect()
     }
 
+    /// The envs.
     pub fn envs(&self) -> &[Box<dyn Env>] {
         &self.envs
     }
+    /// The envs, mutably.
     pub fn envs_mut(&mut self) -> &mut [Box<dyn Env>] {
         &mut self.envs
     }
+    /// The envs, unwrapped from the `VecEnv`.
     pub fn into_envs(self) -> Vec<Box<dyn Env>> {
         self.envs
     }

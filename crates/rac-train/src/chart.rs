@@ -11,8 +11,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One curve of a panel.
 pub struct Series {
+    /// Legend name; it also picks the colour.
     pub name: String,
+    /// The points `(x, y)`.
     pub points: Vec<(f64, f64)>,
+    /// Drawn dashed.
     pub dashed: bool,
     /// A shaded band `(x, low, high)` in the curve's colour (empty: none).
     pub band: Vec<(f64, f64, f64)>,
@@ -20,11 +23,17 @@ pub struct Series {
 
 /// One chart: a title, axis labels, log axes if asked, and its curves.
 pub struct Panel {
+    /// Panel title.
     pub title: String,
+    /// x-axis label.
     pub x_label: String,
+    /// y-axis label.
     pub y_label: String,
+    /// Logarithmic x axis.
     pub x_log: bool,
+    /// Logarithmic y axis.
     pub y_log: bool,
+    /// The curves.
     pub series: Vec<Series>,
 }
 

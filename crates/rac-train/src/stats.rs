@@ -5,7 +5,7 @@
 //! - [`descriptive`]: mean, the sample standard deviation (n - 1), the interquartile mean.
 //! - [`bootstrap`]: percentile-bootstrap confidence intervals, seeded.
 //! - [`improvement`]: the probability of improvement P(X > Y).
-//! - [`welch`]: Welch's t-test, on the Student t distribution of [`student_t`].
+//! - [`mod@welch`]: Welch's t-test, on the Student t distribution of [`student_t`].
 
 pub mod bootstrap;
 pub mod descriptive;

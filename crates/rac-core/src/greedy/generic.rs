@@ -6,7 +6,7 @@ use crate::regularizer::Regularizer;
 /// Solves Theorem 1 for any regularizer: `mu` is the root of
 /// `h(mu) = sum_a max{g((mu - q_a)/lambda), 0} - 1` (Lemma 1: `h` is continuous and strictly
 /// decreasing where it is positive), found by Newton's method safeguarded by bisection inside
-/// the bracket of [`mu_bracket`](super::mu_bracket), with
+/// the tightened bracket of Lemma 1 (`mu_bracket`), with
 /// `h'(mu) = sum_{a in support} 1 / (lambda f''(pi(a)))`; the inner `g` is the regularizer's
 /// (closed form, or safeguarded Newton on `f'`). Stops when `|h(mu)| <= 1e-14` or the bracket
 /// is below `1e-13 (1 + |mu|)`; the policy is then renormalized (a change below 1e-13).

@@ -36,14 +36,28 @@ pub struct GreedyStep {
 /// Bad input to the greedy step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GreedyError {
+    /// `lambda` is not positive and finite (the value given).
     #[error("lambda must be > 0 and finite, got {0} (lambda = 0 is the unregularized argmax)")]
     BadLambda(f64),
+    /// `q` is empty (or `n_actions` is 0).
     #[error("q must hold at least one action value")]
     EmptyQ,
+    /// An action value is NaN or infinite.
     #[error("q must be finite, but q[{index}] = {value}")]
-    NonFiniteQ { index: usize, value: f64 },
+    NonFiniteQ {
+        /// The action `a` with the bad value.
+        index: usize,
+        /// The value `q[a]`.
+        value: f64,
+    },
+    /// A batch whose length is not a multiple of the number of actions.
     #[error("q has {len} values, which is not a multiple of the {n_actions} actions")]
-    RaggedBatch { len: usize, n_actions: usize },
+    RaggedBatch {
+        /// Length of the flat `q`.
+        len: usize,
+        /// Number of actions `|A|` per state.
+        n_actions: usize,
+    },
 }
 
 pub(crate) fn check_input(q: &[f64], lambda: f64) -> Result<(), GreedyError> {

@@ -36,6 +36,7 @@ impl WeightedSum {
         )?;
         Ok(Self { terms })
     }
+    /// The `(w_i, phi_i)` terms, zero weights included.
     pub fn terms(&self) -> &[(f64, SharedRegularizer)] {
         &self.terms
     }
@@ -121,6 +122,7 @@ pub struct Min {
 }
 
 impl Min {
+    /// `min(a, b)`.
     pub fn new(a: SharedRegularizer, b: SharedRegularizer) -> Self {
         Self { a, b }
     }

@@ -32,9 +32,11 @@ impl Exponential {
         )?;
         Ok(Self { k, q })
     }
+    /// Exponent `k` of `x^k`.
     pub fn k(&self) -> f64 {
         self.k
     }
+    /// Base `q` of `q^x`.
     pub fn q(&self) -> f64 {
         self.q
     }

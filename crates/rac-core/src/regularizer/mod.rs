@@ -16,7 +16,7 @@
 //!   (see [`density`]), chosen through [`DensityPhi`] and [`DensityExtension`].
 //!
 //! A user regularizer implements `name`, `phi` and `phi_tensor`; every other method has a
-//! numerical default (see [`numeric`]). Check it with [`validate`].
+//! numerical default (see [`numeric`]). Check it with [`validate()`].
 
 pub mod combinators;
 pub mod density;
@@ -60,11 +60,22 @@ pub const EXP_MAX: f64 = 60.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ClosedForm {
     /// `phi(x) = -scale * ln x`: the greedy policy is `softmax(q / (scale * lambda))`.
-    Softmax { scale: f64 },
+    Softmax {
+        /// Coefficient `scale` of `-ln x`.
+        scale: f64,
+    },
     /// Tsallis with entropic index 2, `phi(x) = k (1 - x)`: sparsemax of `q / (2 k lambda)`.
-    Sparsemax { k: f64 },
+    Sparsemax {
+        /// Coefficient `k` of `1 - x`.
+        k: f64,
+    },
     /// General Tsallis `phi(x) = k/(q-1) (1 - x^(q-1))`: the entmax bisection.
-    Entmax { k: f64, q: f64 },
+    Entmax {
+        /// Tsallis coefficient `k`.
+        k: f64,
+        /// Entropic index `q`.
+        q: f64,
+    },
     /// No closed form: the generic solver is used.
     None,
 }
@@ -206,7 +217,7 @@ pub trait RegularizerExt: Regularizer {
         self.phi_density_from_log_prob(log_p.reshape([-1]))
             .reshape(dims)
     }
-    /// Checks Assumptions 1 and 2 numerically; see [`validate`].
+    /// Checks Assumptions 1 and 2 numerically; see [`validate()`].
     fn validate(&self) -> Result<(), AssumptionError> {
         validate::validate(self)
     }
@@ -218,9 +229,13 @@ impl<T: Regularizer + ?Sized> RegularizerExt for T {}
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid parameter for {family}: {param} = {value} but {requirement}")]
 pub struct ParamError {
+    /// Regularizer family (e.g. `tsallis`).
     pub family: &'static str,
+    /// Parameter name (e.g. `q`).
     pub param: &'static str,
+    /// Value given.
     pub value: f64,
+    /// What the parameter must satisfy.
     pub requirement: String,
 }
 

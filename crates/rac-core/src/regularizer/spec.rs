@@ -22,9 +22,13 @@ use super::{Cosine, Exponential, Min, ParamError, Shannon, SharedRegularizer, Si
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("bad regularizer spec at position {position}: expected {expected}, found {found}\n  {spec}\n  {caret}")]
 pub struct SpecError {
+    /// The whole spec string.
     pub spec: String,
+    /// Byte offset of the error.
     pub position: usize,
+    /// What the parser expected there.
     pub expected: String,
+    /// What it found there.
     pub found: String,
     caret: String,
 }

@@ -48,6 +48,7 @@ impl Cosine {
         )?;
         Ok(Self { theta })
     }
+    /// Frequency `theta`.
     pub fn theta(&self) -> f64 {
         self.theta
     }
@@ -74,6 +75,7 @@ impl Sine {
         )?;
         Ok(Self { theta })
     }
+    /// Frequency `theta`.
     pub fn theta(&self) -> f64 {
         self.theta
     }

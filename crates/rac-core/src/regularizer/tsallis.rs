@@ -30,9 +30,11 @@ impl Tsallis {
         )?;
         Ok(Self { k, q })
     }
+    /// Coefficient `k`.
     pub fn k(&self) -> f64 {
         self.k
     }
+    /// Entropic index `q`.
     pub fn q(&self) -> f64 {
         self.q
     }

@@ -29,31 +29,58 @@ impl fmt::Display for Face {
 pub enum Violation {
     /// Assumption 1(1), monotonicity: `phi` increases between `x0` and `x1`.
     NotNonIncreasing {
+        /// Face checked.
         face: Face,
+        /// Left grid point.
         x0: f64,
+        /// Right grid point.
         x1: f64,
+        /// `phi(x0)`.
         phi0: f64,
+        /// `phi(x1)`, above `phi(x0)`.
         phi1: f64,
     },
     /// Assumption 1(2), non-negativity: `phi(1)` must be 0.
-    PhiAtOneNotZero { phi1: f64 },
+    PhiAtOneNotZero {
+        /// The value `phi(1)`.
+        phi1: f64,
+    },
     /// Assumption 1(3), differentiability (checked as finiteness): `phi` or `f'` is not finite.
     NotFinite {
+        /// Face checked.
         face: Face,
+        /// Point where it fails.
         x: f64,
+        /// Which quantity: `phi(x)`, `f'(x)` or `phi~(x)` (the continuous face).
         what: &'static str,
+        /// Its value there.
         value: f64,
     },
     /// Assumption 1(4), expected concavity: `f(x) = x phi(x)` is convex near `x`.
     NotConcave {
+        /// Face checked.
         face: Face,
+        /// Point where it fails.
         x: f64,
+        /// The positive second difference (of `f`, or of its slopes on densities).
         second_difference: f64,
     },
     /// Assumption 1(4): `f''(x) >= 0` (not strictly concave) at grid points in `[x0, x1]`.
-    NotStrictlyConcave { face: Face, x0: f64, x1: f64 },
+    NotStrictlyConcave {
+        /// Face checked.
+        face: Face,
+        /// Start of the stretch.
+        x0: f64,
+        /// End of the stretch.
+        x1: f64,
+    },
     /// Assumption 2: `x phi(x)` does not go to 0 as `x -> 0+`.
-    FAtZeroNotZero { x: f64, f: f64 },
+    FAtZeroNotZero {
+        /// Point checked (`1e-12`).
+        x: f64,
+        /// `f(x) = x phi(x)` there.
+        f: f64,
+    },
 }
 
 impl fmt::Display for Violation {
@@ -111,7 +138,9 @@ impl fmt::Display for Violation {
 /// Every condition of Assumptions 1 and 2 that a regularizer fails.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub struct AssumptionError {
+    /// The regularizer's name.
     pub name: String,
+    /// The conditions it fails.
     pub violations: Vec<Violation>,
 }
 
@@ -213,7 +242,7 @@ fn check_densities<R: Regularizer + ?Sized>(reg: &R, violations: &mut Vec<Violat
 /// `|f|` strictly decreasing towards 0 with `|f(1e-12)| <= |f(1e-4)| / 2`.
 ///
 /// Then the same conditions of Assumption 1 on the continuous face, the extension
-/// [`Regularizer::phi_density`] on densities up to `e^50` (see [`check_densities`]); each
+/// [`Regularizer::phi_density`] on densities up to `e^50` (see `check_densities`); each
 /// violation names its [`Face`] and the point.
 // The negated comparisons are deliberate: a NaN must count as a violation.
 #[allow(clippy::neg_cmp_op_on_partial_ord)]

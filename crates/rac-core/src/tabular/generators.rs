@@ -9,9 +9,13 @@ use super::TabularMdp;
 /// entries zeroed with probability 0.95.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RandomMdpConfig {
+    /// Number of states `|S|`.
     pub n_states: usize,
+    /// Number of actions `|A|`.
     pub n_actions: usize,
+    /// Discount factor gamma.
     pub gamma: f64,
+    /// Probability that an entry of `P[s][a][s']` is zeroed before normalizing.
     pub zero_probability: f64,
 }
 
@@ -72,13 +76,18 @@ pub fn random_mdp(config: RandomMdpConfig, seed: u64) -> TabularMdp {
 /// The gridworld's actions, in index order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GridAction {
+    /// Column `y - 1`.
     Left = 0,
+    /// Column `y + 1`.
     Right = 1,
+    /// Row `x - 1`.
     Up = 2,
+    /// Row `x + 1`.
     Down = 3,
 }
 
 impl GridAction {
+    /// All four actions, in index order.
     pub const ALL: [GridAction; 4] = [Self::Left, Self::Right, Self::Up, Self::Down];
     /// `(d_row, d_col)`.
     fn delta(self) -> (i64, i64) {

@@ -34,11 +34,17 @@ impl Default for RpiOptions {
 /// iterations used, Definition 1's sparsity and `||T_lambda V - V||_inf`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TabularSolution {
+    /// The policy `pi(a|s)`, row-major `[S][A]`.
     pub policy: Vec<f64>,
+    /// Regularized values `V(s)`, `[S]`: `V^pi_lambda` for RPI, the last iterate for value iteration.
     pub v: Vec<f64>,
+    /// `Q(s, a) = r(s, a) + gamma sum_s' P(s'|s, a) V(s')` from `v`, row-major `[S][A]`.
     pub q: Vec<f64>,
+    /// Improvement (RPI) or Bellman (value iteration) steps taken.
     pub iterations: usize,
+    /// Definition 1's sparsity of `policy`.
     pub sparsity: f64,
+    /// `||T_lambda V - V||_inf` at `v`.
     pub bellman_residual: f64,
     /// The RPI iterates `pi_0 (uniform), pi_1, ...` (empty for value iteration).
     pub iterates: Vec<Vec<f64>>,

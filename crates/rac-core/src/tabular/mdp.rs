@@ -20,29 +20,57 @@ pub struct TabularMdp {
 /// Why an MDP (or its JSON) was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MdpError {
+    /// The JSON does not parse into the expected form (the parser's message).
     #[error("the MDP file is not valid JSON of the form {{\"gamma\": g, \"transitions\": [S][A][S'], \"rewards\": [S][A]}}: {0}")]
     Json(String),
+    /// No states or no actions.
     #[error("the MDP has no states or no actions")]
     Empty,
+    /// `gamma` is outside `[0, 1)` (the value given).
     #[error("gamma must be in [0, 1), got {0}")]
     Gamma(f64),
+    /// A list of the wrong length.
     #[error("ragged shape: {what} has length {got}, expected {expected} (shapes are transitions [S][A][S'] and rewards [S][A])")]
     Ragged {
+        /// Which list (e.g. `transitions[3]`).
         what: String,
+        /// Length it must have.
         expected: usize,
+        /// Length it has.
         got: usize,
     },
+    /// A transition probability that is negative or not finite.
     #[error("transitions[{s}][{a}][{next}] = {value} is negative or not finite")]
     BadProbability {
+        /// State `s`.
         s: usize,
+        /// Action `a`.
         a: usize,
+        /// Next state `s'`.
         next: usize,
+        /// The value `P(s'|s, a)`.
         value: f64,
     },
+    /// A transition row `P(.|s, a)` that does not sum to 1 (within 1e-9).
     #[error("transitions[{s}][{a}] sums to {sum}, not 1 (within 1e-9)")]
-    RowSum { s: usize, a: usize, sum: f64 },
+    RowSum {
+        /// State `s`.
+        s: usize,
+        /// Action `a`.
+        a: usize,
+        /// `sum_s' P(s'|s, a)`.
+        sum: f64,
+    },
+    /// A reward that is not finite.
     #[error("rewards[{s}][{a}] = {value} is not finite")]
-    BadReward { s: usize, a: usize, value: f64 },
+    BadReward {
+        /// State `s`.
+        s: usize,
+        /// Action `a`.
+        a: usize,
+        /// The value `r(s, a)`.
+        value: f64,
+    },
 }
 
 #[derive(Serialize, Deserialize)]
@@ -143,12 +171,15 @@ impl TabularMdp {
         serde_json::to_string(&raw).expect("an MDP always serializes")
     }
 
+    /// Number of states `|S|`.
     pub fn n_states(&self) -> usize {
         self.n_states
     }
+    /// Number of actions `|A|`.
     pub fn n_actions(&self) -> usize {
         self.n_actions
     }
+    /// Discount factor gamma.
     pub fn gamma(&self) -> f64 {
         self.gamma
     }

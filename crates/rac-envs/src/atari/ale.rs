@@ -12,9 +12,10 @@ use std::path::Path;
 use std::ptr::NonNull;
 use std::sync::Once;
 
-/// The usual Atari 2600 screen, height x width; a few games have a taller one (see
+/// Height of the usual Atari 2600 screen; a few games have a taller one (see
 /// [`Ale::screen_dims`]).
 pub const SCREEN_HEIGHT: usize = 210;
+/// Width of the usual Atari 2600 screen.
 pub const SCREEN_WIDTH: usize = 160;
 /// The 2600's RAM in bytes.
 pub const RAM_SIZE: usize = 128;
@@ -140,11 +141,13 @@ impl Ale {
         unsafe { ale_sys::game_over(self.raw()) }
     }
 
+    /// Resets the game (ALE's `reset_game`).
     pub fn reset_game(&mut self) {
         // SAFETY: live instance with a ROM loaded.
         unsafe { ale_sys::reset_game(self.raw()) }
     }
 
+    /// Lives left (ALE's `lives`, 0 if negative).
     pub fn lives(&self) -> u32 {
         // SAFETY: live instance with a ROM loaded.
         unsafe { ale_sys::lives(self.raw()) }.max(0) as u32

@@ -32,6 +32,7 @@ pub enum ObsType {
 pub struct AtariConfig {
     /// The game, e.g. `Breakout` or `ms_pacman`.
     pub game: String,
+    /// What an observation is.
     pub obs_type: ObsType,
     /// Frames per step (1 for `NoFrameskip`, 4 for v5).
     pub frameskip: usize,
@@ -89,6 +90,7 @@ pub const ACTION_MEANINGS: [&str; 18] = [
     "DOWNLEFTFIRE",
 ];
 
+/// One Atari 2600 game on ALE 0.6, as ale-py's `AtariEnv` (see the module doc).
 pub struct AtariEnv {
     id: String,
     config: AtariConfig,
@@ -152,6 +154,7 @@ impl AtariEnv {
         rom_id(&self.config.game).map_or_else(|| self.config.game.clone(), game_name)
     }
 
+    /// The settings.
     pub fn config(&self) -> &AtariConfig {
         &self.config
     }
@@ -169,6 +172,7 @@ impl AtariEnv {
         &self.ale
     }
 
+    /// Lives left.
     pub fn lives(&self) -> u32 {
         self.ale.lives()
     }
@@ -195,6 +199,7 @@ impl AtariEnv {
         discrete_action(&self.id, self.action_set.len(), action)
     }
 
+    /// The step info: the lives left.
     pub fn info(&self) -> Info {
         Info {
             lives: Some(self.ale.lives()),

@@ -45,7 +45,10 @@ pub enum AtariVariant {
     V5,
     /// `<Game>` (id `<Game>-dqn`) and `<Game>-dqn-sticky`: the DQN training stack on
     /// `<Game>NoFrameskip-v4` (see `atari::make_dqn`), optionally with sticky actions 0.25.
-    Dqn { sticky: bool },
+    Dqn {
+        /// Sticky actions with probability 0.25.
+        sticky: bool,
+    },
 }
 
 /// Frames stacked by the DQN stack.

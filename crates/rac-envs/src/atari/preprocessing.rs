@@ -22,9 +22,13 @@ use rand::Rng;
 /// The settings (Gymnasium's defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Preprocessing {
+    /// Most no-op steps after a reset (30).
     pub noop_max: usize,
+    /// Frames each action is repeated (4).
     pub frame_skip: usize,
+    /// Side of the square observation (84).
     pub screen_size: usize,
+    /// A lost life terminates (false).
     pub terminal_on_life_loss: bool,
 }
 
@@ -39,6 +43,7 @@ impl Default for Preprocessing {
     }
 }
 
+/// Gymnasium's `AtariPreprocessing` on a frame-skip-1 [`AtariEnv`] (see the module doc).
 pub struct AtariPreprocessing {
     env: AtariEnv,
     settings: Preprocessing,
@@ -89,6 +94,7 @@ impl AtariPreprocessing {
         })
     }
 
+    /// The wrapped env.
     pub fn inner(&self) -> &AtariEnv {
         &self.env
     }

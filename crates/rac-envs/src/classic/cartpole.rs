@@ -39,6 +39,7 @@ pub struct CartPole {
 default_from_new!(CartPole);
 
 impl CartPole {
+    /// An unseeded env; `reset` starts the first episode.
     pub fn new() -> Self {
         let high = [
             to_f32(X_THRESHOLD * 2.0),

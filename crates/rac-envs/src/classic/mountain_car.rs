@@ -22,7 +22,7 @@ const POWER: f64 = 0.0015;
 ///
 /// Gymnasium stores the state as `float32` after every step (but `float64` after reset) and
 /// then mixes it with Python floats, so parts of a step run in float32 under NumPy's promotion
-/// rules; [`super::nep50`] reproduces them, so traces match Gymnasium's to the last bit.
+/// rules; [`crate::numpy::nep50`] reproduces them, so traces match Gymnasium's to the last bit.
 pub struct MountainCarContinuous {
     state: Option<[f64; 2]>,
     /// The NumPy type of the state's elements: float32 after a step, float64 after a reset.
@@ -35,6 +35,7 @@ pub struct MountainCarContinuous {
 default_from_new!(MountainCarContinuous);
 
 impl MountainCarContinuous {
+    /// An unseeded env; `reset` starts the first episode.
     pub fn new() -> Self {
         MountainCarContinuous {
             state: None,

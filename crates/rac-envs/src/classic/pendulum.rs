@@ -30,6 +30,7 @@ pub struct Pendulum {
 default_from_new!(Pendulum);
 
 impl Pendulum {
+    /// An unseeded env; `reset` starts the first episode.
     pub fn new() -> Self {
         Pendulum {
             state: None,

@@ -23,19 +23,30 @@ pub struct Entity {
     pub gold: bool,
 }
 
+/// MinAtar Asterix's game state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Asterix {
+    /// Difficulty ramping on.
     pub ramping: bool,
+    /// Player column.
     pub player_x: i32,
+    /// Player row (1 to 8).
     pub player_y: i32,
     /// One slot per row 1..=8.
     pub entities: [Option<Entity>; 8],
+    /// Frames between spawns.
     pub spawn_speed: i32,
+    /// Frames to the next spawn.
     pub spawn_timer: i32,
+    /// Frames between moves of the enemies and gold.
     pub move_speed: i32,
+    /// Frames to the next move.
     pub move_timer: i32,
+    /// Frames to the next speed-up.
     pub ramp_timer: i32,
+    /// Speed-ups so far (moves speed up on every other one).
     pub ramp_index: i32,
+    /// An enemy has hit the player.
     pub terminal: bool,
 }
 

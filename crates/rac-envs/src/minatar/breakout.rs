@@ -19,9 +19,12 @@ const FLIP_X: [usize; 4] = [1, 0, 3, 2];
 const FLIP_Y: [usize; 4] = [3, 2, 1, 0];
 const REVERSE: [usize; 4] = [2, 3, 0, 1];
 
+/// MinAtar Breakout's game state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Breakout {
+    /// Ball column.
     pub ball_x: i32,
+    /// Ball row.
     pub ball_y: i32,
     /// Index into the diagonal directions (0 up-left, 1 up-right, 2 down-right, 3 down-left).
     pub ball_dir: usize,
@@ -31,8 +34,11 @@ pub struct Breakout {
     pub bricks: [[bool; SIZE]; SIZE],
     /// Whether the ball hit a brick on the previous frame (then a second hit scores nothing).
     pub strike: bool,
+    /// Ball column on the previous frame (the trail).
     pub last_x: i32,
+    /// Ball row on the previous frame (the trail).
     pub last_y: i32,
+    /// The ball has passed the paddle.
     pub terminal: bool,
 }
 

@@ -28,13 +28,18 @@ pub struct Car {
     pub speed: i32,
 }
 
+/// MinAtar Freeway's game state.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Freeway {
+    /// The eight cars, one per lane.
     pub cars: Vec<Car>,
     /// The chicken's row.
     pub pos: i32,
+    /// Frames until the chicken may move again.
     pub move_timer: i32,
+    /// Frames left in the episode.
     pub terminate_timer: i32,
+    /// The time limit has run out.
     pub terminal: bool,
 }
 

@@ -31,11 +31,17 @@ pub const SIZE: usize = 10;
 
 /// MinAtar's 6 actions: no-op, left, up, right, down, fire.
 pub mod actions {
+    /// Do nothing.
     pub const NOOP: usize = 0;
+    /// Move left.
     pub const LEFT: usize = 1;
+    /// Move up.
     pub const UP: usize = 2;
+    /// Move right.
     pub const RIGHT: usize = 3;
+    /// Move down.
     pub const DOWN: usize = 4;
+    /// Fire.
     pub const FIRE: usize = 5;
 }
 
@@ -51,6 +57,7 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// An empty grid with `channels` channels.
     pub fn new(channels: usize) -> Self {
         Grid {
             channels,
@@ -63,6 +70,7 @@ impl Grid {
         self.cells[(row * SIZE + col) * self.channels + channel] = 1.0;
     }
 
+    /// Whether cell `(row, col)` of `channel` is set.
     pub fn get(&self, row: usize, col: usize, channel: usize) -> bool {
         self.cells[(row * SIZE + col) * self.channels + channel] != 0.0
     }

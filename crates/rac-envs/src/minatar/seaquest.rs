@@ -51,27 +51,46 @@ impl Mover {
     }
 }
 
+/// MinAtar Seaquest's game state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Seaquest {
+    /// Difficulty ramping on.
     pub ramping: bool,
+    /// Oxygen left, in frames (200 when full).
     pub oxygen: i32,
+    /// Divers on board (at most 6; each surfacing uses one, so -1 after a 6-diver surfacing).
     pub diver_count: i32,
+    /// Sub column.
     pub sub_x: i32,
+    /// Sub row (0 is the surface).
     pub sub_y: i32,
     /// Facing right.
     pub sub_or: bool,
+    /// The sub's bullets.
     pub f_bullets: Vec<Bullet>,
+    /// Enemy subs' bullets.
     pub e_bullets: Vec<Bullet>,
+    /// Enemy fish.
     pub e_fish: Vec<Mover>,
+    /// Enemy subs.
     pub e_subs: Vec<Mover>,
+    /// Divers to rescue.
     pub divers: Vec<Mover>,
+    /// Frames between enemy spawns.
     pub e_spawn_speed: i32,
+    /// Frames to the next enemy spawn.
     pub e_spawn_timer: i32,
+    /// Frames to the next diver spawn.
     pub d_spawn_timer: i32,
+    /// Frames between enemy moves.
     pub move_speed: i32,
+    /// Speed-ups so far (moves speed up on every other one).
     pub ramp_index: i32,
+    /// Frames until the sub may fire again.
     pub shot_timer: i32,
+    /// The sub has surfaced and not dived since.
     pub surface: bool,
+    /// The episode has ended.
     pub terminal: bool,
 }
 

@@ -26,21 +26,32 @@ fn count(m: &Map) -> usize {
     m.iter().flatten().filter(|&&b| b).count()
 }
 
+/// MinAtar SpaceInvaders' game state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpaceInvaders {
+    /// Difficulty ramping on.
     pub ramping: bool,
     /// The cannon's column.
     pub pos: usize,
+    /// The cannon's bullets, `[row][col]`.
     pub friendly_bullets: Map,
+    /// The aliens' bullets, `[row][col]`.
     pub enemy_bullets: Map,
+    /// The aliens, `[row][col]`.
     pub aliens: Map,
     /// -1 left, +1 right.
     pub alien_dir: i32,
+    /// Most frames between moves of the alien block (12, ramping down to 6).
     pub enemy_move_interval: i32,
+    /// Frames to the block's next move.
     pub alien_move_timer: i32,
+    /// Frames to the next alien shot.
     pub alien_shot_timer: i32,
+    /// Speed-ups so far.
     pub ramp_index: i32,
+    /// Frames until the cannon may fire again.
     pub shot_timer: i32,
+    /// The episode has ended.
     pub terminal: bool,
 }
 

@@ -21,26 +21,40 @@ pub enum Health {
     /// `z = qpos[1]` and `angle = qpos[2]` strictly inside their ranges and, if given, every
     /// entry of `state_vector()[2:]` strictly inside `state_range` (Hopper, Walker2d).
     Planar {
+        /// Healthy range of the torso height `qpos[1]` (exclusive).
         z_range: (f64, f64),
+        /// Healthy range of the torso angle `qpos[2]` (exclusive).
         angle_range: (f64, f64),
+        /// Healthy range of every entry of `state_vector()[2:]`, if checked (exclusive).
         state_range: Option<(f64, f64)>,
     },
     /// `state_vector()` finite and `z_range.0 <= qpos[2] <= z_range.1`, inclusive (Ant).
-    Upright { z_range: (f64, f64) },
+    Upright {
+        /// Healthy range of the torso height `qpos[2]` (inclusive).
+        z_range: (f64, f64),
+    },
 }
 
 /// One locomotion task: everything that differs between Hopper, Walker2d, HalfCheetah and Ant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Task {
+    /// Registered id, e.g. `Hopper-v5`.
     pub id: &'static str,
+    /// Model file name, e.g. `hopper.xml`.
     pub xml: &'static str,
+    /// MuJoCo steps per env step.
     pub frame_skip: usize,
+    /// Weight of the forward velocity in the reward.
     pub forward_reward_weight: f64,
+    /// Weight of the control cost `sum(action^2)`.
     pub ctrl_cost_weight: f64,
     /// `healthy_reward`; `None` for a task without one (HalfCheetah).
     pub healthy_reward: Option<f64>,
+    /// When the robot is healthy.
     pub health: Health,
+    /// How a reset perturbs the initial state.
     pub reset_noise: ResetNoise,
+    /// Scale of the reset noise.
     pub reset_noise_scale: f64,
     /// Leading qpos entries left out of the observation (the x, or x and y, position).
     pub skipped_qpos: usize,
@@ -52,10 +66,12 @@ pub struct Task {
     /// The forward velocity comes from the x of this body's `xpos` (Ant's `main_body = 1`, the
     /// torso) instead of `qpos[0]`.
     pub velocity_body: Option<usize>,
+    /// Gymnasium's `reward_threshold`, where it defines one.
     pub reward_threshold: Option<f64>,
 }
 
 impl Task {
+    /// `Hopper-v5`.
     pub const HOPPER: Task = Task {
         id: "Hopper-v5",
         xml: "hopper.xml",
@@ -77,6 +93,7 @@ impl Task {
         reward_threshold: Some(3800.0),
     };
 
+    /// `Walker2d-v5` (Hopper's weights, reset noise and observation settings).
     pub const WALKER2D: Task = Task {
         id: "Walker2d-v5",
         xml: "walker2d_v5.xml",
@@ -89,6 +106,7 @@ impl Task {
         ..Task::HOPPER
     };
 
+    /// `HalfCheetah-v5`.
     pub const HALF_CHEETAH: Task = Task {
         id: "HalfCheetah-v5",
         xml: "half_cheetah.xml",
@@ -106,6 +124,7 @@ impl Task {
         reward_threshold: Some(4800.0),
     };
 
+    /// `Ant-v5`.
     pub const ANT: Task = Task {
         id: "Ant-v5",
         xml: "ant.xml",

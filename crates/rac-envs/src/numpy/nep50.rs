@@ -19,11 +19,14 @@ pub enum Kind {
 /// A scalar with its NumPy type; `value` is exact for the type (an `f32` value for `F32`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scalar {
+    /// The value, exact for `kind`.
     pub value: f64,
+    /// Its NumPy type.
     pub kind: Kind,
 }
 
 impl Scalar {
+    /// `value` of type `kind` (rounded to `f32` for `F32`).
     pub fn new(value: f64, kind: Kind) -> Self {
         let value = if kind == Kind::F32 {
             f64::from(value as f32)
@@ -33,6 +36,7 @@ impl Scalar {
         Scalar { value, kind }
     }
 
+    /// A Python float.
     pub fn py(value: f64) -> Self {
         Scalar {
             value,
@@ -67,14 +71,17 @@ impl Scalar {
         }
     }
 
+    /// `self + other` in the promoted type.
     pub fn add(self, other: Scalar) -> Scalar {
         self.binary(other, |a, b| a + b, |a, b| a + b)
     }
 
+    /// `self - other` in the promoted type.
     pub fn sub(self, other: Scalar) -> Scalar {
         self.binary(other, |a, b| a - b, |a, b| a - b)
     }
 
+    /// `self * other` in the promoted type.
     pub fn mul(self, other: Scalar) -> Scalar {
         self.binary(other, |a, b| a * b, |a, b| a * b)
     }
@@ -87,18 +94,22 @@ impl Scalar {
         }
     }
 
+    /// `self > other` in the promoted type.
     pub fn gt(self, other: Scalar) -> bool {
         self.cmp(other) == Some(Ordering::Greater)
     }
 
+    /// `self < other` in the promoted type.
     pub fn lt(self, other: Scalar) -> bool {
         self.cmp(other) == Some(Ordering::Less)
     }
 
+    /// `self >= other` in the promoted type.
     pub fn ge(self, other: Scalar) -> bool {
         matches!(self.cmp(other), Some(Ordering::Greater | Ordering::Equal))
     }
 
+    /// `self == other` in the promoted type.
     pub fn eq(self, other: Scalar) -> bool {
         self.cmp(other) == Some(Ordering::Equal)
     }

@@ -45,6 +45,7 @@ impl<E: Env> AutoReset<E> {
         Self::with_mode(env, AutoresetMode::SameStep)
     }
 
+    /// Wraps `env` with the given autoreset mode.
     pub fn with_mode(env: E, mode: AutoresetMode) -> Self {
         AutoReset {
             env,
@@ -53,6 +54,7 @@ impl<E: Env> AutoReset<E> {
         }
     }
 
+    /// The autoreset mode.
     pub fn mode(&self) -> AutoresetMode {
         self.mode
     }

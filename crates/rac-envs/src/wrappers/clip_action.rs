@@ -17,6 +17,7 @@ pub struct ClipAction<E: Env> {
 }
 
 impl<E: Env> ClipAction<E> {
+    /// Wraps `env`.
     pub fn new(env: E) -> Self {
         let space = match env.action_space() {
             Space::Box(b) => Space::Box(BoxSpace::uniform(

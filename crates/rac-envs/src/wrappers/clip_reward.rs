@@ -10,6 +10,7 @@ pub struct ClipReward<E: Env> {
 }
 
 impl<E: Env> ClipReward<E> {
+    /// Wraps `env`.
     pub fn new(env: E) -> Self {
         ClipReward { env }
     }

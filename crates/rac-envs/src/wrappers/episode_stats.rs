@@ -26,6 +26,7 @@ pub struct RecordEpisodeStatistics<E: Env> {
 }
 
 impl<E: Env> RecordEpisodeStatistics<E> {
+    /// Wraps `env`.
     pub fn new(env: E) -> Self {
         RecordEpisodeStatistics {
             env,

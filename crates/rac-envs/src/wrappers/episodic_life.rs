@@ -16,6 +16,7 @@ pub struct EpisodicLife<E: Env> {
 }
 
 impl<E: Env> EpisodicLife<E> {
+    /// Wraps `env`.
     pub fn new(env: E) -> Self {
         EpisodicLife {
             env,

@@ -28,8 +28,11 @@ pub const NORMALIZE_EPSILON: f64 = 1e-8;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunningMeanStd {
+    /// Running mean, per coordinate.
     pub mean: Vec<f64>,
+    /// Running population variance, per coordinate.
     pub var: Vec<f64>,
+    /// Number of samples merged (from [`RMS_INITIAL_COUNT`]).
     pub count: f64,
 }
 
@@ -126,6 +129,7 @@ pub struct NormalizeObservation<E: Env> {
 }
 
 impl<E: Env> NormalizeObservation<E> {
+    /// Wraps `env`, with fresh statistics, updating.
     pub fn new(env: E) -> Self {
         let shape = match env.observation_space() {
             Space::Box(b) => b.shape.clone(),
@@ -172,12 +176,15 @@ impl<E: Env> NormalizeObservation<E> {
         self.rms = stats;
         Ok(())
     }
+    /// The running mean.
     pub fn mean(&self) -> &[f64] {
         &self.rms.mean
     }
+    /// The running variance.
     pub fn var(&self) -> &[f64] {
         &self.rms.var
     }
+    /// The running sample count.
     pub fn count(&self) -> f64 {
         self.rms.count
     }

@@ -26,6 +26,7 @@ pub struct RescaleAction<E: Env> {
 }
 
 impl<E: Env> RescaleAction<E> {
+    /// Wraps `env` so that it takes actions in `[min_action, max_action]`.
     pub fn new(env: E, min_action: f64, max_action: f64) -> Result<Self, EnvError> {
         let unsupported = |what: String| EnvError::Unsupported {
             env: env.id().to_string(),

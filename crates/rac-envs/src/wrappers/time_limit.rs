@@ -18,6 +18,7 @@ pub struct TimeLimit<E: Env> {
 }
 
 impl<E: Env> TimeLimit<E> {
+    /// Wraps `env`, truncating after `max_episode_steps` steps.
     pub fn new(env: E, max_episode_steps: usize) -> Self {
         TimeLimit {
             env,

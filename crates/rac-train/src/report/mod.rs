@@ -34,26 +34,25 @@ pub const DEFAULT_BASELINE: &str = "shannon";
 pub struct PlotArgs {
     /// A directory holding run directories (each with config.json and eval.csv).
     pub runs_dir: PathBuf,
-    /// Where curves.png, curves.svg, summary.md and summary.json go [RUNS_DIR].
+    /// Where curves.png, curves.svg, summary.md and summary.json go (default: RUNS_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Trailing moving average over this many evaluations before averaging seeds [1].
+    /// Trailing moving average over this many evaluations before averaging seeds.
     #[arg(long, default_value_t = 1)]
     pub smooth: usize,
-    /// Leave out runs whose last evaluation is before this step (unfinished runs) [0].
+    /// Leave out runs whose last evaluation is before this step (unfinished runs).
     #[arg(long, default_value_t = 0)]
     pub min_steps: usize,
     /// `eval`: the greedy evaluations (eval.csv); `train`: the training episodes' returns
-    /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md
-    /// [eval].
+    /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md.
     #[arg(long, value_enum, default_value_t = Curve::Eval)]
     pub curve: Curve,
     /// The regularizer every other one is compared with at the same env and lambda (a `reg`
-    /// of the runs' config.json, e.g. `sb3-sac` for Stable-Baselines3 runs) [shannon].
+    /// of the runs' config.json, e.g. `sb3-sac` for Stable-Baselines3 runs) (default: shannon).
     #[arg(long)]
     pub baseline: Option<String>,
     /// The shaded band of the curves: `ci`, the 95% bootstrap confidence interval of the mean;
-    /// `std`, +- one sample standard deviation over seeds [ci].
+    /// `std`, +- one sample standard deviation over seeds.
     #[arg(long, value_enum, default_value_t = Band::Ci)]
     pub band: Band,
 }

@@ -35,7 +35,7 @@ pub fn ln_gamma(x: f64) -> f64 {
 /// The regularized incomplete beta function
 /// `I_x(a, b) = B(x; a, b) / B(a, b) = (1 / B(a, b)) int_0^x t^(a-1) (1 - t)^(b-1) dt`
 /// for `a, b > 0`, `0 <= x <= 1`: the prefactor `x^a (1 - x)^b / B(a, b)` times the continued
-/// fraction of [`beta_cf`], which converges fast for `x < (a + 1) / (a + b + 2)`; above that,
+/// fraction of `beta_cf`, which converges fast for `x < (a + 1) / (a + b + 2)`; above that,
 /// through `I_x(a, b) = 1 - I_{1-x}(b, a)` (Numerical Recipes eq. 6.4.5 and `betai`).
 pub fn inc_beta(a: f64, b: f64, x: f64) -> f64 {
     if x.is_nan() || a.is_nan() || b.is_nan() {

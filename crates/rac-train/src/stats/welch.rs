@@ -8,8 +8,11 @@ use super::student_t::two_sided_p;
 /// The test's statistic, its degrees of freedom and its two-sided p-value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Welch {
+    /// The statistic `t`.
     pub t: f64,
+    /// Welch-Satterthwaite degrees of freedom.
     pub dof: f64,
+    /// Two-sided p-value `P(|T_dof| >= |t|)`.
     pub p: f64,
 }
 

@@ -28,6 +28,7 @@ mod slurm;
 pub use exec::{run_local, run_one};
 pub use slurm::emit_slurm;
 
+use crate::train::settings::parse_override;
 use crate::train::{read_finished, Reason, RunConfig};
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
@@ -47,9 +48,11 @@ struct SweepFile {
 /// One combination of the grid: its directory and its settings.
 #[derive(Debug, Clone)]
 pub struct Point {
+    /// The run directory, `OUT/<env>/<reg>-l<lambda>[-<key>=<value>...]-s<seed>`.
     pub dir: PathBuf,
     /// The merged settings (base file, `[run]`, the grid values), as written to `run.toml`.
     pub table: toml::Table,
+    /// The checked run config of `table`.
     pub config: RunConfig,
 }
 
@@ -104,8 +107,11 @@ impl Point {
 /// The expanded sweep.
 #[derive(Debug)]
 pub struct Sweep {
+    /// The sweep file.
     pub file: PathBuf,
+    /// Its output folder (`out`).
     pub out: PathBuf,
+    /// Every combination, seed outermost.
     pub points: Vec<Point>,
 }
 
@@ -250,19 +256,6 @@ impl Sweep {
     pub fn write_run_files(&self) -> Result<()> {
         self.points.iter().try_for_each(Point::write_run_file)
     }
-}
-
-/// `KEY=VALUE` as a TOML key and value (a bare word is a string).
-fn parse_override(text: &str) -> Result<(String, toml::Value)> {
-    let Some((key, value)) = text.split_once('=') else {
-        bail!("--set {text}: want KEY=VALUE, e.g. --set total_steps=20000");
-    };
-    let (key, value) = (key.trim(), value.trim());
-    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
-        .ok()
-        .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| toml::Value::String(value.to_string()));
-    Ok((key.to_string(), parsed))
 }
 
 /// The run config of one merged table, checked as `rac-train` would check it.

@@ -1,8 +1,9 @@
 //! The run configuration: defaults (SAC's published settings), then a TOML file (`--config`,
-//! unknown keys rejected), then command-line flags; the resolved config is saved in the run
-//! directory as `config.json`.
+//! unknown keys rejected), then `--set KEY=VALUE`, then command-line flags; the resolved config
+//! is saved in the run directory as `config.json`. The settings themselves are defined once, in
+//! [`super::settings`].
 
-use super::device::DeviceArg;
+pub use super::settings::RunConfig;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -12,7 +13,9 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum LambdaArg {
+    /// A fixed lambda.
     Value(f64),
+    /// A word: `auto` (anything else is refused by [`LambdaArg::fixed`]).
     Word(String),
 }
 
@@ -40,105 +43,10 @@ impl LambdaArg {
     }
 }
 
-/// Every setting of a training run. In a TOML file every key is optional.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RunConfig {
-    /// Environment name (`rac-train envs` lists them).
-    pub env: String,
-    /// Regularizer spec, e.g. `shannon` (= SAC), `tsallis`, `cos`, `exp`, `0.5*tsallis + shannon`.
-    pub reg: String,
-    /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon), or `"auto"`.
-    pub lambda: LambdaArg,
-    /// With `lambda = "auto"`: the initial lambda.
-    pub lambda_init: f64,
-    /// With `lambda = "auto"`: the target of E[phi(pi)]; default: `rac_agent::temperature`'s
-    /// (SAC's -dim(A) carried to phi for continuous actions, `target_kappa * phi(1/|A|)` for
-    /// discrete ones).
-    pub lambda_target: Option<f64>,
-    /// With `lambda = "auto"` and discrete actions: the fraction of the uniform policy's H_phi.
-    pub target_kappa: f64,
-    /// Continuous actions: how phi is evaluated on densities above 1 (`tangent`, the C^1
-    /// extension of `rac_core::regularizer::density`, or `raw`, the paper's functions). A saved
-    /// config.json without this key was written before the extension existed: it reads as `raw`.
-    pub density_extension: rac_core::DensityExtension,
-    pub total_steps: usize,
-    pub seed: u64,
-    /// Where everything of the run goes; default `runs/<env>-<reg>-s<seed>`.
-    pub run_dir: Option<PathBuf>,
-    pub eval_every: usize,
-    pub eval_episodes: usize,
-    /// Save `RUN_DIR/checkpoint/` every N steps (and at the end, on Ctrl-C and on a NaN).
-    pub checkpoint_every: usize,
-    /// Uniform-random steps before learning starts.
-    pub learning_starts: usize,
-    pub batch_size: usize,
-    pub buffer_size: usize,
-    /// Discount.
-    pub gamma: f64,
-    /// Polyak coefficient of the target critics.
-    pub tau: f64,
-    /// Adam learning rate of actor and critics.
-    pub lr: f64,
-    /// Hidden layer sizes of actor and critics.
-    pub hidden: Vec<usize>,
-    /// Adam's epsilon (1e-8 as in PyTorch and SAC; the paper's Atari runs: 1.5e-3).
-    pub adam_eps: f64,
-    /// Update the target critics every this many gradient steps (with `tau`; the paper's Atari
-    /// runs: `tau = 1` every 10000 steps).
-    pub target_update_interval: u64,
-    /// Env steps between rounds of updates (SB3's `train_freq`; the paper's Atari runs: 4).
-    pub train_freq: usize,
-    /// Gradient steps per round.
-    pub gradient_steps: usize,
-    /// Save the replay buffer in checkpoints too (its raw bytes: ~108 MB for a full 1e6 Hopper
-    /// buffer), so that `--resume` continues with it instead of refilling.
-    pub save_buffer: bool,
-    /// The Burn backend (`flex`, `ndarray`, `wgpu`).
-    pub device: DeviceArg,
-    /// Stop as soon as a greedy evaluation's mean return reaches this (SB3's
-    /// `StopTrainingOnRewardThreshold`); a checkpoint is saved.
-    pub stop_return: Option<f64>,
-}
-
-impl Default for RunConfig {
-    fn default() -> Self {
-        RunConfig {
-            env: String::new(),
-            reg: "shannon".into(),
-            lambda: LambdaArg::Value(0.2),
-            lambda_init: 1.0,
-            lambda_target: None,
-            target_kappa: 0.5,
-            density_extension: rac_core::DensityExtension::Tangent,
-            total_steps: 1_000_000,
-            seed: 0,
-            run_dir: None,
-            eval_every: 5000,
-            eval_episodes: 10,
-            checkpoint_every: 50_000,
-            learning_starts: 5000,
-            batch_size: 256,
-            buffer_size: 1_000_000,
-            gamma: 0.99,
-            tau: 0.005,
-            lr: 3e-4,
-            hidden: vec![256, 256],
-            adam_eps: 1e-8,
-            target_update_interval: 1,
-            train_freq: 1,
-            gradient_steps: 1,
-            stop_return: None,
-            device: DeviceArg::Flex,
-            save_buffer: false,
-        }
-    }
-}
-
 impl RunConfig {
     /// The learner's part of the config.
-    pub fn rac_config(&self) -> rac_agent::continuous::RacConfig {
-        rac_agent::continuous::RacConfig {
+    pub fn rac_config(&self) -> rac_agent::config::RacConfig {
+        rac_agent::config::RacConfig {
             gamma: self.gamma,
             tau: self.tau,
             lr: self.lr,

@@ -6,6 +6,7 @@ use anyhow::{bail, Result};
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
+/// The Burn backend of `--device`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum DeviceArg {

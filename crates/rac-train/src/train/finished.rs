@@ -23,6 +23,7 @@ pub enum Reason {
 pub struct Finished {
     /// The last step the run completed.
     pub step: usize,
+    /// Why it ended.
     pub reason: Reason,
 }
 

@@ -30,10 +30,12 @@ use logger::Logger;
 mod progress;
 mod run;
 mod session;
+pub mod settings;
 mod stop;
 
-pub use config::{LambdaArg, RunConfig};
+pub use config::LambdaArg;
 pub use device::DeviceArg;
 pub use eval::eval_checkpoint;
 pub use finished::{read_finished, Finished, Reason};
 pub use run::{check_config, train, train_with};
+pub use settings::{RunConfig, SettingFlags, SETTINGS};

@@ -62,13 +62,13 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
 /// recorded in `config.json` (set it to the regularizer's name). The regularizer is checked
 /// against Assumption 1 first. The loop, step by step:
 /// 0. open the run: build the envs, the learner, the buffer and the logs, or restore them from
-///    `RUN_DIR/checkpoint/` with `resume` ([`Session::open`]);
-/// 1. collect one transition ([`Session::collect`]);
-/// 2. update the learner ([`Session::update`]);
-/// 3. evaluate the greedy policy when due ([`Session::evaluate`]);
-/// 4. save a checkpoint when due ([`Session::checkpoint`]);
+///    `RUN_DIR/checkpoint/` with `resume` (`Session::open`);
+/// 1. collect one transition (`Session::collect`);
+/// 2. update the learner (`Session::update`);
+/// 3. evaluate the greedy policy when due (`Session::evaluate`);
+/// 4. save a checkpoint when due (`Session::checkpoint`);
 /// 5. stop at `total_steps`, at `stop_return` or on Ctrl-C, or when a step halts (a divergence),
-///    always through [`Session::finish`].
+///    always through `Session::finish`.
 pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Result<()> {
     reg.validate()?;
     let fixed_lambda = validate(opts)?;

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Subcommand, ValueEnum};
 
+/// The subcommands of `rac-train tabular`.
 #[derive(Debug, Subcommand)]
 pub enum TabularCommand {
     /// One regularized greedy step (Theorem 1): prints {"policy": [...], "mu": x, "value": x}.
@@ -30,6 +31,7 @@ pub enum TabularCommand {
     Figures(FiguresArgs),
 }
 
+/// A built-in tabular environment (Section 5.1, Appendix H.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum TabularEnv {
     /// Appendix H.1's random MDP (S = --size or 50, A = 10).
@@ -38,6 +40,7 @@ pub enum TabularEnv {
     Gridworld,
 }
 
+/// The solver of `rac-train tabular solve`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Method {
     /// Regularized policy iteration (Appendix F).
@@ -46,9 +49,10 @@ pub enum Method {
     Vi,
 }
 
+/// The options of `rac-train tabular solve`.
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
-    /// An MDP JSON file {"gamma": g, "transitions": [S][A][S'], "rewards": [S][A]}.
+    /// An MDP JSON file `{"gamma": g, "transitions": [S][A][S'], "rewards": [S][A]}`.
     #[arg(long, conflicts_with = "env", required_unless_present = "env")]
     pub mdp: Option<PathBuf>,
     /// A built-in environment instead of --mdp.
@@ -77,6 +81,7 @@ pub struct SolveArgs {
     pub out: Option<PathBuf>,
 }
 
+/// The options of `rac-train tabular figures`.
 #[derive(Debug, clap::Args)]
 pub struct FiguresArgs {
     /// Output directory (created).

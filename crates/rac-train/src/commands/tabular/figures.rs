@@ -43,6 +43,7 @@ struct Sweep {
     solutions: Vec<TabularSolution>,
 }
 
+/// `rac-train tabular figures`: computes and writes every figure (see the module doc).
 pub fn run(args: &FiguresArgs) -> Result<()> {
     if args.lambdas < 40 {
         bail!("--lambdas must be at least 40 (got {})", args.lambdas);

@@ -16,6 +16,7 @@ use serde_json::json;
 
 use crate::spec::{check_lambda, parse_regularizer};
 
+/// `rac-train tabular greedy`: prints the greedy step (Theorem 1) of `q` as JSON.
 pub fn greedy(spec: &str, lambda: f64, q: &[f64]) -> Result<()> {
     check_lambda(lambda)?;
     let reg = parse_regularizer(spec)?;
@@ -25,6 +26,7 @@ pub fn greedy(spec: &str, lambda: f64, q: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// `rac-train tabular solve`: solves the MDP by RPI or value iteration and prints or writes the JSON.
 pub fn solve(args: &SolveArgs) -> Result<()> {
     check_lambda(args.lambda)?;
     let reg = parse_regularizer(&args.reg)?;
@@ -48,12 +50,14 @@ pub fn solve(args: &SolveArgs) -> Result<()> {
     Ok(())
 }
 
+/// Reads and checks an MDP JSON file.
 pub fn load_mdp(path: &Path) -> Result<TabularMdp> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read the MDP file {}", path.display()))?;
     TabularMdp::from_json(&text).with_context(|| format!("in {}", path.display()))
 }
 
+/// The built-in random MDP (`size` states, default 50) or gridworld (`N = size`, default 5).
 pub fn builtin_env(
     env: TabularEnv,
     size: Option<usize>,

@@ -1,0 +1,312 @@
+//! Every setting of a training run, defined once: name, type, default, the default as the docs
+//! show it, and its doc line. From this one table come the [`RunConfig`] struct (TOML keys,
+//! `config.json`, unknown keys rejected), its `Default`, the training flags of the command line
+//! ([`SettingFlags`]: `--KEY` with the doc line as its help and the default in brackets), the
+//! `--set KEY=VALUE` overrides, and the table of configs/README.md ([`markdown_table`], checked
+//! by a test). The learner's part is handed to the agent as `rac_agent::config::RacConfig`
+//! ([`RunConfig::rac_config`]; a test checks that the two defaults agree).
+
+use super::config::LambdaArg;
+use super::device::DeviceArg;
+use anyhow::{bail, Result};
+use rac_core::DensityExtension;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// A setting's type and the type its flag parses: the same, except that an optional setting
+/// (`Option<T>`, unset by default) takes a plain `T` on the command line.
+pub trait Setting {
+    /// What `--KEY VALUE` parses.
+    type Flag;
+    /// The setting given by a flag.
+    fn from_flag(flag: Self::Flag) -> Self;
+}
+
+macro_rules! plain_settings {
+    ($($t:ty),*) => {$(
+        impl Setting for $t {
+            type Flag = $t;
+            fn from_flag(flag: $t) -> $t {
+                flag
+            }
+        }
+    )*};
+}
+plain_settings!(
+    String,
+    f64,
+    usize,
+    u64,
+    bool,
+    Vec<usize>,
+    LambdaArg,
+    DensityExtension,
+    DeviceArg
+);
+
+impl<T> Setting for Option<T> {
+    type Flag = T;
+    fn from_flag(flag: T) -> Option<T> {
+        Some(flag)
+    }
+}
+
+/// One row of the settings table, for documentation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SettingDoc {
+    /// The TOML key (the flag is `--` with dashes for underscores).
+    pub key: &'static str,
+    /// The default as the docs show it.
+    pub default: &'static str,
+    /// The doc line.
+    pub doc: &'static str,
+}
+
+macro_rules! settings {
+    ($(
+        $(#[doc = $doc:literal])+
+        $(#[arg($($arg:tt)*)])?
+        $name:ident: $ty:ty = $default:expr, $shown:literal;
+    )*) => {
+        /// Every setting of a training run (see [`SETTINGS`] for the table). In a TOML file every
+        /// key is optional; an unknown key is an error.
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct RunConfig {
+            $( $(#[doc = $doc])+ pub $name: $ty, )*
+        }
+
+        impl Default for RunConfig {
+            fn default() -> Self {
+                RunConfig { $( $name: $default, )* }
+            }
+        }
+
+        /// The training flags, one per setting: `--KEY VALUE` (underscores as dashes); a flag
+        /// left out keeps the value of the config file or the default.
+        #[derive(Debug, Default, clap::Args)]
+        #[allow(missing_docs)] // each field's doc is its help line, from the table
+        pub struct SettingFlags {
+            $(
+                #[arg(long, help = concat!($($doc,)+ " [", $shown, "]").trim_start() $(, $($arg)*)?)]
+                pub $name: Option<<$ty as Setting>::Flag>,
+            )*
+        }
+
+        impl SettingFlags {
+            /// Sets every setting whose flag was given.
+            pub fn apply(self, config: &mut RunConfig) {
+                $( if let Some(v) = self.$name { config.$name = Setting::from_flag(v); } )*
+            }
+        }
+
+        /// The settings table: key, default and doc line of every setting, in order.
+        pub const SETTINGS: &[SettingDoc] = &[
+            $( SettingDoc {
+                key: stringify!($name),
+                default: $shown,
+                doc: concat!($($doc),+),
+            }, )*
+        ];
+    };
+}
+
+settings! {
+    /// Environment name (`rac-train envs` lists them), e.g. Hopper, Pendulum, CartPole.
+    env: String = String::new(), "(required)";
+    /// Regularizer spec, e.g. shannon (= SAC), tsallis, cos, exp, `0.5*tsallis + shannon`.
+    reg: String = "shannon".into(), "shannon";
+    /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon), or `auto`
+    /// to learn it (SAC's automatic temperature, generalized).
+    #[arg(allow_negative_numbers = true, value_parser = LambdaArg::parse)]
+    lambda: LambdaArg = LambdaArg::Value(0.2), "0.2";
+    /// With lambda auto: the initial lambda.
+    lambda_init: f64 = 1.0, "1.0";
+    /// With lambda auto: the target of E[phi(pi)]; by default SAC's -dim(A) carried to phi
+    /// (continuous actions) or `target_kappa * phi(1/|A|)` (discrete; docs/regularizers.md).
+    #[arg(allow_negative_numbers = true)]
+    lambda_target: Option<f64> = None, "(per action space)";
+    /// With lambda auto and discrete actions: the target as a fraction of the uniform policy's
+    /// `phi(1/|A|)`.
+    target_kappa: f64 = 0.5, "0.5";
+    /// Continuous actions: phi on densities above 1, `tangent` (the C^1 extension that keeps
+    /// Assumption 1 on all densities; shannon is unchanged) or `raw` (the paper's functions as
+    /// they are). A saved config.json without this key was written before the extension
+    /// existed and reads as `raw`.
+    density_extension: DensityExtension = DensityExtension::Tangent, "tangent";
+    /// Environment steps.
+    total_steps: usize = 1_000_000, "1000000";
+    /// Seed of the env, the networks and the sampling.
+    seed: u64 = 0, "0";
+    /// Where everything of the run goes.
+    run_dir: Option<PathBuf> = None, "runs/<env>-<reg>-s<seed>";
+    /// Evaluate the greedy policy every N steps (and at the last step).
+    eval_every: usize = 5000, "5000";
+    /// Episodes per evaluation.
+    eval_episodes: usize = 10, "10";
+    /// Save RUN_DIR/checkpoint/ every N steps (also at the end, on Ctrl-C and on a NaN).
+    checkpoint_every: usize = 50_000, "50000";
+    /// Uniform-random steps before learning starts.
+    learning_starts: usize = 5000, "5000";
+    /// Minibatch size.
+    batch_size: usize = 256, "256";
+    /// Replay buffer capacity (transitions).
+    buffer_size: usize = 1_000_000, "1000000";
+    /// Discount gamma.
+    gamma: f64 = 0.99, "0.99";
+    /// Polyak coefficient tau of the target critics.
+    tau: f64 = 0.005, "0.005";
+    /// Adam learning rate of actor and critics.
+    lr: f64 = 3e-4, "3e-4";
+    /// Hidden layer sizes of actor and critics (comma separated on the command line).
+    #[arg(value_parser = parse_hidden)]
+    hidden: Vec<usize> = vec![256, 256], "256,256";
+    /// Adam's epsilon (PyTorch's and SAC's; the paper's Atari runs: 1.5e-3).
+    adam_eps: f64 = 1e-8, "1e-8";
+    /// Update the target critics (with tau) every N gradient steps (the paper's Atari runs:
+    /// tau = 1 every 10000).
+    target_update_interval: u64 = 1, "1";
+    /// Env steps between rounds of updates (SB3's train_freq; the paper's Atari runs: 4).
+    train_freq: usize = 1, "1";
+    /// Gradient steps per round.
+    gradient_steps: usize = 1, "1";
+    /// Save the replay buffer in checkpoints too (~108 MB for a full 1e6 Hopper buffer), so
+    /// that --resume continues with it instead of refilling.
+    #[arg(num_args = 0..=1, default_missing_value = "true")]
+    save_buffer: bool = false, "false";
+    /// Burn backend: flex (CPU), ndarray or wgpu (each of the last two needs the cargo feature
+    /// of its name).
+    device: DeviceArg = DeviceArg::Flex, "flex";
+    /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
+    #[arg(allow_negative_numbers = true)]
+    stop_return: Option<f64> = None, "never";
+}
+
+/// `--hidden 256,256`.
+fn parse_hidden(text: &str) -> Result<Vec<usize>, String> {
+    text.split(',')
+        .map(|s| {
+            s.trim().parse::<usize>().map_err(|_| {
+                format!("'{text}' is not a comma-separated list of sizes, e.g. 256,256")
+            })
+        })
+        .collect()
+}
+
+/// `KEY=VALUE` as a TOML key and value (a bare word is a string), as `--set` takes it.
+pub fn parse_override(text: &str) -> Result<(String, toml::Value)> {
+    let Some((key, value)) = text.split_once('=') else {
+        bail!("--set {text}: want KEY=VALUE, e.g. --set total_steps=20000");
+    };
+    let (key, value) = (key.trim(), value.trim());
+    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    Ok((key.to_string(), parsed))
+}
+
+impl RunConfig {
+    /// Applies `--set KEY=VALUE` overrides (TOML values; a bare word is a string), checked as a
+    /// config file's keys are: an unknown key or a bad value is an error naming it.
+    pub fn apply_overrides(&mut self, overrides: &[String]) -> Result<()> {
+        if overrides.is_empty() {
+            return Ok(());
+        }
+        let mut table = match toml::Value::try_from(&*self)? {
+            toml::Value::Table(t) => t,
+            _ => unreachable!("a struct serializes to a table"),
+        };
+        for text in overrides {
+            let (key, value) = parse_override(text)?;
+            if !SETTINGS.iter().any(|s| s.key == key) {
+                let keys: Vec<_> = SETTINGS.iter().map(|s| s.key).collect();
+                bail!(
+                    "--set {text}: `{key}` is not a setting (the settings: {})",
+                    keys.join(", ")
+                );
+            }
+            table.insert(key, value);
+        }
+        *self = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| anyhow::anyhow!("--set: {}", e.message()))?;
+        Ok(())
+    }
+}
+
+/// The settings table of configs/README.md, generated from [`SETTINGS`].
+pub fn markdown_table() -> String {
+    let mut out = String::from("| key | default | meaning |\n|---|---|---|\n");
+    for s in SETTINGS {
+        let doc = s
+            .doc
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .replace('|', "\\|");
+        out.push_str(&format!("| `{}` | `{}` | {} |\n", s.key, s.default, doc));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_agent_defaults_are_the_run_defaults() {
+        assert_eq!(
+            RunConfig::default().rac_config(),
+            rac_agent::config::RacConfig::default()
+        );
+    }
+
+    #[test]
+    fn every_field_has_one_row_and_the_table_lists_it() {
+        let json = serde_json::to_value(RunConfig::default()).unwrap();
+        let fields: Vec<&String> = json.as_object().unwrap().keys().collect();
+        assert_eq!(fields.len(), SETTINGS.len());
+        let table = markdown_table();
+        for s in SETTINGS {
+            assert!(table.contains(&format!("| `{}` |", s.key)), "{}", s.key);
+            assert!(!s.doc.trim().is_empty(), "{} has no doc line", s.key);
+        }
+    }
+
+    #[test]
+    fn overrides_set_values_and_name_bad_keys() {
+        let mut c = RunConfig::default();
+        c.apply_overrides(&[
+            "total_steps=20000".into(),
+            "reg=tsallis".into(),
+            "lambda=auto".into(),
+            "hidden=[64, 64]".into(),
+            "stop_return=-150.5".into(),
+        ])
+        .unwrap();
+        assert_eq!(c.total_steps, 20000);
+        assert_eq!(c.reg, "tsallis");
+        assert_eq!(c.lambda.fixed().unwrap(), None);
+        assert_eq!(c.hidden, vec![64, 64]);
+        assert_eq!(c.stop_return, Some(-150.5));
+        let msg = format!(
+            "{:#}",
+            c.apply_overrides(&["lamda=0.1".into()]).unwrap_err()
+        );
+        assert!(
+            msg.contains("`lamda` is not a setting") && msg.contains("lambda"),
+            "{msg}"
+        );
+        let msg = format!(
+            "{:#}",
+            c.apply_overrides(&["total_steps=lots".into()]).unwrap_err()
+        );
+        assert!(msg.contains("--set"), "{msg}");
+        let msg = format!(
+            "{:#}",
+            c.apply_overrides(&["total_steps".into()]).unwrap_err()
+        );
+        assert!(msg.contains("want KEY=VALUE"), "{msg}");
+    }
+}
