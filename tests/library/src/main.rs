@@ -4,27 +4,15 @@
 //! `cargo run -- RUN_DIR [STEPS]`
 
 use anyhow::Result;
-use rac_core::{Regularizer, Tensor};
+use rac_core::Regularizer;
 use rac_train::train::{train_with, LambdaArg, RunConfig};
 use std::sync::Arc;
 
-/// `phi(x) = (1 - x)^2 / 2 + (1 - x)`: non-increasing, `phi(1) = 0`, `x phi(x)` strictly concave
-/// on (0, 1] (Assumption 1), with `f'(0) = 3/2` finite, so it can be sparse (Theorem 2).
-#[derive(Debug)]
-struct HalfSquare;
-
-impl Regularizer for HalfSquare {
-    fn name(&self) -> String {
-        "half-square".into()
-    }
-    fn phi(&self, x: f64) -> f64 {
-        0.5 * (1.0 - x).powi(2) + (1.0 - x)
-    }
-    fn phi_tensor(&self, x: Tensor<1>) -> Tensor<1> {
-        let m = x.neg().add_scalar(1.0);
-        m.clone().square().mul_scalar(0.5) + m
-    }
-}
+// rac's example regularizer (`phi(x) = (1 - x)^2 / 2 + (1 - x)`), the one docs/library.md
+// writes out; a crate of your own defines its regularizer in place.
+#[path = "../../../examples/half_square.rs"]
+mod half_square;
+use half_square::HalfSquare;
 
 fn main() -> Result<()> {
     let mut args = std::env::args().skip(1);
