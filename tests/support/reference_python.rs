@@ -18,16 +18,18 @@ pub fn python() -> Option<PathBuf> {
     venv.exists().then_some(venv)
 }
 
-/// The venv's Python, or `None` with a message when the reference is missing outside CI; under
-/// CI (`CI` set) a missing reference fails the test.
+/// The venv's Python. A missing reference fails the test with the command that installs it,
+/// unless the developer opts out with `RAC_SKIP_REFERENCE=1`: then `None`, and the test output
+/// says `SKIPPED`.
 pub fn python_or_skip(what: &str) -> Option<PathBuf> {
     let found = python();
     if found.is_none() {
         assert!(
-            std::env::var_os("CI").is_none(),
-            "{what}: the reference venv is missing under CI; run `bash scripts/setup.sh`"
+            std::env::var_os("RAC_SKIP_REFERENCE").is_some_and(|v| v == "1"),
+            "{what}: the reference venv (.venv/bin/python or $RAC_PYTHON) is missing: run \
+             `bash scripts/setup.sh` (or set RAC_SKIP_REFERENCE=1 to skip the reference tests)"
         );
-        eprintln!("{what}: skipped, no .venv (run `bash scripts/setup.sh` to install the Python references)");
+        eprintln!("SKIPPED {what}: no reference venv and RAC_SKIP_REFERENCE=1");
     }
     found
 }

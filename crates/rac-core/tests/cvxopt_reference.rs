@@ -2,8 +2,8 @@
 //! driven by `tests/reference/greedy_cvxopt.py` in the Python venv that `scripts/setup.sh`
 //! makes. Agreement is required to 1e-9 in L-infinity on the policy.
 //!
-//! Without the venv the test is skipped with a message, except under CI (`CI` set), where a
-//! missing reference is a failure. `min` is not compared: CVXOPT does not converge reliably on
+//! Without the venv the test fails with the setup command (`RAC_SKIP_REFERENCE=1` skips it, saying so).
+//! `min` is not compared: CVXOPT does not converge reliably on
 //! its non-smooth epigraph form (the reference script's limitation); `min` is covered by the
 //! KKT property tests instead.
 

@@ -3,12 +3,12 @@
 //! `tests/reference/gym_trace.py` drives Gymnasium (`gym.make`, `reset(seed)`, then
 //! `set_state` / `unwrapped.state =` with the reset state, float64 actions, continuing through
 //! `.unwrapped` after a termination) and writes JSON traces; here the same initial state and
-//! actions are replayed on `make_unwrapped`. Required: every observation value, every reward
-//! within 1e-9 (absolute) and every `terminated` flag equal. MuJoCo: 5 seeds x 300 steps per
-//! env (both sides call the same libmujoco, so the match is bitwise in practice); classic
-//! control: 5 seeds x 200 steps.
+//! actions are replayed on `make_unwrapped`. Required: every observation value and every reward
+//! bitwise equal (as README says; the first difference is reported with its size against 1e-9)
+//! and every `terminated` flag equal. MuJoCo: 5 seeds x 300 steps per env (both sides call the
+//! same libmujoco); classic control: 5 seeds x 200 steps.
 //!
-//! Without the venv the tests are skipped with a message, except under CI where that fails.
+//! Without the venv the tests fail with the setup command (`RAC_SKIP_REFERENCE=1` skips them).
 
 #[path = "../../../tests/support/reference_python.rs"]
 mod reference_python;
@@ -115,6 +115,11 @@ fn differential(env: &str, steps: usize) {
         terminations += trace.steps.iter().filter(|s| s.terminated).count();
         let (obs, rew, bitwise, n) = replay(trace);
         eprintln!("{env} seed {}: max |obs diff| {obs:e}, max |reward diff| {rew:e}, bitwise {bitwise}/{n}", trace.seed);
+        assert_eq!(
+            bitwise, n,
+            "{env} seed {}: only {bitwise} of {n} steps are bitwise equal to Gymnasium's (max |obs diff| {obs:e}, max |reward diff| {rew:e})",
+            trace.seed
+        );
     }
     eprintln!("{env}: {terminations} terminated steps across the traces");
 }

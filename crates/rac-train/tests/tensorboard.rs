@@ -4,7 +4,7 @@
 //! The run is the real binary (`rac-train` is a binary crate, so its `Logger` cannot be imported
 //! here). The event file is read with TensorBoard's `EventAccumulator` from the reference venv
 //! (`tests/reference/read_tensorboard.py`, which prints `{tag: [[step, value], ...]}`); without
-//! the venv that part is skipped with a message, except under CI where it fails.
+//! the venv that part fails with the setup command (`RAC_SKIP_REFERENCE=1` skips it, saying so).
 
 #[path = "../../../tests/support/reference_python.rs"]
 mod reference_python;
