@@ -37,6 +37,10 @@ pub struct TrainArgs {
     /// e.g. a larger --total-steps).
     #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["config", "run_dir"])]
     pub resume: Option<PathBuf>,
+    /// Replace the run that --run-dir already holds (without it, a fresh run into a directory
+    /// that holds a run is refused).
+    #[arg(long, conflicts_with = "resume")]
+    pub overwrite: bool,
     /// Set any setting by its TOML key, e.g. `--set total_steps=20000` or `--set 'hidden=[64, 64]'`
     /// (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -113,29 +117,41 @@ pub enum Emit {
 }
 
 /// Defaults, then the config file (or the run's saved config with --resume), then `--set`, then
-/// the flags.
-fn resolve(a: TrainArgs) -> Result<crate::train::RunConfig> {
-    let mut c = match (&a.resume, &a.config) {
-        (Some(dir), _) => crate::train::RunConfig::from_run_dir(dir)?,
-        (None, Some(path)) => crate::train::RunConfig::from_file(path)?,
-        (None, None) => crate::train::RunConfig::default(),
+/// the flags; with `--resume`, the settings that define the run must not change.
+fn resolve(a: TrainArgs) -> Result<(crate::train::RunConfig, crate::train::Start)> {
+    use crate::train::{RunConfig, Start};
+    let saved = match &a.resume {
+        Some(dir) => Some(RunConfig::from_run_dir(dir)?),
+        None => None,
+    };
+    let mut c = match (&saved, &a.config) {
+        (Some(saved), _) => saved.clone(),
+        (None, Some(path)) => RunConfig::from_file(path)?,
+        (None, None) => RunConfig::default(),
     };
     c.apply_overrides(&a.set)?;
     a.settings.apply(&mut c);
-    if a.resume.is_some() {
-        c.run_dir = a.resume;
-    }
+    let start = match (&saved, a.overwrite) {
+        (Some(saved), _) => {
+            c.run_dir = a.resume.clone();
+            crate::train::run_dir::check_resume(saved, &c)?;
+            Start::Resume
+        }
+        (None, true) => Start::Overwrite,
+        (None, false) => Start::Fresh,
+    };
     if c.env.is_empty() {
         anyhow::bail!("no environment: pass --env NAME (or `env = \"...\"` in the --config file); `rac-train envs` lists them");
     }
-    Ok(c)
+    Ok((c, start))
 }
 
 /// Runs what the command line asks for: training, or a subcommand.
 pub fn run(cli: Cli) -> Result<()> {
     let Some(command) = cli.command else {
-        let resume = cli.train.resume.is_some();
-        return crate::train::train(&resolve(cli.train)?, resume);
+        let (config, start) = resolve(cli.train)?;
+        let reg = crate::spec::parse_regularizer(&config.reg)?;
+        return crate::train::train_in(&config, reg, start);
     };
     match command {
         Command::Tabular { command } => crate::commands::tabular::run(command),

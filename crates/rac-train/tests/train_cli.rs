@@ -260,7 +260,7 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
 }
 
 #[test]
-fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
+fn ctrl_c_saves_a_checkpoint_and_exits_3_interrupted_resumable() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_ctrl_c");
     let _ = std::fs::remove_dir_all(&dir);
     let child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
@@ -288,7 +288,7 @@ fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
     assert!(status.success());
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{err}");
+    assert_eq!(out.status.code(), Some(3), "{err}");
     assert!(
         err.contains("interrupted at step") && err.contains("--resume"),
         "{err}"

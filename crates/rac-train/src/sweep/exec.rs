@@ -34,7 +34,9 @@ fn command(point: &Point) -> Result<Command> {
             .arg("--config")
             .arg(point.dir.join("run.toml"))
             .arg("--run-dir")
-            .arg(&point.dir),
+            .arg(&point.dir)
+            // The sweep owns its directories: a point with no checkpoint starts over.
+            .arg("--overwrite"),
     };
     Ok(cmd)
 }
@@ -66,6 +68,9 @@ fn spawn_and_wait(point: &Point) -> Result<()> {
         if let Some(status) = child.try_wait()? {
             if status.success() {
                 return Ok(());
+            }
+            if signalled && status.code() == Some(crate::train::EXIT_INTERRUPTED.into()) {
+                return Ok(()); // stopped with a checkpoint: the sweep resumes it next time
             }
             bail!("exited with {status}; see {}", log_path.display());
         }
@@ -171,7 +176,10 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
             return Ok(());
         }
         Status::Resume => crate::train::train(&point.config, true),
-        Status::Fresh => crate::train::train(&point.config, false),
+        // The sweep owns its directories: a point with no checkpoint starts over.
+        Status::Fresh => crate::spec::parse_regularizer(&point.config.reg).and_then(|reg| {
+            crate::train::train_in(&point.config, reg, crate::train::Start::Overwrite)
+        }),
     };
     // As in a local sweep, a run that diverged is a result: the task succeeds (a Slurm array
     // does not mark it failed) and the sweep skips it when it runs again.

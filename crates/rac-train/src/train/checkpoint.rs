@@ -26,17 +26,73 @@ pub struct LoopState {
     pub rng_stream: u64,
     /// `u128` as a decimal string (JSON numbers cannot hold it exactly).
     pub rng_word_pos: String,
+    /// The env and its spaces (absent in checkpoints written before they were recorded).
+    #[serde(default)]
+    pub identity: Option<RunIdentity>,
+}
+
+/// What a checkpoint's networks were built for: the env id and its spaces. A resume into another
+/// env is refused even where the network shapes agree (two Atari games with 18 actions).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RunIdentity {
+    /// The env's versioned id, e.g. `Hopper-v5`.
+    pub env_id: String,
+    /// The observation space, as `Debug` prints it.
+    pub observation_space: String,
+    /// The action space, as `Debug` prints it.
+    pub action_space: String,
+}
+
+impl RunIdentity {
+    /// The identity of a run on `env_id` with these spaces.
+    pub fn of(env_id: &str, observation: &rac_envs::Space, action: &rac_envs::Space) -> Self {
+        RunIdentity {
+            env_id: env_id.to_string(),
+            observation_space: format!("{observation:?}"),
+            action_space: format!("{action:?}"),
+        }
+    }
 }
 
 impl LoopState {
-    pub fn capture(step: usize, learner: &Learner, rng: &ChaCha8Rng) -> Self {
+    pub fn capture(
+        step: usize,
+        learner: &Learner,
+        rng: &ChaCha8Rng,
+        identity: &RunIdentity,
+    ) -> Self {
         LoopState {
+            identity: Some(identity.clone()),
             step,
             updates: learner.updates(),
             rng_seed: rng.get_seed(),
             rng_stream: rng.get_stream(),
             rng_word_pos: rng.get_word_pos().to_string(),
         }
+    }
+
+    /// Refuses a checkpoint made for another env or other spaces, naming both.
+    pub fn check_identity(&self, now: &RunIdentity) -> Result<()> {
+        let Some(saved) = &self.identity else {
+            return Ok(());
+        };
+        for (what, a, b) in [
+            ("env", &saved.env_id, &now.env_id),
+            (
+                "observation space",
+                &saved.observation_space,
+                &now.observation_space,
+            ),
+            ("action space", &saved.action_space, &now.action_space),
+        ] {
+            if a != b {
+                anyhow::bail!(
+                    "the checkpoint was made for another {what} ({a}) than this run's ({b}): \
+                     resume it with the settings it was made with"
+                );
+            }
+        }
+        Ok(())
     }
 
     pub fn rng(&self) -> Result<ChaCha8Rng> {

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub struct Csv(std::io::BufWriter<std::fs::File>);
 
@@ -32,5 +32,57 @@ impl Csv {
         writeln!(self.0, "{line}")?;
         self.0.flush()?;
         Ok(())
+    }
+}
+
+/// Cuts a run's CSV (`eval.csv`, `metrics.csv`: the step is the first field) back to the rows of
+/// steps up to `step`, so that a resumed run does not repeat the rows written after its
+/// checkpoint. Written to a temporary file, then renamed over the old one; a missing file is
+/// left missing.
+pub fn cut_after(path: &Path, step: usize) -> Result<()> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Ok(());
+    };
+    let mut lines = text.lines();
+    let mut kept = String::new();
+    if let Some(header) = lines.next() {
+        kept.push_str(header);
+        kept.push('\n');
+    }
+    for line in lines {
+        let row_step = line.split(',').next().and_then(|s| s.parse::<usize>().ok());
+        if row_step.is_some_and(|s| s <= step) {
+            kept.push_str(line);
+            kept.push('\n');
+        }
+    }
+    if kept.len() == text.len() {
+        return Ok(());
+    }
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, kept).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot replace {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cut_after_keeps_the_header_and_the_rows_up_to_the_step() {
+        let dir = crate::scratch::Scratch::new("csv_cut");
+        let path = dir.join("eval.csv");
+        std::fs::write(
+            &path,
+            "step,mean_return,std_return\n100,1,0\n200,2,0\n300,3,0\n",
+        )
+        .unwrap();
+        cut_after(&path, 200).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,mean_return,std_return\n100,1,0\n200,2,0\n"
+        );
+        cut_after(&dir.join("missing.csv"), 5).unwrap();
+        assert!(!dir.join("missing.csv").exists());
     }
 }

@@ -29,13 +29,16 @@ mod logger;
 use logger::Logger;
 mod progress;
 mod run;
+pub mod run_dir;
 mod session;
 pub mod settings;
-mod stop;
+pub mod stop;
 
 pub use config::LambdaArg;
 pub use device::DeviceArg;
 pub use eval::eval_checkpoint;
 pub use finished::{read_finished, Finished, Reason};
-pub use run::{check_config, train, train_with};
+pub use run::{check_config, train, train_in, train_with};
+pub use run_dir::Start;
 pub use settings::{RunConfig, SettingFlags, SETTINGS};
+pub use stop::{Interrupted, EXIT_INTERRUPTED};

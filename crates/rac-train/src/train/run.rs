@@ -3,6 +3,7 @@
 
 use super::config::RunConfig;
 use super::env::make_env;
+use super::run_dir::Start;
 use super::session::{End, Session, Step};
 use super::stop::{install_ctrl_c, stop_requested};
 use crate::spec::{check_lambda, parse_regularizer};
@@ -58,24 +59,34 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
     train_with(opts, parse_regularizer(&opts.reg)?, resume)
 }
 
+/// [`train_with`] with the way the run starts in its directory: fresh (refused where the
+/// directory holds a run), resumed, or overwriting.
+pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Result<()> {
+    reg.validate()?;
+    let fixed_lambda = validate(opts)?;
+    let mut session = Session::open(opts, reg, fixed_lambda, start)?;
+    install_ctrl_c();
+    let outcome = run_steps(&mut session, opts.total_steps);
+    session.finish(outcome)
+}
+
 /// [`train`] with a given regularizer (a user's own `Regularizer`, say); `opts.reg` is only
 /// recorded in `config.json` (set it to the regularizer's name). The regularizer is checked
 /// against Assumption 1 first. The loop, step by step:
-/// 0. open the run: build the envs, the learner, the buffer and the logs, or restore them from
-///    `RUN_DIR/checkpoint/` with `resume` (`Session::open`);
+/// 0. open the run: take the directory's lock, build the envs, the learner, the buffer and the
+///    logs, or restore them from `RUN_DIR/checkpoint/` with `resume`, checked before anything is
+///    written (`Session::open`);
 /// 1. collect one transition (`Session::collect`);
 /// 2. update the learner (`Session::update`);
 /// 3. evaluate the greedy policy when due (`Session::evaluate`);
 /// 4. save a checkpoint when due (`Session::checkpoint`);
 /// 5. stop at `total_steps`, at `stop_return` or on Ctrl-C, or when a step halts (a divergence),
 ///    always through `Session::finish`.
+/// A fresh run refuses a directory that already holds one (see [`train_in`] for `--overwrite`);
+/// a stop by signal is the error [`super::Interrupted`].
 pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Result<()> {
-    reg.validate()?;
-    let fixed_lambda = validate(opts)?;
-    let mut session = Session::open(opts, reg, fixed_lambda, resume)?;
-    install_ctrl_c();
-    let outcome = run_steps(&mut session, opts.total_steps);
-    session.finish(outcome)
+    let start = if resume { Start::Resume } else { Start::Fresh };
+    train_in(opts, reg, start)
 }
 
 /// Steps 1-4 for every step from the first to `total_steps`, and why they stopped.

@@ -6,18 +6,21 @@
 //! or an I/O error).
 
 use super::buffer::{ReplayBuffer, Transition};
+use super::checkpoint::RunIdentity;
 use super::checkpoint::{self, LoopState};
 use super::config::RunConfig;
-use super::csv::Csv;
+use super::csv::{cut_after, Csv};
 use super::diverged::{check_action, stop_diverged};
 use super::env::make_env;
 use super::eval::evaluate;
 use super::finished::{clear_finished, write_finished, Reason};
 use super::learner::{Learner, Mode};
 use super::progress::Progress;
+use super::run_dir::{prepare_fresh, RunLock, Start};
+use super::stop::{stop_requested, Interrupted};
 use super::Logger;
 use crate::stats::mean_std;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use burn::tensor::Device;
 use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
 use rac_core::{DensityPhi, SharedRegularizer};
@@ -66,6 +69,8 @@ pub(super) type Step<T = ()> = std::result::Result<T, Halt>;
 pub(super) struct Session<'a> {
     opts: &'a RunConfig,
     run_dir: PathBuf,
+    /// The env and spaces, recorded in every checkpoint.
+    identity: RunIdentity,
     env: RecordEpisodeStatistics<Box<dyn Env>>,
     eval_env: Box<dyn Env>,
     action_space: Space,
@@ -89,48 +94,35 @@ pub(super) struct Session<'a> {
     /// Updates start once the buffer holds this many transitions.
     min_fill: usize,
     start: Instant,
+    /// The directory's lock, released when the session ends.
+    _lock: RunLock,
 }
 
 impl<'a> Session<'a> {
-    /// Builds the run (envs, learner, buffer, logs, `config.json`) or, with `resume`, restores it
-    /// from `RUN_DIR/checkpoint/`. `fixed_lambda` is the checked `--lambda` (`None`: auto).
+    /// Builds the run (envs, learner, buffer, logs, `config.json`) or, with [`Start::Resume`],
+    /// restores it from `RUN_DIR/checkpoint/`. The directory's lock is taken first, and every
+    /// check (a run already there, the checkpoint's files, its env and spaces, its step against
+    /// `total_steps`) comes before anything in the directory is written. `fixed_lambda` is the
+    /// checked `--lambda` (`None`: auto).
     pub(super) fn open(
         opts: &'a RunConfig,
         reg: SharedRegularizer,
         fixed_lambda: Option<f64>,
-        resume: bool,
+        start: Start,
     ) -> Result<Self> {
         let run_dir = opts.resolved_run_dir();
+        let lock = RunLock::acquire(&run_dir)?;
+        let resume = start == Start::Resume;
+        if !resume {
+            prepare_fresh(&run_dir, start == Start::Overwrite)?;
+        }
         let env = RecordEpisodeStatistics::new(make_env(&opts.env)?);
         let eval_env = make_env(&opts.env)?;
         let obs_dim = env.observation_space().flat_dim();
         let action_space = env.action_space().clone();
         let act_dim = Learner::stored_action_dim(&action_space);
+        let identity = RunIdentity::of(env.id(), env.observation_space(), &action_space);
         let base = opts.device.device()?;
-
-        std::fs::create_dir_all(&run_dir)
-            .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
-        // Written again when this run is over (a resumed run with more steps is not finished).
-        clear_finished(&run_dir);
-        let resolved = RunConfig {
-            run_dir: Some(run_dir.clone()),
-            ..opts.clone()
-        };
-        std::fs::write(
-            run_dir.join("config.json"),
-            serde_json::to_string_pretty(&resolved)?,
-        )?;
-        let eval_csv = Csv::open(
-            run_dir.join("eval.csv"),
-            "step,mean_return,std_return",
-            resume,
-        )?;
-        let log = if resume {
-            Logger::resume(&run_dir)?
-        } else {
-            Logger::new(&run_dir)?
-        };
-
         base.seed(opts.seed);
         let learner_dev = base.clone().autodiff();
         let lambda = lambda_setting(opts, &reg, fixed_lambda, &action_space);
@@ -150,8 +142,13 @@ impl<'a> Session<'a> {
         let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
         let mut first_step = 1;
         let mut last_saved = None;
+        let mut refill = String::new();
         if resume {
             let (loaded, state) = checkpoint::load(&run_dir, learner)?;
+            state.check_identity(&identity)?;
+            if state.step >= opts.total_steps {
+                bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", state.step, opts.total_steps);
+            }
             learner = loaded;
             learner.set_updates(state.updates);
             rng = state.rng()?;
@@ -159,18 +156,44 @@ impl<'a> Session<'a> {
             last_saved = Some(state.step);
             // A new episode and new network noise: the env and device states are not saved.
             base.seed(opts.seed.wrapping_add(state.step as u64));
-            let refill = if checkpoint::load_buffer(&run_dir, &mut buffer)? {
+            refill = if checkpoint::load_buffer(&run_dir, &mut buffer)? {
                 format!("{} transitions restored", buffer.len())
             } else {
                 "the replay buffer refills first".into()
             };
+        }
+
+        // Checked; from here on the directory is written.
+        // Written again when this run is over (a resumed run with more steps is not finished).
+        clear_finished(&run_dir);
+        if let Some(step) = last_saved {
+            // The rows written after the checkpoint are written again from it.
+            cut_after(&run_dir.join("eval.csv"), step)?;
+            cut_after(&run_dir.join("metrics.csv"), step)?;
+        }
+        let resolved = RunConfig {
+            run_dir: Some(run_dir.clone()),
+            ..opts.clone()
+        };
+        std::fs::write(
+            run_dir.join("config.json"),
+            serde_json::to_string_pretty(&resolved)?,
+        )?;
+        let eval_csv = Csv::open(
+            run_dir.join("eval.csv"),
+            "step,mean_return,std_return",
+            resume,
+        )?;
+        let log = if resume {
+            Logger::resume(&run_dir)?
+        } else {
+            Logger::new(&run_dir)?
+        };
+        if resume {
             eprintln!(
                 "resuming {} at step {first_step} ({refill})",
                 run_dir.display()
             );
-        }
-        if first_step > opts.total_steps {
-            bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", first_step - 1, opts.total_steps);
         }
         let mut env = env;
         let (obs, _) = env.reset(Some(opts.seed.wrapping_add(first_step as u64 - 1)));
@@ -187,6 +210,7 @@ impl<'a> Session<'a> {
         Ok(Session {
             opts,
             run_dir,
+            identity,
             env,
             eval_env,
             action_space,
@@ -204,6 +228,7 @@ impl<'a> Session<'a> {
             last_saved,
             min_fill: opts.batch_size.min(opts.learning_starts).max(1),
             start: Instant::now(),
+            _lock: lock,
         })
     }
 
@@ -310,6 +335,10 @@ impl<'a> Session<'a> {
                 }
             }
         })?;
+        if stop_requested() {
+            // A signal cut the evaluation short: discard it (the run stops after this step).
+            return Ok(false);
+        }
         let (mean, std) = mean_std(&returns);
         self.eval_csv.row(format_args!("{t},{mean},{std}"))?;
         self.log.scalar("eval/return", t, mean)?;
@@ -346,6 +375,7 @@ impl<'a> Session<'a> {
     fn save(&self, t: usize) -> Result<()> {
         Snapshot {
             opts: self.opts,
+            identity: &self.identity,
             run_dir: &self.run_dir,
             learner: &self.learner,
             buffer: &self.buffer,
@@ -375,6 +405,7 @@ impl<'a> Session<'a> {
                 } = self;
                 let snapshot = Snapshot {
                     opts: self.opts,
+                    identity: &self.identity,
                     run_dir,
                     learner: &self.learner,
                     buffer: &self.buffer,
@@ -409,14 +440,21 @@ impl<'a> Session<'a> {
                 write_finished(&self.run_dir, t, Reason::StopReturn)
             }
             End::Interrupted(t) => {
-                self.save(t)?;
+                // Never replace a good checkpoint with broken weights.
+                let step = if self.learner.params_finite() {
+                    self.save(t)?;
+                    t
+                } else {
+                    eprintln!("a network weight is not finite: the last checkpoint is kept");
+                    self.last_saved.unwrap_or(0)
+                };
                 self.log.flush()?;
                 self.progress.finish();
-                eprintln!(
-                    "interrupted at step {t}: checkpoint saved; continue with `rac-train --resume {}`",
-                    self.run_dir.display()
-                );
-                Ok(())
+                Err(Interrupted {
+                    step,
+                    run_dir: self.run_dir.clone(),
+                }
+                .into())
             }
         }
     }
@@ -425,6 +463,7 @@ impl<'a> Session<'a> {
 /// What a checkpoint holds, borrowed from a [`Session`].
 struct Snapshot<'s> {
     opts: &'s RunConfig,
+    identity: &'s RunIdentity,
     run_dir: &'s PathBuf,
     learner: &'s Learner,
     buffer: &'s ReplayBuffer,
@@ -434,7 +473,7 @@ struct Snapshot<'s> {
 impl Snapshot<'_> {
     /// Writes `RUN_DIR/checkpoint/` as of step `t` (the buffer too with `save_buffer`).
     fn save(&self, t: usize) -> Result<()> {
-        let state = LoopState::capture(t, self.learner, self.rng);
+        let state = LoopState::capture(t, self.learner, self.rng, self.identity);
         checkpoint::save(
             self.run_dir,
             self.learner,

@@ -1,0 +1,301 @@
+//! A run directory survives mistakes and signals, through the real CLI: a fresh run never
+//! clobbers another (`--overwrite` replaces it), `--resume` refuses to change what defines a run
+//! and refuses a finished run with nothing written, SIGTERM stops a run with a checkpoint and
+//! exit status 3 (and `--resume` continues it), and one process at a time holds a directory
+//! (`rac.lock`, a stale one taken over).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+#[path = "../../../tests/support/cli.rs"]
+mod cli;
+use cli::{assert_one_line_error, rac};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Every file under `dir` with its bytes.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.insert(p.clone(), std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// A short CartPole run's flags (300 steps, a checkpoint at 150 and at the end).
+fn cartpole<'a>(dir: &'a str, steps: &'a str) -> Vec<&'a str> {
+    vec![
+        "--env",
+        "CartPole",
+        "--total-steps",
+        steps,
+        "--learning-starts",
+        "100",
+        "--batch-size",
+        "32",
+        "--hidden",
+        "8,8",
+        "--eval-every",
+        "150",
+        "--eval-episodes",
+        "1",
+        "--checkpoint-every",
+        "150",
+        "--run-dir",
+        dir,
+    ]
+}
+
+fn ok(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_fresh_run_never_clobbers_a_run_and_overwrite_replaces_it() {
+    let dir = scratch("safety_fresh");
+    let d = dir.to_str().unwrap();
+    ok(&rac(&cartpole(d, "300")));
+    let before = snapshot(&dir);
+    assert_one_line_error(&cartpole(d, "300"), "already holds a run");
+    assert_one_line_error(&cartpole(d, "300"), "--resume");
+    assert_eq!(
+        snapshot(&dir),
+        before,
+        "a refused run touched the directory"
+    );
+    let mut again = cartpole(d, "300");
+    again.push("--overwrite");
+    ok(&rac(&again));
+    assert!(!dir.join("rac.lock").exists(), "the lock is released");
+}
+
+#[test]
+fn resume_refuses_to_change_what_defines_the_run_and_touches_nothing() {
+    let dir = scratch("safety_resume");
+    let d = dir.to_str().unwrap();
+    ok(&rac(&cartpole(d, "300")));
+    let before = snapshot(&dir);
+    assert_one_line_error(
+        &[
+            "--resume",
+            d,
+            "--env",
+            "MountainCarContinuous",
+            "--total-steps",
+            "600",
+        ],
+        "env: the run has \"CartPole\", given \"MountainCarContinuous\"",
+    );
+    assert_one_line_error(
+        &[
+            "--resume",
+            d,
+            "--hidden",
+            "16,16",
+            "--seed",
+            "3",
+            "--total-steps",
+            "600",
+        ],
+        "seed: the run has 0, given 3",
+    );
+    // A finished run with no more steps: refused before finished.json is touched.
+    assert_one_line_error(&["--resume", d], "pass a larger --total-steps");
+    assert_eq!(
+        snapshot(&dir),
+        before,
+        "a refused resume touched the directory"
+    );
+    // What may change, changes.
+    ok(&rac(&[
+        "--resume",
+        d,
+        "--total-steps",
+        "450",
+        "--eval-every",
+        "75",
+    ]));
+    let finished = std::fs::read_to_string(dir.join("finished.json")).unwrap();
+    assert!(finished.contains("\"step\":450"), "{finished}");
+}
+
+#[test]
+fn sigterm_saves_a_checkpoint_exits_3_and_the_run_resumes() {
+    let dir = scratch("safety_sigterm");
+    let d = dir.to_str().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args([
+            "--env",
+            "Pendulum",
+            "--total-steps",
+            "1000000",
+            "--learning-starts",
+            "100",
+            "--batch-size",
+            "32",
+            "--hidden",
+            "16,16",
+            "--eval-every",
+            "1000000",
+            "--run-dir",
+            d,
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until it trains (its config.json is written once every check has passed).
+    let t0 = Instant::now();
+    while !dir.join("config.json").exists() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "the run did not start"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_secs(2));
+    // A second process into the same directory is kept out by the lock.
+    assert_one_line_error(&cartpole(d, "300"), "another rac-train (pid");
+    let status = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("interrupted at step") && err.contains("--resume"),
+        "{err}"
+    );
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+            .unwrap();
+    let step = state["step"].as_u64().unwrap();
+    assert!(step > 0, "{state}");
+    assert_eq!(state["identity"]["env_id"], "Pendulum-v1");
+    assert!(
+        !dir.join("finished.json").exists(),
+        "an interrupted run is not finished"
+    );
+    assert!(!dir.join("rac.lock").exists(), "the lock is released");
+    let more = (step + 50).to_string();
+    ok(&rac(&["--resume", d, "--total-steps", &more]));
+    let finished = std::fs::read_to_string(dir.join("finished.json")).unwrap();
+    assert!(finished.contains(&format!("\"step\":{more}")), "{finished}");
+}
+
+#[test]
+fn a_lock_left_by_a_dead_process_is_taken_over() {
+    let dir = scratch("safety_stale_lock");
+    std::fs::create_dir_all(&dir).unwrap();
+    // No process has pid 4194304 (above Linux's pid_max limit).
+    std::fs::write(dir.join("rac.lock"), "4194304\n").unwrap();
+    let out = rac(&cartpole(dir.to_str().unwrap(), "300"));
+    ok(&out);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("taking it over"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!dir.join("rac.lock").exists());
+}
+
+/// The steps of a CSV's rows (first field).
+fn steps(path: &Path) -> Vec<usize> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_killed_run_resumes_from_its_checkpoint_without_repeating_rows() {
+    let dir = scratch("safety_sigkill");
+    let d = dir.to_str().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args([
+            "--env",
+            "CartPole",
+            "--total-steps",
+            "1000000",
+            "--learning-starts",
+            "100",
+            "--batch-size",
+            "32",
+            "--hidden",
+            "8,8",
+            "--eval-every",
+            "100",
+            "--eval-episodes",
+            "1",
+            "--checkpoint-every",
+            "300",
+            "--run-dir",
+            d,
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill it (no chance to save) once it has evaluated past its first checkpoint.
+    let t0 = Instant::now();
+    loop {
+        assert!(
+            t0.elapsed() < Duration::from_secs(240),
+            "the run did not get past step 300"
+        );
+        let evals = std::fs::read_to_string(dir.join("eval.csv")).unwrap_or_default();
+        if dir.join("checkpoint/state.json").exists() && evals.lines().count() > 4 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        dir.join("rac.lock").exists(),
+        "SIGKILL leaves the lock behind"
+    );
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+            .unwrap();
+    let saved = state["step"].as_u64().unwrap() as usize;
+    let to = (saved + 200).to_string();
+    let out = rac(&["--resume", d, "--total-steps", &to]);
+    ok(&out);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("taking it over"));
+    let evals = steps(&dir.join("eval.csv"));
+    assert!(
+        evals.windows(2).all(|w| w[0] < w[1]),
+        "repeated eval rows: {evals:?}"
+    );
+    assert_eq!(evals.last(), Some(&(saved + 200)));
+    let metrics = steps(&dir.join("metrics.csv"));
+    let first_after = metrics.iter().position(|&s| s > saved).unwrap();
+    assert!(
+        metrics[first_after..].iter().all(|&s| s > saved)
+            && metrics[..first_after].iter().all(|&s| s <= saved),
+        "metrics.csv repeats the steps after the checkpoint"
+    );
+}
