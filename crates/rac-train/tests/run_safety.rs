@@ -141,7 +141,7 @@ fn resume_refuses_to_change_what_defines_the_run_and_touches_nothing() {
 fn sigterm_saves_a_checkpoint_exits_3_and_the_run_resumes() {
     let dir = scratch("safety_sigterm");
     let d = dir.to_str().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
+    let child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
         .args([
             "--env",
             "Pendulum",
@@ -297,5 +297,49 @@ fn a_killed_run_resumes_from_its_checkpoint_without_repeating_rows() {
         metrics[first_after..].iter().all(|&s| s > saved)
             && metrics[..first_after].iter().all(|&s| s <= saved),
         "metrics.csv repeats the steps after the checkpoint"
+    );
+}
+
+#[test]
+fn settings_out_of_range_are_one_line_errors() {
+    for (flag, value, needle) in [
+        ("--gamma", "1.5", "gamma must be in [0, 1]"),
+        ("--lr", "0", "lr must be a finite number > 0"),
+        (
+            "--hidden",
+            "0,64",
+            "hidden must be one or more layer sizes >= 1",
+        ),
+        (
+            "--target-kappa",
+            "0",
+            "target_kappa must be a finite number > 0",
+        ),
+    ] {
+        assert_one_line_error(&["--env", "CartPole", flag, value], needle);
+    }
+    // The largest seed is valid: the evaluation seeds (seed + 1000000 + k) wrap around.
+    let dir = scratch("safety_max_seed");
+    let mut args = cartpole(dir.to_str().unwrap(), "300");
+    args.extend(["--seed", "18446744073709551615"]);
+    ok(&rac(&args));
+}
+
+#[test]
+fn plot_follows_symlinked_runs_but_not_symlink_loops() {
+    let root = scratch("safety_plot_loop");
+    let run = root.join("study/CartPole/run-s0");
+    let d = run.to_str().unwrap();
+    ok(&rac(&cartpole(d, "300")));
+    // A loop: study/CartPole/again -> study.
+    std::os::unix::fs::symlink(root.join("study"), root.join("study/CartPole/again")).unwrap();
+    let out = rac(&["plot", root.join("study").to_str().unwrap()]);
+    ok(&out);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("(1 runs)")
+            || String::from_utf8_lossy(&out.stderr).contains("(1 runs)"),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
     );
 }

@@ -185,6 +185,9 @@ fn emit_slurm_writes_a_job_array_that_runs_one_point_per_task() {
         script.contains("--index \"$SLURM_ARRAY_TASK_ID\""),
         "{script}"
     );
+    // Slurm's warning signal stops the run with a checkpoint; the task requeues itself.
+    assert!(script.contains("#SBATCH --signal=B:TERM@120"), "{script}");
+    assert!(script.contains("scontrol requeue"), "{script}");
     // Every run's settings are written for the tasks; nothing has run.
     let run_toml = root.join("runs/Pendulum/tsallis-l0.2-s1/run.toml");
     let text = std::fs::read_to_string(&run_toml).unwrap();
@@ -199,6 +202,27 @@ fn emit_slurm_writes_a_job_array_that_runs_one_point_per_task() {
         .status()
         .unwrap();
     assert!(status.success());
+}
+
+#[test]
+fn emit_slurm_refuses_an_out_path_that_would_break_the_script() {
+    let root = fresh_dir("sweep_slurm_bad_out");
+    let file = root.join("bad.toml");
+    std::fs::write(
+        &file,
+        "out = \"my runs\\n#SBATCH --mem=1\"\n[run]\nenv = \"Pendulum\"\ntotal_steps = 200\n[grid]\nseed = [0]\n",
+    )
+    .unwrap();
+    assert_one_line_error(
+        &[
+            "sweep",
+            "--config",
+            file.to_str().unwrap(),
+            "--emit",
+            "slurm",
+        ],
+        "cannot go into the job script",
+    );
 }
 
 #[test]

@@ -118,21 +118,33 @@ fn lambda_label(lambda: &serde_json::Value) -> String {
 /// with the `curve` asked for.
 pub fn find_runs(root: &Path, curve: Curve) -> Result<Vec<Run>> {
     let mut dirs = Vec::new();
-    collect(root, &mut dirs)
+    collect(root, &mut dirs, &mut std::collections::HashSet::new())
         .with_context(|| format!("cannot read the runs directory {}", root.display()))?;
     dirs.sort();
     dirs.into_iter().map(|d| read_run(&d, curve)).collect()
 }
 
-fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+/// The run directories under `dir`, depth first in name order. Symlinks are followed (committed
+/// studies link runs of other studies), each real directory once, so a symlink loop ends.
+fn collect(
+    dir: &Path,
+    out: &mut Vec<PathBuf>,
+    seen: &mut std::collections::HashSet<PathBuf>,
+) -> std::io::Result<()> {
+    if !seen.insert(dir.canonicalize()?) {
+        return Ok(());
+    }
     if dir.join("config.json").is_file() && dir.join("eval.csv").is_file() {
         out.push(dir.to_path_buf());
         return Ok(());
     }
-    for entry in std::fs::read_dir(dir)? {
-        let path = entry?.path();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<std::io::Result<_>>()?;
+    entries.sort();
+    for path in entries {
         if path.is_dir() {
-            collect(&path, out)?;
+            collect(&path, out, seen)?;
         }
     }
     Ok(())

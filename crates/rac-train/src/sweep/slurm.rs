@@ -15,13 +15,42 @@ fn quote(p: &Path) -> String {
     format!("'{}'", p.display().to_string().replace('\'', r"'\''"))
 }
 
+/// Refuses a path that cannot be written into the script safely: a line break (it would end a
+/// comment or an `#SBATCH` line and inject the rest), or, for a path in an `#SBATCH` line
+/// (`in_directive`), any whitespace (sbatch splits the line there).
+fn check_path(p: &Path, in_directive: bool) -> Result<()> {
+    let text = p.display().to_string();
+    if text.chars().any(char::is_control) || (in_directive && text.chars().any(char::is_whitespace))
+    {
+        anyhow::bail!(
+            "--emit slurm: the path {text:?} has {} and cannot go into the job script: use a path \
+             without it",
+            if in_directive {
+                "whitespace or a control character"
+            } else {
+                "a control character"
+            }
+        );
+    }
+    Ok(())
+}
+
 /// Writes `OUT/sweep.slurm` (and every run's `run.toml`); at most `jobs` tasks run at once.
-/// Returns the script's path.
+/// Returns the script's path. Slurm sends SIGTERM two minutes before a task's time limit
+/// (`--signal=B:TERM@120`); the task's run stops with a checkpoint and exit status 3, and the
+/// task requeues itself, so the next start resumes it.
 pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
-    sweep.write_run_files()?;
     let exe = super::exec::rac_binary()?;
     let cwd = std::env::current_dir()?;
     let out = absolute(&sweep.out)?;
+    check_path(&out, true)?;
+    for p in [exe.as_path(), cwd.as_path(), sweep.file.as_path()]
+        .into_iter()
+        .chain(sweep.points.iter().map(|p| p.dir.as_path()))
+    {
+        check_path(p, false)?;
+    }
+    sweep.write_run_files()?;
     let mut listing = String::new();
     for (i, p) in sweep.points.iter().enumerate() {
         listing.push_str(&format!("#   {i}: {}\n", p.dir.display()));
@@ -36,9 +65,20 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
          #SBATCH --array=0-{last}%{jobs}\n\
          #SBATCH --cpus-per-task=2\n\
          #SBATCH --output={out}/slurm-%A_%a.log\n\
-         set -euo pipefail\n\
-         cd {cwd}\n\
-         exec {exe} sweep --config {file} --index \"$SLURM_ARRAY_TASK_ID\"\n",
+         #SBATCH --signal=B:TERM@120\n\
+         #SBATCH --requeue\n\
+         set -uo pipefail\n\
+         cd {cwd} || exit 2\n\
+         # The run stops with a checkpoint on SIGTERM (exit status 3); then the task requeues.\n\
+         {exe} sweep --config {file} --index \"$SLURM_ARRAY_TASK_ID\" &\n\
+         pid=$!\n\
+         trap 'kill -TERM \"$pid\" 2>/dev/null' TERM\n\
+         wait \"$pid\"; status=$?\n\
+         while kill -0 \"$pid\" 2>/dev/null; do wait \"$pid\"; status=$?; done\n\
+         if [ \"$status\" = 3 ]; then\n\
+         \x20 scontrol requeue \"${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}\"\n\
+         fi\n\
+         exit \"$status\"\n",
         file = quote(&absolute(&sweep.file)?),
         n = sweep.points.len(),
         script = quote(&out.join("sweep.slurm")),

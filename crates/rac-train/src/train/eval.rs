@@ -35,10 +35,10 @@ pub fn evaluate(
     let mut returns = Vec::with_capacity(episodes);
     let whole_games = env.reports_episodes();
     for k in 0..episodes {
-        let (mut obs, _) = env.reset(Some(seed + k as u64));
+        let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
         let mut ret = 0.0;
         for _ in 0..EVAL_MAX_STEPS {
-            let step = env.step(&learner.act(&obs, Mode::Greedy, dev, rng))?;
+            let step = env.step(&learner.act(&obs, Mode::Greedy, dev, rng)?)?;
             ret += step.reward;
             if super::stop::stop_requested() {
                 break;

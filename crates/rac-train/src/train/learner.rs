@@ -136,10 +136,12 @@ impl Learner {
         }
     }
 
-    /// The action for one observation, computed on the plain (non-autodiff) device `dev`.
-    pub fn act(&self, obs: &[f64], mode: Mode, dev: &Device, rng: &mut impl Rng) -> Action {
+    /// The action for one observation, computed on the plain (non-autodiff) device `dev`; an
+    /// error where the discrete policy's probabilities are not finite (a divergence, not
+    /// action 0).
+    pub fn act(&self, obs: &[f64], mode: Mode, dev: &Device, rng: &mut impl Rng) -> Result<Action> {
         let x = obs_tensor(obs, dev);
-        match (self, mode) {
+        Ok(match (self, mode) {
             (Learner::Continuous(rac), Mode::Explore) => {
                 Action::Continuous(values(rac.actor.valid_sample(x)))
             }
@@ -148,6 +150,9 @@ impl Learner {
             }
             (Learner::Discrete(rac), mode) => {
                 let probs = values(rac.actor.valid_probs(x));
+                if probs.iter().any(|p| !p.is_finite()) {
+                    anyhow::bail!("the policy's probabilities {probs:?} are not finite");
+                }
                 let index = match mode {
                     Mode::Explore => categorical(&probs, rng),
                     Mode::Greedy => {
@@ -159,7 +164,7 @@ impl Learner {
                 };
                 Action::Discrete(index)
             }
-        }
+        })
     }
 
     /// One update from a sampled batch; returns the metrics and, for discrete actions, the

@@ -10,7 +10,7 @@ use crate::spec::{check_lambda, parse_regularizer};
 use anyhow::{bail, Result};
 use rac_core::{RegularizerExt, SharedRegularizer};
 
-/// Settings that must be positive or at least 1, checked before anything is built.
+/// Settings that must be positive, at least 1 or in range, checked before anything is built.
 fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     let fixed_lambda = opts.lambda.fixed()?;
     if let Some(lambda) = fixed_lambda {
@@ -40,6 +40,36 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     }
     if !(opts.tau > 0.0 && opts.tau <= 1.0) {
         bail!("tau must be in (0, 1] (got {})", opts.tau);
+    }
+    if !(0.0..=1.0).contains(&opts.gamma) {
+        bail!(
+            "gamma must be in [0, 1] (got {}; SAC's is 0.99)",
+            opts.gamma
+        );
+    }
+    if !(opts.lr > 0.0 && opts.lr.is_finite()) {
+        bail!(
+            "lr must be a finite number > 0 (got {}; SAC's is 3e-4)",
+            opts.lr
+        );
+    }
+    if opts.hidden.is_empty() || opts.hidden.contains(&0) {
+        bail!(
+            "hidden must be one or more layer sizes >= 1 (got {:?}), e.g. --hidden 256,256",
+            opts.hidden
+        );
+    }
+    if opts.lambda_target.is_some_and(|t| !t.is_finite()) {
+        bail!(
+            "lambda_target must be a finite number (got {:?})",
+            opts.lambda_target
+        );
+    }
+    if !(opts.target_kappa > 0.0 && opts.target_kappa.is_finite()) {
+        bail!(
+            "target_kappa must be a finite number > 0 (got {})",
+            opts.target_kappa
+        );
     }
     Ok(fixed_lambda)
 }

@@ -241,6 +241,11 @@ impl<'a> Session<'a> {
         } else {
             self.learner
                 .act(&self.obs, Mode::Explore, &self.base, &mut self.rng)
+                .map_err(|cause| Halt::Diverged {
+                    step: t,
+                    weights_finite: false,
+                    cause,
+                })?
         };
         check_action(&action).map_err(|cause| Halt::Diverged {
             step: t,
@@ -319,7 +324,7 @@ impl<'a> Session<'a> {
             &self.learner,
             self.eval_env.as_mut(),
             self.opts.eval_episodes,
-            self.opts.seed + 1_000_000,
+            self.opts.seed.wrapping_add(1_000_000),
             &self.base,
             &mut self.rng,
         )
