@@ -25,9 +25,8 @@ pub const RELU_BRANCH_BIAS: f64 = 1.0;
 
 /// The slope of the ReLU branch's backward pass below 0. The forward pass is the plain ReLU
 /// (exact zeros, the paper's head), but an action switched off in every state would otherwise
-/// never get a gradient again: measured on CartPole (tsallis, lambda 0.05, lr 1e-4, seed 0),
-/// one action died everywhere in the first 2500 steps and the greedy return stayed at 9 for
-/// 45k steps. With this leak the actor loss can switch an action back on when its Q-value says so.
+/// never get a gradient again; with the leak the actor loss can switch it back on when its
+/// Q-value says so (the run that showed it: docs/design.md, "the ReLU leak").
 pub const RELU_BACKWARD_LEAK: f64 = 0.01;
 
 /// `relu(z)` forward; backward slope 1 above 0 and [`RELU_BACKWARD_LEAK`] below.

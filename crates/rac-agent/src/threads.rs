@@ -2,10 +2,9 @@
 //!
 //! RAC's critic step and actor step read the same snapshot of the networks (the actor loss uses
 //! the critics before their step, Section 4), so they are independent and can run at once. Each
-//! runs inside a one-thread pool so that Burn's matmuls run inline on that thread: gemm splits a
-//! matmul over `rayon::current_num_threads()` threads, and on this 2-core machine its 2-thread
-//! split was slower than one thread (one update 12.7 ms with it, 8.6 ms without, measured with
-//! benches/update.rs); two independent halves use the two cores without that synchronization.
+//! runs inside a one-thread pool so that Burn's matmuls run inline on that thread (gemm's own
+//! split over rayon's threads was slower than one thread at SAC's sizes; docs/design.md has the
+//! measurement), and two independent halves use two cores without that synchronization.
 
 use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::sync::OnceLock;
