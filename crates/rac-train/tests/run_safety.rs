@@ -343,3 +343,30 @@ fn plot_follows_symlinked_runs_but_not_symlink_loops() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn an_interrupted_checkpoint_save_is_recovered_and_a_corrupt_file_is_named() {
+    let dir = scratch("safety_recover");
+    let d = dir.to_str().unwrap();
+    ok(&rac(&cartpole(d, "300")));
+    // A crash between the two renames of a save: the old checkpoint aside, a half-written new one.
+    std::fs::rename(dir.join("checkpoint"), dir.join("checkpoint.old")).unwrap();
+    std::fs::create_dir(dir.join("checkpoint.tmp")).unwrap();
+    std::fs::write(dir.join("checkpoint.tmp/state.json"), "{").unwrap();
+    let out = rac(&["--resume", d, "--total-steps", "450"]);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("recovered the previous checkpoint"), "{err}");
+    assert!(err.contains("unfinished checkpoint save"), "{err}");
+    assert!(!dir.join("checkpoint.tmp").exists() && !dir.join("checkpoint.old").exists());
+    // A corrupt network file: a one-line error that names it.
+    let file = std::fs::read_dir(dir.join("checkpoint"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.extension().is_some_and(|e| e == "bpk"))
+        .expect("a network file");
+    std::fs::write(&file, b"not a burnpack file").unwrap();
+    let name = file.file_name().unwrap().to_str().unwrap().to_string();
+    assert_one_line_error(&["--resume", d, "--total-steps", "600"], &name);
+}

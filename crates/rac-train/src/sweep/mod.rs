@@ -76,7 +76,9 @@ impl Point {
             .is_some_and(|f| f.reason != Reason::TotalSteps || f.step >= self.config.total_steps);
         if done {
             Status::Done
-        } else if self.dir.join("checkpoint/state.json").is_file() {
+        } else if self.dir.join("checkpoint/state.json").is_file()
+            || self.dir.join("checkpoint.old/state.json").is_file()
+        {
             Status::Resume
         } else {
             Status::Fresh

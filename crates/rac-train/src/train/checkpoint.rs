@@ -112,7 +112,11 @@ pub fn checkpoint_dir(run_dir: &Path) -> PathBuf {
     run_dir.join("checkpoint")
 }
 
-/// Writes the learner and `state` atomically into `RUN_DIR/checkpoint/`.
+/// Writes the learner and `state` atomically into `RUN_DIR/checkpoint/`: into
+/// `checkpoint.tmp/`, every file and the directory fsynced, then `checkpoint/` moved to
+/// `checkpoint.old/`, `checkpoint.tmp/` renamed to `checkpoint/`, the run directory fsynced and
+/// `checkpoint.old/` removed. A crash at any point leaves a complete checkpoint in `checkpoint/`
+/// or `checkpoint.old/`, which [`recover`] puts back.
 pub fn save(
     run_dir: &Path,
     learner: &Learner,
@@ -130,7 +134,10 @@ pub fn save(
     if let Some(buffer) = buffer {
         buffer.save(&tmp)?;
     }
-    std::fs::write(tmp.join("state.json"), serde_json::to_string_pretty(state)?)?;
+    let state_path = tmp.join("state.json");
+    std::fs::write(&state_path, serde_json::to_string_pretty(state)?)
+        .with_context(|| format!("cannot write {}", state_path.display()))?;
+    sync_tree(&tmp)?;
     if dst.exists() {
         if old.exists() {
             std::fs::remove_dir_all(&old)?;
@@ -140,8 +147,60 @@ pub fn save(
     }
     std::fs::rename(&tmp, &dst)
         .with_context(|| format!("cannot move the new checkpoint to {}", dst.display()))?;
+    sync_dir(run_dir)?;
     if old.exists() {
         std::fs::remove_dir_all(&old)?;
+    }
+    Ok(())
+}
+
+/// fsyncs every file in `dir`, then `dir` itself.
+fn sync_tree(dir: &Path) -> Result<()> {
+    for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
+        let path = entry?.path();
+        if path.is_file() {
+            std::fs::File::open(&path)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("cannot sync {}", path.display()))?;
+        }
+    }
+    sync_dir(dir)
+}
+
+/// fsyncs a directory (its entries: the renames in it).
+fn sync_dir(dir: &Path) -> Result<()> {
+    std::fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .with_context(|| format!("cannot sync {}", dir.display()))
+}
+
+/// Puts back what an interrupted [`save`] left, with a message for each: `checkpoint.old/`
+/// becomes `checkpoint/` again where the new one never arrived; a `checkpoint.old/` beside a
+/// complete `checkpoint/` and an unfinished `checkpoint.tmp/` are removed.
+pub fn recover(run_dir: &Path) -> Result<()> {
+    let tmp = run_dir.join("checkpoint.tmp");
+    let old = run_dir.join("checkpoint.old");
+    let dst = checkpoint_dir(run_dir);
+    if old.join("state.json").is_file() && !dst.join("state.json").is_file() {
+        if dst.exists() {
+            std::fs::remove_dir_all(&dst)?;
+        }
+        std::fs::rename(&old, &dst)
+            .with_context(|| format!("cannot move {} back", old.display()))?;
+        eprintln!(
+            "note: a checkpoint save was interrupted; recovered the previous checkpoint from {}",
+            old.display()
+        );
+    } else if old.exists() {
+        std::fs::remove_dir_all(&old)?;
+        eprintln!("note: removed {}, left by a completed save", old.display());
+    }
+    if tmp.exists() {
+        std::fs::remove_dir_all(&tmp)?;
+        eprintln!(
+            "note: removed {}, an unfinished checkpoint save",
+            tmp.display()
+        );
     }
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! The run logger: every scalar of a run goes to two sinks in the run directory,
 //! `metrics.csv` (`step,tag,value`, one row per scalar) and a TensorBoard event file
-//! (`events.out.tfevents.<secs>.<host>.<pid>.0`, written by `tensorboard-rs`), so that
+//! (`events.out.tfevents.<secs>.<host>.<pid>.<n>`, written by [`super::events`]), so that
 //! `tensorboard --logdir runs/` shows each run directory as one run.
 //!
 //! Tags follow the workspace's metric names: `rollout/ep_return`, `rollout/ep_length`,
@@ -16,21 +16,15 @@
 //!   (tensorflow/tensorboard#4461), which is how a diverging run should look there. Skipping them
 //!   would show a healthy curve that just stops.
 //!
-//! Limits of `tensorboard-rs` 0.5.9 worth knowing:
-//! - Its writer thread owns the event file; `flush()` only asks that thread to flush, so the
-//!   event file is complete on disk when the `Logger` is dropped (the drop joins the thread),
-//!   not necessarily right after `flush()`.
-//! - It panics (inside the library) when the event file cannot be created or written, e.g. on a
-//!   full disk. `Logger::new` creates `metrics.csv` in the same directory first, so an unwritable
-//!   run directory is an error, not a panic.
-//! - Two writers on one directory in the same second of the same process would get the same file
-//!   name; a run has one `Logger`.
+//! Both sinks are buffered; `flush()` writes them out (the loop flushes after every evaluation),
+//! and every write error (a full disk, a removed directory) is an error naming the file, never a
+//! panic.
 
+use super::events::EventWriter;
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use tensorboard_rs::summary_writer::SummaryWriter;
 
 /// The prefix of TensorBoard event file names.
 const EVENT_FILE_PREFIX: &str = "events.out.tfevents.";
@@ -39,7 +33,41 @@ const EVENT_FILE_PREFIX: &str = "events.out.tfevents.";
 pub struct Logger {
     run_dir: PathBuf,
     csv: BufWriter<File>,
-    tb: SummaryWriter,
+    tb: EventWriter<BufWriter<File>>,
+    tb_path: PathBuf,
+}
+
+/// Creates a new event file in `run_dir` (a name no other file has) and its writer.
+fn new_event_file(run_dir: &Path) -> Result<(EventWriter<BufWriter<File>>, PathBuf)> {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().replace(['/', '\\'], "_"))
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "localhost".into());
+    for n in 0.. {
+        let path = run_dir.join(format!(
+            "{EVENT_FILE_PREFIX}{secs}.{host}.{}.{n}",
+            std::process::id()
+        ));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+        {
+            Ok(file) => {
+                let writer = EventWriter::new(BufWriter::new(file))
+                    .with_context(|| format!("cannot write {}", path.display()))?;
+                return Ok((writer, path));
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e).with_context(|| format!("cannot create {}", path.display())),
+        }
+    }
+    unreachable!("some event file name is free")
 }
 
 impl Logger {
@@ -57,10 +85,12 @@ impl Logger {
         writeln!(csv, "step,tag,value")
             .with_context(|| format!("cannot write {}", path.display()))?;
         remove_event_files(run_dir)?;
+        let (tb, tb_path) = new_event_file(run_dir)?;
         Ok(Logger {
             run_dir: run_dir.to_path_buf(),
             csv,
-            tb: SummaryWriter::new(run_dir),
+            tb,
+            tb_path,
         })
     }
 
@@ -79,10 +109,12 @@ impl Logger {
             writeln!(csv, "step,tag,value")
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
+        let (tb, tb_path) = new_event_file(run_dir)?;
         Ok(Logger {
             run_dir: run_dir.to_path_buf(),
             csv,
-            tb: SummaryWriter::new(run_dir),
+            tb,
+            tb_path,
         })
     }
 
@@ -97,12 +129,12 @@ impl Logger {
                 self.run_dir.join("metrics.csv").display()
             )
         })?;
-        self.tb.add_scalar(tag, value as f32, step);
-        Ok(())
+        self.tb
+            .scalar(tag, step as u64, value as f32)
+            .with_context(|| format!("cannot write {}", self.tb_path.display()))
     }
 
-    /// Writes the buffered rows of `metrics.csv` to disk and asks the TensorBoard writer thread
-    /// to flush (it does so asynchronously; dropping the `Logger` waits for it).
+    /// Writes the buffered rows of `metrics.csv` and the buffered events to disk.
     pub fn flush(&mut self) -> Result<()> {
         self.csv.flush().with_context(|| {
             format!(
@@ -110,20 +142,24 @@ impl Logger {
                 self.run_dir.join("metrics.csv").display()
             )
         })?;
-        self.tb.flush();
-        Ok(())
+        self.tb
+            .flush()
+            .with_context(|| format!("cannot write {}", self.tb_path.display()))
     }
 }
 
 impl Drop for Logger {
-    /// Flushes `metrics.csv` (an error can only be reported, not returned: call `flush` first to
-    /// handle it); then dropping the `SummaryWriter` stops its thread, which flushes the event file.
+    /// Flushes `metrics.csv` and the event file (an error can only be reported, not returned:
+    /// call `flush` first to handle it).
     fn drop(&mut self) {
         if let Err(err) = self.csv.flush() {
             eprintln!(
                 "warning: cannot write {}: {err}",
                 self.run_dir.join("metrics.csv").display()
             );
+        }
+        if let Err(err) = self.tb.flush() {
+            eprintln!("warning: cannot write {}: {err}", self.tb_path.display());
         }
     }
 }
@@ -157,7 +193,7 @@ fn remove_event_files(dir: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tensorboard_rs::masked_crc32c::masked_crc32c;
+    use crate::train::events::masked_crc32c;
 
     /// A fresh, empty scratch directory for one test.
     fn scratch_dir(name: &str) -> crate::scratch::Scratch {
@@ -257,7 +293,7 @@ mod tests {
             for (tag, step, value) in logged {
                 log.scalar(tag, step, value).unwrap();
             }
-        } // The drop joins the writer thread: the event file is complete.
+        } // The drop flushes the event file.
         let files = event_files(&dir);
         assert_eq!(files.len(), 1, "{files:?}");
         let bytes = std::fs::read(&files[0]).unwrap();

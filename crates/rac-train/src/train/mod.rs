@@ -7,7 +7,7 @@
 //! action `tanh(mean)` (the argmax for discrete actions). Settings: defaults < `--config` TOML <
 //! flags ([`RunConfig`]). Everything of a run goes to `--run-dir`: `config.json` (the resolved
 //! options), `eval.csv` (`step,mean_return,std_return`), `metrics.csv` (`step,tag,value`) and the same scalars in a TensorBoard event file
-//! (`events.out.tfevents.*`, tensorboard-rs).
+//! (`events.out.tfevents.*`, written by [`events`]).
 //!
 //! Also: `train_freq` env steps between rounds of `gradient_steps` updates, target updates every
 //! `target_update_interval` gradient steps, `stop_return` (stop once an evaluation reaches it),
@@ -23,6 +23,7 @@ mod device;
 mod diverged;
 mod env;
 mod eval;
+pub mod events;
 mod finished;
 mod learner;
 mod logger;

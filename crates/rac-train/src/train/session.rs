@@ -144,6 +144,7 @@ impl<'a> Session<'a> {
         let mut last_saved = None;
         let mut refill = String::new();
         if resume {
+            checkpoint::recover(&run_dir)?;
             let (loaded, state) = checkpoint::load(&run_dir, learner)?;
             state.check_identity(&identity)?;
             if state.step >= opts.total_steps {
