@@ -377,8 +377,10 @@ impl<'a> Session<'a> {
         Ok(())
     }
 
-    /// Writes `RUN_DIR/checkpoint/` as of step `t`.
-    fn save(&self, t: usize) -> Result<()> {
+    /// Writes `RUN_DIR/checkpoint/` as of step `t`, and logs how long it took and its size
+    /// (`perf/checkpoint_seconds`, `perf/checkpoint_mb`).
+    fn save(&mut self, t: usize) -> Result<()> {
+        let started = Instant::now();
         Snapshot {
             opts: self.opts,
             identity: &self.identity,
@@ -387,7 +389,11 @@ impl<'a> Session<'a> {
             buffer: &self.buffer,
             rng: &self.rng,
         }
-        .save(t)
+        .save(t)?;
+        let seconds = started.elapsed().as_secs_f64();
+        let bytes = dir_bytes(&checkpoint::checkpoint_dir(&self.run_dir));
+        self.log.scalar("perf/checkpoint_seconds", t, seconds)?;
+        self.log.scalar("perf/checkpoint_mb", t, bytes as f64 / 1e6)
     }
 
     /// 5. Stop: the one place a run ends. Flushes the logs, closes the progress bar and writes
@@ -464,6 +470,20 @@ impl<'a> Session<'a> {
             }
         }
     }
+}
+
+/// The bytes of the files in `dir` (not recursive: a checkpoint is flat).
+fn dir_bytes(dir: &std::path::Path) -> u64 {
+    std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .flatten()
+                .filter_map(|e| e.metadata().ok())
+                .filter(|m| m.is_file())
+                .map(|m| m.len())
+                .sum()
+        })
+        .unwrap_or(0)
 }
 
 /// What a checkpoint holds, borrowed from a [`Session`].

@@ -6,8 +6,8 @@
 //! by a test). The learner's part is handed to the agent as `rac_agent::config::RacConfig`
 //! ([`RunConfig::rac_config`]; a test checks that the two defaults agree).
 
-use super::config::LambdaArg;
 use super::device::DeviceArg;
+use super::lambda_arg::LambdaArg;
 use anyhow::{bail, Result};
 use rac_core::DensityExtension;
 use serde::{Deserialize, Serialize};
