@@ -137,31 +137,37 @@ fn resume_refuses_to_change_what_defines_the_run_and_touches_nothing() {
     assert!(finished.contains("\"step\":450"), "{finished}");
 }
 
-#[test]
-fn sigterm_saves_a_checkpoint_exits_3_and_the_run_resumes() {
-    let dir = scratch("safety_sigterm");
-    let d = dir.to_str().unwrap();
-    let child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args([
-            "--env",
-            "Pendulum",
-            "--total-steps",
-            "1000000",
-            "--learning-starts",
-            "100",
-            "--batch-size",
-            "32",
-            "--hidden",
-            "16,16",
-            "--eval-every",
-            "1000000",
-            "--run-dir",
-            d,
-        ])
+/// `rac-train ARGS` started in the background, its stderr piped.
+fn spawn(args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
-        .unwrap();
+        .unwrap()
+}
+
+/// A long Pendulum run into `d`, stopped by `signal` once it trains: a checkpoint, exit status
+/// 3, the lock released, and `--resume` continues it to the end.
+fn a_signal_stops_the_run_resumably(signal: &str, name: &str) {
+    let dir = scratch(name);
+    let d = dir.to_str().unwrap();
+    let child = spawn(&[
+        "--env",
+        "Pendulum",
+        "--total-steps",
+        "1000000",
+        "--learning-starts",
+        "100",
+        "--batch-size",
+        "32",
+        "--hidden",
+        "16,16",
+        "--eval-every",
+        "1000000",
+        "--run-dir",
+        d,
+    ]);
     // Wait until it trains (its config.json is written once every check has passed).
     let t0 = Instant::now();
     while !dir.join("config.json").exists() {
@@ -175,13 +181,13 @@ fn sigterm_saves_a_checkpoint_exits_3_and_the_run_resumes() {
     // A second process into the same directory is kept out by the lock.
     assert_one_line_error(&cartpole(d, "300"), "another rac-train (pid");
     let status = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args([signal, &child.id().to_string()])
         .status()
         .unwrap();
     assert!(status.success());
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert_eq!(out.status.code(), Some(3), "{signal}: {err}");
     assert!(
         err.contains("interrupted at step") && err.contains("--resume"),
         "{err}"
@@ -201,6 +207,16 @@ fn sigterm_saves_a_checkpoint_exits_3_and_the_run_resumes() {
     ok(&rac(&["--resume", d, "--total-steps", &more]));
     let finished = std::fs::read_to_string(dir.join("finished.json")).unwrap();
     assert!(finished.contains(&format!("\"step\":{more}")), "{finished}");
+}
+
+#[test]
+fn sigterm_saves_a_checkpoint_exits_3_and_the_run_resumes() {
+    a_signal_stops_the_run_resumably("-TERM", "safety_sigterm");
+}
+
+#[test]
+fn ctrl_c_saves_a_checkpoint_exits_3_and_the_run_resumes() {
+    a_signal_stops_the_run_resumably("-INT", "safety_sigint");
 }
 
 #[test]
@@ -233,31 +249,26 @@ fn steps(path: &Path) -> Vec<usize> {
 fn a_killed_run_resumes_from_its_checkpoint_without_repeating_rows() {
     let dir = scratch("safety_sigkill");
     let d = dir.to_str().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args([
-            "--env",
-            "CartPole",
-            "--total-steps",
-            "1000000",
-            "--learning-starts",
-            "100",
-            "--batch-size",
-            "32",
-            "--hidden",
-            "8,8",
-            "--eval-every",
-            "100",
-            "--eval-episodes",
-            "1",
-            "--checkpoint-every",
-            "300",
-            "--run-dir",
-            d,
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = spawn(&[
+        "--env",
+        "CartPole",
+        "--total-steps",
+        "1000000",
+        "--learning-starts",
+        "100",
+        "--batch-size",
+        "32",
+        "--hidden",
+        "8,8",
+        "--eval-every",
+        "100",
+        "--eval-episodes",
+        "1",
+        "--checkpoint-every",
+        "300",
+        "--run-dir",
+        d,
+    ]);
     // Kill it (no chance to save) once it has evaluated past its first checkpoint.
     let t0 = Instant::now();
     loop {

@@ -1,8 +1,5 @@
 //! `rac-train --env ...`: a short real training run writes its run directory, and bad input is a
 //! one-line error with exit code 2.
-
-use std::process::Command;
-
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
 use cli::{assert_one_line_error, rac};
@@ -257,46 +254,6 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
     let out = rac(&["eval", "--checkpoint", "/nonexistent/run"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a rac run directory"));
-}
-
-#[test]
-fn ctrl_c_saves_a_checkpoint_and_exits_3_interrupted_resumable() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("train_ctrl_c");
-    let _ = std::fs::remove_dir_all(&dir);
-    let child = Command::new(env!("CARGO_BIN_EXE_rac-train"))
-        .args([
-            "--env",
-            "Pendulum",
-            "--total-steps",
-            "1000000",
-            "--learning-starts",
-            "100",
-            "--batch-size",
-            "32",
-            "--run-dir",
-            dir.to_str().unwrap(),
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Let it train a little, then interrupt it as a terminal would.
-    std::thread::sleep(std::time::Duration::from_secs(4));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(3), "{err}");
-    assert!(
-        err.contains("interrupted at step") && err.contains("--resume"),
-        "{err}"
-    );
-    let state: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
-            .unwrap();
-    assert!(state["step"].as_u64().unwrap() > 0);
 }
 
 /// A short exp run on HalfCheetah whose first batches hold densities far above 1.

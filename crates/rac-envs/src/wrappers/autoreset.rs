@@ -74,14 +74,7 @@ pub(crate) fn same_step_autoreset<E: Env + ?Sized>(env: &mut E, mut step: Step) 
 }
 
 impl<E: Env> Env for AutoReset<E> {
-    forward_env!(
-        id,
-        observation_space,
-        action_space,
-        set_state,
-        max_episode_steps,
-        reports_episodes
-    );
+    forward_env!(all but reset and step);
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.needs_reset = false;
         self.env.reset(seed)

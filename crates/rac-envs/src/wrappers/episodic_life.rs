@@ -29,14 +29,7 @@ impl<E: Env> EpisodicLife<E> {
 }
 
 impl<E: Env> Env for EpisodicLife<E> {
-    forward_env!(
-        id,
-        observation_space,
-        action_space,
-        set_state,
-        max_episode_steps,
-        reports_episodes
-    );
+    forward_env!(all but reset and step);
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         let (obs, info) = if self.real_done || seed.is_some() {
             self.env.reset(seed)

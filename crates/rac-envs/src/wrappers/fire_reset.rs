@@ -23,14 +23,7 @@ impl<E: Env> FireReset<E> {
 }
 
 impl<E: Env> Env for FireReset<E> {
-    forward_env!(
-        id,
-        observation_space,
-        action_space,
-        set_state,
-        max_episode_steps,
-        reports_episodes
-    );
+    forward_env!(all but reset and step);
     fn reset(&mut self, seed: Option<u64>) -> (Obs, Info) {
         self.env.reset(seed);
         super::step_or_reset(&mut self.env, self.fire, seed);

@@ -46,8 +46,19 @@ macro_rules! inner_accessors {
 /// - `max_episode_steps` -> `self.env.max_episode_steps()`
 /// - `reports_episodes` -> `self.env.reports_episodes()`
 ///
-/// For example `forward_env!(id, observation_space, set_state, max_episode_steps);`.
+/// For example `forward_env!(id, observation_space, set_state, max_episode_steps);`, or
+/// `forward_env!(all but reset and step);` for the six that a wrapper of `reset` and `step` keeps.
 macro_rules! forward_env {
+    (all but reset and step) => {
+        forward_env!(
+            id,
+            observation_space,
+            action_space,
+            set_state,
+            max_episode_steps,
+            reports_episodes
+        );
+    };
     ($($method:ident),+ $(,)?) => {
         $(forward_env!(@one $method);)+
     };

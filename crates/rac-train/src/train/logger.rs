@@ -85,13 +85,7 @@ impl Logger {
         writeln!(csv, "step,tag,value")
             .with_context(|| format!("cannot write {}", path.display()))?;
         remove_event_files(run_dir)?;
-        let (tb, tb_path) = new_event_file(run_dir)?;
-        Ok(Logger {
-            run_dir: run_dir.to_path_buf(),
-            csv,
-            tb,
-            tb_path,
-        })
+        Self::with_csv(run_dir, csv)
     }
 
     /// Continues a resumed run: appends to `metrics.csv` (created with its header if missing)
@@ -109,6 +103,11 @@ impl Logger {
             writeln!(csv, "step,tag,value")
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
+        Self::with_csv(run_dir, csv)
+    }
+
+    /// The logger of `run_dir` with its `metrics.csv` writer and a new event file.
+    fn with_csv(run_dir: &Path, csv: BufWriter<File>) -> Result<Self> {
         let (tb, tb_path) = new_event_file(run_dir)?;
         Ok(Logger {
             run_dir: run_dir.to_path_buf(),
