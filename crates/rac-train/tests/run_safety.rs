@@ -381,3 +381,34 @@ fn an_interrupted_checkpoint_save_is_recovered_and_a_corrupt_file_is_named() {
     let name = file.file_name().unwrap().to_str().unwrap().to_string();
     assert_one_line_error(&["--resume", d, "--total-steps", "600"], &name);
 }
+
+/// `metrics.csv` without its wall-clock rows (`perf/...`: speed and checkpoint timing).
+fn metrics_without_timing(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("metrics.csv"))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.contains(",perf/"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_same_seed_twice_gives_identical_files() {
+    let (a, b) = (scratch("safety_same_seed_a"), scratch("safety_same_seed_b"));
+    for dir in [&a, &b] {
+        let mut args = cartpole(dir.to_str().unwrap(), "600");
+        args.extend(["--seed", "7"]);
+        ok(&rac(&args));
+    }
+    assert_eq!(
+        std::fs::read(a.join("eval.csv")).unwrap(),
+        std::fs::read(b.join("eval.csv")).unwrap(),
+        "eval.csv differs between two runs of one seed"
+    );
+    let (ma, mb) = (metrics_without_timing(&a), metrics_without_timing(&b));
+    assert!(ma.lines().count() > 10, "{ma}");
+    assert_eq!(
+        ma, mb,
+        "metrics.csv (timing rows aside) differs between two runs of one seed"
+    );
+}
