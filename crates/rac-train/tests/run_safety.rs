@@ -60,6 +60,13 @@ fn cartpole<'a>(dir: &'a str, steps: &'a str) -> Vec<&'a str> {
     ]
 }
 
+/// A finished 300-step CartPole run in a fresh scratch directory `name`.
+fn finished_cartpole(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    ok(&rac(&cartpole(dir.to_str().unwrap(), "300")));
+    dir
+}
+
 fn ok(out: &std::process::Output) {
     assert!(
         out.status.success(),
@@ -70,9 +77,8 @@ fn ok(out: &std::process::Output) {
 
 #[test]
 fn a_fresh_run_never_clobbers_a_run_and_overwrite_replaces_it() {
-    let dir = scratch("safety_fresh");
+    let dir = finished_cartpole("safety_fresh");
     let d = dir.to_str().unwrap();
-    ok(&rac(&cartpole(d, "300")));
     let before = snapshot(&dir);
     assert_one_line_error(&cartpole(d, "300"), "already holds a run");
     assert_one_line_error(&cartpole(d, "300"), "--resume");
@@ -89,9 +95,8 @@ fn a_fresh_run_never_clobbers_a_run_and_overwrite_replaces_it() {
 
 #[test]
 fn resume_refuses_to_change_what_defines_the_run_and_touches_nothing() {
-    let dir = scratch("safety_resume");
+    let dir = finished_cartpole("safety_resume");
     let d = dir.to_str().unwrap();
-    ok(&rac(&cartpole(d, "300")));
     let before = snapshot(&dir);
     assert_one_line_error(
         &[
@@ -357,9 +362,8 @@ fn plot_follows_symlinked_runs_but_not_symlink_loops() {
 
 #[test]
 fn an_interrupted_checkpoint_save_is_recovered_and_a_corrupt_file_is_named() {
-    let dir = scratch("safety_recover");
+    let dir = finished_cartpole("safety_recover");
     let d = dir.to_str().unwrap();
-    ok(&rac(&cartpole(d, "300")));
     // A crash between the two renames of a save: the old checkpoint aside, a half-written new one.
     std::fs::rename(dir.join("checkpoint"), dir.join("checkpoint.old")).unwrap();
     std::fs::create_dir(dir.join("checkpoint.tmp")).unwrap();

@@ -170,17 +170,17 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
         );
     };
     point.write_run_file()?;
-    let result = match point.status() {
+    // The sweep owns its directories: a point with no checkpoint starts over.
+    let start = match point.status() {
         Status::Done => {
             eprintln!("{}: finished already, skipped", point.label());
             return Ok(());
         }
-        Status::Resume => crate::train::train(&point.config, true),
-        // The sweep owns its directories: a point with no checkpoint starts over.
-        Status::Fresh => crate::spec::parse_regularizer(&point.config.reg).and_then(|reg| {
-            crate::train::train_in(&point.config, reg, crate::train::Start::Overwrite)
-        }),
+        Status::Resume => crate::train::Start::Resume,
+        Status::Fresh => crate::train::Start::Overwrite,
     };
+    let result = crate::spec::parse_regularizer(&point.config.reg)
+        .and_then(|reg| crate::train::train_in(&point.config, reg, start));
     // As in a local sweep, a run that diverged is a result: the task succeeds (a Slurm array
     // does not mark it failed) and the sweep skips it when it runs again.
     match (result, point.diverged()) {

@@ -2,7 +2,7 @@
 //! process at a time holds a run ([`RunLock`]), and a resume may change only the settings that
 //! do not define the run ([`check_resume`]). Every refusal happens before anything is written.
 
-use super::settings::RunConfig;
+use super::settings::{RunConfig, SETTINGS};
 use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -148,39 +148,15 @@ fn alive(pid: u32) -> bool {
     }
 }
 
-/// The settings that define a run: they cannot change on resume.
-pub const FIXED_ON_RESUME: &[&str] = &[
-    "env",
-    "reg",
-    "lambda",
-    "lambda_init",
-    "lambda_target",
-    "target_kappa",
-    "density_extension",
-    "seed",
-    "hidden",
-    "gamma",
-    "tau",
-    "lr",
-    "adam_eps",
-    "target_update_interval",
-    "batch_size",
-    "buffer_size",
-    "learning_starts",
-    "train_freq",
-    "gradient_steps",
-];
-
 /// Refuses a resume whose settings (`wanted`) differ from the run's saved ones (`saved`) in a
-/// setting that defines the run, naming each with both values. The others (total_steps,
-/// eval_every, eval_episodes, checkpoint_every, save_buffer, device, stop_return, run_dir) may
-/// change.
+/// setting that defines the run (`fixed_on_resume` in the settings table), naming each with
+/// both values.
 pub fn check_resume(saved: &RunConfig, wanted: &RunConfig) -> Result<()> {
     let (a, b) = (serde_json::to_value(saved)?, serde_json::to_value(wanted)?);
-    let changed: Vec<String> = FIXED_ON_RESUME
+    let changed: Vec<String> = SETTINGS
         .iter()
-        .filter(|k| a[**k] != b[**k])
-        .map(|k| format!("{k}: the run has {}, given {}", a[*k], b[*k]))
+        .filter(|s| s.fixed_on_resume && a[s.key] != b[s.key])
+        .map(|s| format!("{}: the run has {}, given {}", s.key, a[s.key], b[s.key]))
         .collect();
     if !changed.is_empty() {
         bail!(

@@ -2,7 +2,7 @@
 //! show it, and its doc line. From this one table come the [`RunConfig`] struct (TOML keys,
 //! `config.json`, unknown keys rejected), its `Default`, the training flags of the command line
 //! ([`SettingFlags`]: `--KEY` with the doc line as its help and the default in brackets), the
-//! `--set KEY=VALUE` overrides, and the table of configs/README.md ([`markdown_table`], checked
+//! `--set KEY=VALUE` overrides, which settings `--resume` may change, and the table of configs/README.md ([`markdown_table`], checked
 //! by a test). The learner's part is handed to the agent as `rac_agent::config::RacConfig`
 //! ([`RunConfig::rac_config`]; a test checks that the two defaults agree).
 
@@ -60,13 +60,26 @@ pub struct SettingDoc {
     pub default: &'static str,
     /// The doc line.
     pub doc: &'static str,
+    /// Whether the setting defines the run, so that `--resume` refuses to change it (the others,
+    /// e.g. total_steps or eval_every, may change).
+    pub fixed_on_resume: bool,
+}
+
+/// A row's last word: `fixed` (defines the run; `--resume` cannot change it) or `may_change`.
+macro_rules! on_resume {
+    (fixed) => {
+        true
+    };
+    (may_change) => {
+        false
+    };
 }
 
 macro_rules! settings {
     ($(
         $(#[doc = $doc:literal])+
         $(#[arg($($arg:tt)*)])?
-        $name:ident: $ty:ty = $default:expr, $shown:literal;
+        $name:ident: $ty:ty = $default:expr, $shown:literal, $resume:ident;
     )*) => {
         /// Every setting of a training run (see [`SETTINGS`] for the table). In a TOML file every
         /// key is optional; an unknown key is an error.
@@ -106,6 +119,7 @@ macro_rules! settings {
                 key: stringify!($name),
                 default: $shown,
                 doc: concat!($($doc),+),
+                fixed_on_resume: on_resume!($resume),
             }, )*
         ];
     };
@@ -113,73 +127,73 @@ macro_rules! settings {
 
 settings! {
     /// Environment name (`rac-train envs` lists them), e.g. Hopper, Pendulum, CartPole.
-    env: String = String::new(), "(required)";
+    env: String = String::new(), "(required)", fixed;
     /// Regularizer spec, e.g. shannon (= SAC), tsallis, cos, exp, `0.5*tsallis + shannon`.
-    reg: String = "shannon".into(), "shannon";
+    reg: String = "shannon".into(), "shannon", fixed;
     /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon), or `auto`
     /// to learn it (SAC's automatic temperature, generalized).
     #[arg(allow_negative_numbers = true, value_parser = LambdaArg::parse)]
-    lambda: LambdaArg = LambdaArg::Value(0.2), "0.2";
+    lambda: LambdaArg = LambdaArg::Value(0.2), "0.2", fixed;
     /// With lambda auto: the initial lambda.
-    lambda_init: f64 = 1.0, "1.0";
+    lambda_init: f64 = 1.0, "1.0", fixed;
     /// With lambda auto: the target of E[phi(pi)]; by default SAC's -dim(A) carried to phi
     /// (continuous actions) or `target_kappa * phi(1/|A|)` (discrete; docs/regularizers.md).
     #[arg(allow_negative_numbers = true)]
-    lambda_target: Option<f64> = None, "(per action space)";
+    lambda_target: Option<f64> = None, "(per action space)", fixed;
     /// With lambda auto and discrete actions: the target as a fraction of the uniform policy's
     /// `phi(1/|A|)`.
-    target_kappa: f64 = 0.5, "0.5";
+    target_kappa: f64 = 0.5, "0.5", fixed;
     /// Continuous actions: phi on densities above 1, `tangent` (the C^1 extension that keeps
     /// Assumption 1 on all densities; shannon is unchanged) or `raw` (the paper's functions as
     /// they are). A saved config.json without this key was written before the extension
     /// existed and reads as `raw`.
-    density_extension: DensityExtension = DensityExtension::Tangent, "tangent";
+    density_extension: DensityExtension = DensityExtension::Tangent, "tangent", fixed;
     /// Environment steps.
-    total_steps: usize = 1_000_000, "1000000";
+    total_steps: usize = 1_000_000, "1000000", may_change;
     /// Seed of the env, the networks and the sampling.
-    seed: u64 = 0, "0";
+    seed: u64 = 0, "0", fixed;
     /// Where everything of the run goes.
-    run_dir: Option<PathBuf> = None, "runs/<env>-<reg>-s<seed>";
+    run_dir: Option<PathBuf> = None, "runs/<env>-<reg>-s<seed>", may_change;
     /// Evaluate the greedy policy every N steps (and at the last step).
-    eval_every: usize = 5000, "5000";
+    eval_every: usize = 5000, "5000", may_change;
     /// Episodes per evaluation.
-    eval_episodes: usize = 10, "10";
+    eval_episodes: usize = 10, "10", may_change;
     /// Save RUN_DIR/checkpoint/ every N steps (also at the end, on Ctrl-C and on a NaN).
-    checkpoint_every: usize = 50_000, "50000";
+    checkpoint_every: usize = 50_000, "50000", may_change;
     /// Uniform-random steps before learning starts.
-    learning_starts: usize = 5000, "5000";
+    learning_starts: usize = 5000, "5000", fixed;
     /// Minibatch size.
-    batch_size: usize = 256, "256";
+    batch_size: usize = 256, "256", fixed;
     /// Replay buffer capacity (transitions).
-    buffer_size: usize = 1_000_000, "1000000";
+    buffer_size: usize = 1_000_000, "1000000", fixed;
     /// Discount gamma.
-    gamma: f64 = 0.99, "0.99";
+    gamma: f64 = 0.99, "0.99", fixed;
     /// Polyak coefficient tau of the target critics.
-    tau: f64 = 0.005, "0.005";
+    tau: f64 = 0.005, "0.005", fixed;
     /// Adam learning rate of actor and critics.
-    lr: f64 = 3e-4, "3e-4";
+    lr: f64 = 3e-4, "3e-4", fixed;
     /// Hidden layer sizes of actor and critics (comma separated on the command line).
     #[arg(value_parser = parse_hidden)]
-    hidden: Vec<usize> = vec![256, 256], "256,256";
+    hidden: Vec<usize> = vec![256, 256], "256,256", fixed;
     /// Adam's epsilon (PyTorch's and SAC's; the paper's Atari runs: 1.5e-3).
-    adam_eps: f64 = 1e-8, "1e-8";
+    adam_eps: f64 = 1e-8, "1e-8", fixed;
     /// Update the target critics (with tau) every N gradient steps (the paper's Atari runs:
     /// tau = 1 every 10000).
-    target_update_interval: u64 = 1, "1";
+    target_update_interval: u64 = 1, "1", fixed;
     /// Env steps between rounds of updates (SB3's train_freq; the paper's Atari runs: 4).
-    train_freq: usize = 1, "1";
+    train_freq: usize = 1, "1", fixed;
     /// Gradient steps per round.
-    gradient_steps: usize = 1, "1";
+    gradient_steps: usize = 1, "1", fixed;
     /// Save the replay buffer in checkpoints too (~108 MB for a full 1e6 Hopper buffer), so
     /// that --resume continues with it instead of refilling.
     #[arg(num_args = 0..=1, default_missing_value = "true")]
-    save_buffer: bool = false, "false";
+    save_buffer: bool = false, "false", may_change;
     /// Burn backend: flex (CPU), ndarray or wgpu (each of the last two needs the cargo feature
     /// of its name).
-    device: DeviceArg = DeviceArg::Flex, "flex";
+    device: DeviceArg = DeviceArg::Flex, "flex", may_change;
     /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
     #[arg(allow_negative_numbers = true)]
-    stop_return: Option<f64> = None, "never";
+    stop_return: Option<f64> = None, "never", may_change;
 }
 
 /// `--hidden 256,256`.
@@ -237,7 +251,7 @@ impl RunConfig {
 
 /// The settings table of configs/README.md, generated from [`SETTINGS`].
 pub fn markdown_table() -> String {
-    let mut out = String::from("| key | default | meaning |\n|---|---|---|\n");
+    let mut out = String::from("| key | default | on `--resume` | meaning |\n|---|---|---|---|\n");
     for s in SETTINGS {
         let doc = s
             .doc
@@ -245,7 +259,15 @@ pub fn markdown_table() -> String {
             .collect::<Vec<_>>()
             .join(" ")
             .replace('|', "\\|");
-        out.push_str(&format!("| `{}` | `{}` | {} |\n", s.key, s.default, doc));
+        let resume = if s.fixed_on_resume {
+            "fixed"
+        } else {
+            "may change"
+        };
+        out.push_str(&format!(
+            "| `{}` | `{}` | {resume} | {doc} |\n",
+            s.key, s.default
+        ));
     }
     out
 }
