@@ -4,7 +4,7 @@
 # buffer (learning_starts = total_steps: no update, only env steps), the checkpoint at the last
 # step holds the networks, the optimizer states and the whole buffer; the run logs the save's
 # wall time and the checkpoint's size as perf/checkpoint_seconds and perf/checkpoint_mb
-# (metrics.csv). Then `--resume` for one more step loads it all back (timed as a whole process:
+# (perf.csv). Then `--resume` for one more step loads it all back (timed as a whole process:
 # start, load, one update, one evaluation episode and its own save). Prints one markdown table.
 # Needs `bash scripts/setup.sh` first. About 2-4 minutes here.
 #   bash benches/checkpoint.sh
@@ -22,7 +22,7 @@ start=$(date +%s.%N)
 "$bin" --resume "$dir/run" --total-steps $((steps + 1)) > "$dir/resume.log" 2>&1 ||
   { cat "$dir/resume.log"; exit 1; }
 end=$(date +%s.%N)
-python3 - "$dir/run/metrics.csv" "$start" "$end" "$steps" "$(nproc)" <<'PY'
+python3 - "$dir/run/perf.csv" "$start" "$end" "$steps" "$(nproc)" <<'PY'
 import sys
 path, start, end, steps, cores = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
 rows = [l.strip().split(",") for l in open(path) if ",perf/checkpoint_" in l]

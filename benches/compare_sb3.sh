@@ -31,7 +31,7 @@ rac_run() {
     --run-dir "$dir" > "$dir.log" 2>&1
   # perf/sps is the mean speed since the start, logged every 1000 steps: the learning phase's
   # speed is (T - WARMUP) / (elapsed(T) - elapsed(WARMUP)) with elapsed(t) = t / sps(t).
-  "$VENV/bin/python" - "$dir/metrics.csv" "$WARMUP" "$STEPS" <<'EOF'
+  "$VENV/bin/python" - "$dir/perf.csv" "$WARMUP" "$STEPS" <<'EOF'
 import csv, json, sys
 path, warmup, steps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 sps = {int(r["step"]): float(r["value"]) for r in csv.DictReader(open(path)) if r["tag"] == "perf/sps"}

@@ -39,16 +39,33 @@ impl ContinuousRac {
     /// One gradient step of the critics and the actor, then the target update and, if lambda is
     /// learned, its step (see [`crate::rac`]). On a non-finite loss nothing is changed and the
     /// error says which loss.
+    ///
+    /// The noise of both reparameterized samples comes from the device's generator; see
+    /// [`Self::update_with_noise`] to give it.
     pub fn update(&mut self, batch: &Batch) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
-        let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
-        let phi = &phi;
-        // The noise of both samples is drawn here, in a fixed order, so that a seed gives the
-        // same run although the two halves run on two threads.
+        // Both noises are drawn here, in a fixed order, so that a seed gives the same run
+        // although the two halves run on two threads.
         let [b, act_dim] = batch.action.dims();
         let plain = batch.obs.device().inner();
         let normal = || Tensor::random([b, act_dim], Distribution::Normal(0.0, 1.0), &plain);
         let (eps_next, eps_pi) = (normal(), normal());
+        self.update_with_noise(batch, eps_next, eps_pi)
+    }
+
+    /// [`Self::update`] with the standard-normal noise of its two samples given (`[batch,
+    /// act_dim]` each, on the plain device): `eps_next` for `a' ~ pi(.|s')` in the critic target,
+    /// `eps_pi` for `a ~ pi(.|s)` in the actor loss. A caller that draws them from its own
+    /// generator owns every random number of the update (rac-train does, so that a checkpoint
+    /// holds the generator and a resumed run continues bit for bit).
+    pub fn update_with_noise(
+        &mut self,
+        batch: &Batch,
+        eps_next: Tensor<2>,
+        eps_pi: Tensor<2>,
+    ) -> Result<UpdateMetrics, NonFinite> {
+        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
+        let phi = &phi;
         let critic_half = |critic: &TwinQ, target: &TwinQ, actor: &TanhGaussianActor| {
             // Critic target from the target critics and a fresh a' ~ pi(.|s') (no gradients).
             let next_obs = batch.next_obs.clone().inner();

@@ -1,7 +1,7 @@
 //! A run directory survives mistakes and signals, through the real CLI: a fresh run never
 //! clobbers another (`--overwrite` replaces it), `--resume` refuses to change what defines a run
-//! and refuses a finished run with nothing written, SIGTERM stops a run with a checkpoint and
-//! exit status 3 (and `--resume` continues it), and one process at a time holds a directory
+//! and refuses a finished run with nothing written, SIGTERM, SIGINT and SIGUSR1 stop a run with
+//! a checkpoint and exit status 3 (and `--resume` continues it), and one process at a time holds a directory
 //! (`rac.lock`, a stale one taken over).
 
 use std::collections::BTreeMap;
@@ -225,6 +225,12 @@ fn ctrl_c_saves_a_checkpoint_exits_3_and_the_run_resumes() {
 }
 
 #[test]
+fn sigusr1_saves_a_checkpoint_exits_3_and_the_run_resumes() {
+    // Slurm's warning signal (`--signal=B:USR1@120`).
+    a_signal_stops_the_run_resumably("-USR1", "safety_sigusr1");
+}
+
+#[test]
 fn a_lock_left_by_a_dead_process_is_taken_over() {
     let dir = scratch("safety_stale_lock");
     std::fs::create_dir_all(&dir).unwrap();
@@ -386,16 +392,6 @@ fn an_interrupted_checkpoint_save_is_recovered_and_a_corrupt_file_is_named() {
     assert_one_line_error(&["--resume", d, "--total-steps", "600"], &name);
 }
 
-/// `metrics.csv` without its wall-clock rows (`perf/...`: speed and checkpoint timing).
-fn metrics_without_timing(dir: &Path) -> String {
-    std::fs::read_to_string(dir.join("metrics.csv"))
-        .unwrap()
-        .lines()
-        .filter(|l| !l.contains(",perf/"))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 #[test]
 fn the_same_seed_twice_gives_identical_files() {
     let (a, b) = (scratch("safety_same_seed_a"), scratch("safety_same_seed_b"));
@@ -404,15 +400,18 @@ fn the_same_seed_twice_gives_identical_files() {
         args.extend(["--seed", "7"]);
         ok(&rac(&args));
     }
-    assert_eq!(
-        std::fs::read(a.join("eval.csv")).unwrap(),
-        std::fs::read(b.join("eval.csv")).unwrap(),
-        "eval.csv differs between two runs of one seed"
-    );
-    let (ma, mb) = (metrics_without_timing(&a), metrics_without_timing(&b));
-    assert!(ma.lines().count() > 10, "{ma}");
-    assert_eq!(
-        ma, mb,
-        "metrics.csv (timing rows aside) differs between two runs of one seed"
-    );
+    for file in ["eval.csv", "metrics.csv"] {
+        let (x, y) = (
+            std::fs::read_to_string(a.join(file)).unwrap(),
+            std::fs::read_to_string(b.join(file)).unwrap(),
+        );
+        assert!(x.lines().count() > 3, "{file}: {x}");
+        assert!(x == y, "{file} differs between two runs of one seed");
+    }
+    // The wall-clock rows are in perf.csv, not in metrics.csv.
+    let perf = std::fs::read_to_string(a.join("perf.csv")).unwrap();
+    assert!(perf.contains(",perf/checkpoint_seconds,"), "{perf}");
+    assert!(!std::fs::read_to_string(a.join("metrics.csv"))
+        .unwrap()
+        .contains(",perf/"));
 }

@@ -186,7 +186,8 @@ fn emit_slurm_writes_a_job_array_that_runs_one_point_per_task() {
         "{script}"
     );
     // Slurm's warning signal stops the run with a checkpoint; the task requeues itself.
-    assert!(script.contains("#SBATCH --signal=B:TERM@120"), "{script}");
+    assert!(script.contains("#SBATCH --signal=B:USR1@120"), "{script}");
+    assert!(script.contains("trap 'kill -USR1"), "{script}");
     assert!(script.contains("scontrol requeue"), "{script}");
     // Every run's settings are written for the tasks; nothing has run.
     let run_toml = root.join("runs/Pendulum/tsallis-l0.2-s1/run.toml");

@@ -17,12 +17,20 @@ use std::process::Command;
 /// `{tag: [(step, value)]}`; a value is `None` where it is not finite.
 type Scalars = BTreeMap<String, Vec<(usize, Option<f64>)>>;
 
-/// `metrics.csv` (`step,tag,value`) as `Scalars`, in file order.
+/// `metrics.csv` and `perf.csv` (`step,tag,value`) as `Scalars`, in file order.
 fn metrics_csv(dir: &Path) -> Scalars {
-    let text = std::fs::read_to_string(dir.join("metrics.csv")).expect("metrics.csv was written");
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("step,tag,value"));
     let mut out = Scalars::new();
+    for file in ["metrics.csv", "perf.csv"] {
+        let text = std::fs::read_to_string(dir.join(file)).expect("the CSV was written");
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("step,tag,value"));
+        read_rows(lines, &mut out);
+    }
+    out
+}
+
+/// Adds `step,tag,value` rows to `out`.
+fn read_rows<'a>(lines: impl Iterator<Item = &'a str>, out: &mut Scalars) {
     for line in lines {
         let fields: Vec<&str> = line.split(',').collect();
         assert_eq!(fields.len(), 3, "metrics.csv: {line}");
@@ -34,7 +42,6 @@ fn metrics_csv(dir: &Path) -> Scalars {
             value.is_finite().then_some(value),
         ));
     }
-    out
 }
 
 /// `eval.csv` (`step,mean_return,std_return`) as `(step, mean_return)` rows.
@@ -162,7 +169,7 @@ fn a_training_run_writes_tensorboard_scalars_equal_to_its_csv_files() {
         assert!(diff <= 1e-3 * mean_return.abs(), "eval/return at step {step}: TensorBoard {tb_value} vs eval.csv {mean_return} (|diff| {diff:e}, relative tolerance 1e-3)");
     }
 
-    // Every row of metrics.csv is in the event file, same tag, step and f32 value, in order.
+    // Every row of metrics.csv and perf.csv is in the event file, same tag, step and f32 value, in order.
     let csv = metrics_csv(&dir);
     assert_eq!(
         tb.keys().collect::<Vec<_>>(),

@@ -55,7 +55,6 @@ fn a_short_pendulum_run_writes_config_eval_and_metrics() {
         "train/actor_loss",
         "train/q_mean",
         "train/lambda",
-        "perf/sps",
         "eval/return",
     ] {
         assert!(
@@ -63,6 +62,10 @@ fn a_short_pendulum_run_writes_config_eval_and_metrics() {
             "{tag} missing from metrics.csv"
         );
     }
+    // The wall-clock rows go to perf.csv.
+    let perf = std::fs::read_to_string(dir.join("perf.csv")).unwrap();
+    assert!(perf.contains(",perf/sps,"), "{perf}");
+    assert!(!metrics.contains(",perf/"), "{metrics}");
     let config: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap()).unwrap();
     assert_eq!(config["reg"], "tsallis");
@@ -271,9 +274,11 @@ const EXP_ON_HALFCHEETAH: &[&str] = &[
     "--eval-every",
     "200",
     "--batch-size",
-    "64",
+    "256",
     "--checkpoint-every",
     "100",
+    "--seed",
+    "3",
 ];
 
 /// The same exp run with the default continuous face (the tangent extension of phi beyond
@@ -339,7 +344,9 @@ fn diverging_run(name: &str, args: &[&str]) -> (String, serde_json::Value, u64) 
 
 #[test]
 fn a_non_finite_loss_stops_the_run_and_checkpoints_the_state_it_came_from() {
-    // exp's raw phi = e - e^x overflows on HalfCheetah's first batch (docs/regularizers.md).
+    // exp's raw phi = e - e^x overflows on HalfCheetah's first batch (docs/regularizers.md):
+    // one sampled density above ~45 is enough, which a batch of 256 holds for most seeds (5 of
+    // the seeds 0-5; seed 3 is one).
     let (err, finished, step) = diverging_run(
         "diverge_loss",
         &[EXP_ON_HALFCHEETAH, &["--density-extension", "raw"]].concat(),

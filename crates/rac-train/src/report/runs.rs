@@ -1,6 +1,6 @@
 //! Finding finished (or running) training runs under a directory and reading their logs:
 //! `config.json`, `eval.csv` (or the `rollout/ep_return` rows of `metrics.csv`) and the
-//! `perf/sps` rows of `metrics.csv`.
+//! `perf/sps` rows of `perf.csv` (of `metrics.csv` in runs written before `perf.csv` existed).
 //!
 //! A run directory need not come from rac: a script that writes another library's run (a
 //! Stable-Baselines3 SAC, say, as `"reg": "sb3-sac"`) in this format is read the same way, and
@@ -11,7 +11,7 @@
 //!   e.g. `{"env": "Hopper", "reg": "sb3-sac", "lambda": 0.1, "seed": 0}`. Optional:
 //!   `eval_every` (default 5000; only `--curve train` uses it). Every other key is ignored.
 //! - `eval.csv`: a header line, then `step,mean_return[,...]` rows in increasing step order.
-//! - Optional: `metrics.csv` (`step,tag,value` rows: `perf/sps` gives steps/s,
+//! - Optional: `perf.csv` or `metrics.csv` (`step,tag,value` rows: `perf/sps` gives steps/s,
 //!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
 //!   on a non-finite loss). Without them steps/s is `-` and the run counts as not diverged.
 
@@ -85,7 +85,7 @@ pub struct Run {
     pub config: RunInfo,
     /// `(step, mean_return)`: the rows of `eval.csv`, or the training returns by window.
     pub eval: Vec<(usize, f64)>,
-    /// The last `perf/sps` of `metrics.csv` (the loop's steps/s), if logged.
+    /// The last `perf/sps` of `perf.csv` or `metrics.csv` (the loop's steps/s), if logged.
     pub sps: Option<f64>,
     /// `Some(step)` if `finished.json` says the run stopped on a non-finite loss after `step`.
     pub diverged_after: Option<usize>,
@@ -162,12 +162,17 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
             metrics_path.display()
         ),
     };
-    let sps = metrics.as_deref().and_then(|m| {
-        m.lines()
-            .rev()
-            .filter_map(|l| l.split_once(",perf/sps,"))
-            .find_map(|(_, v)| v.parse::<f64>().ok())
-    });
+    // perf.csv since the wall-clock rows left metrics.csv; metrics.csv in older runs.
+    let perf = std::fs::read_to_string(dir.join("perf.csv")).ok();
+    let sps = [perf.as_deref(), metrics.as_deref()]
+        .into_iter()
+        .flatten()
+        .find_map(|m| {
+            m.lines()
+                .rev()
+                .filter_map(|l| l.split_once(",perf/sps,"))
+                .find_map(|(_, v)| v.parse::<f64>().ok())
+        });
     let diverged_after = read_finished(dir)
         .filter(|f| f.reason == Reason::NonFinite)
         .map(|f| f.step);

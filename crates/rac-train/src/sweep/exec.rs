@@ -2,13 +2,11 @@
 //! them in this process (what a Slurm array task does).
 
 use super::{Point, Status, Sweep};
+use crate::train::stop::{install_stop_handler, stop_requested};
 use anyhow::{bail, Context, Result};
 use std::process::{Child, Command, Stdio};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-
-/// Set by Ctrl-C: no new run starts; running ones get SIGINT (they save a checkpoint).
-static STOP: AtomicBool = AtomicBool::new(false);
 
 /// This binary's path. A binary rebuilt while the sweep runs (`cargo build` replaces the file)
 /// shows on Linux as `PATH (deleted)`: the rebuilt one at `PATH` runs the next runs.
@@ -74,7 +72,7 @@ fn spawn_and_wait(point: &Point) -> Result<()> {
             }
             bail!("exited with {status}; see {}", log_path.display());
         }
-        if STOP.load(Ordering::SeqCst) && !signalled {
+        if stop_requested() && !signalled {
             interrupt(&child);
             signalled = true;
         }
@@ -100,16 +98,16 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
         todo.len(),
         jobs.max(1)
     );
-    if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
-        eprintln!("warning: Ctrl-C will not stop the sweep cleanly ({e})");
-    }
+    // A signal (Ctrl-C, SIGTERM, SIGUSR1): no new run starts; running ones get SIGINT (they
+    // save a checkpoint).
+    install_stop_handler();
     let next = AtomicUsize::new(0);
     let failed = Mutex::new(Vec::new());
     let diverged = Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(todo.len().max(1)) {
             s.spawn(|| loop {
-                if STOP.load(Ordering::SeqCst) {
+                if stop_requested() {
                     return;
                 }
                 let i = next.fetch_add(1, Ordering::SeqCst);
@@ -120,7 +118,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                 };
                 eprintln!("[{}/{}] {how} {}", i + 1, todo.len(), point.label());
                 match spawn_and_wait(point) {
-                    Ok(()) if STOP.load(Ordering::SeqCst) => {
+                    Ok(()) if stop_requested() => {
                         eprintln!("interrupted {} (checkpoint saved)", point.label())
                     }
                     Ok(()) => eprintln!("done {}", point.label()),
@@ -140,7 +138,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
         }
     });
     let failed = failed.into_inner().unwrap();
-    if STOP.load(Ordering::SeqCst) {
+    if stop_requested() {
         bail!(
             "sweep interrupted: run the same command again to continue (finished runs are skipped, the others resume)"
         );

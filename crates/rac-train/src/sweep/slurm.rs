@@ -36,8 +36,9 @@ fn check_path(p: &Path, in_directive: bool) -> Result<()> {
 }
 
 /// Writes `OUT/sweep.slurm` (and every run's `run.toml`); at most `jobs` tasks run at once.
-/// Returns the script's path. Slurm sends SIGTERM two minutes before a task's time limit
-/// (`--signal=B:TERM@120`); the task's run stops with a checkpoint and exit status 3, and the
+/// Returns the script's path. Slurm sends SIGUSR1 to the batch shell two minutes before a
+/// task's time limit (`--signal=B:USR1@120`), and SIGTERM on a preemption or `scancel`; the
+/// shell passes either on to the run, which stops with a checkpoint and exit status 3, and the
 /// task requeues itself, so the next start resumes it.
 pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
     let exe = super::exec::rac_binary()?;
@@ -65,13 +66,14 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
          #SBATCH --array=0-{last}%{jobs}\n\
          #SBATCH --cpus-per-task=2\n\
          #SBATCH --output={out}/slurm-%A_%a.log\n\
-         #SBATCH --signal=B:TERM@120\n\
+         #SBATCH --signal=B:USR1@120\n\
          #SBATCH --requeue\n\
          set -uo pipefail\n\
          cd {cwd} || exit 2\n\
-         # The run stops with a checkpoint on SIGTERM (exit status 3); then the task requeues.\n\
+         # The run stops with a checkpoint on SIGUSR1 or SIGTERM (exit status 3); then the task requeues.\n\
          {exe} sweep --config {file} --index \"$SLURM_ARRAY_TASK_ID\" &\n\
          pid=$!\n\
+         trap 'kill -USR1 \"$pid\" 2>/dev/null' USR1\n\
          trap 'kill -TERM \"$pid\" 2>/dev/null' TERM\n\
          wait \"$pid\"; status=$?\n\
          while kill -0 \"$pid\" 2>/dev/null; do wait \"$pid\"; status=$?; done\n\

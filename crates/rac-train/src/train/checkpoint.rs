@@ -1,11 +1,13 @@
 //! Run checkpoints: `RUN_DIR/checkpoint/` holds the learner (networks, target networks,
-//! optimizer states, lambda; see `rac_agent::checkpoint`) and `state.json` (the step counter and
-//! the loop's random generator). Written atomically: into `checkpoint.tmp/`, then swapped in by
-//! renames, so a crash mid-write leaves the previous checkpoint intact. The replay buffer is saved
-//! too with `save_buffer = true` (`buffer.json` + `buffer.bin`, its raw bytes); otherwise a resumed
-//! run refills it with the policy's own transitions before updating again.
+//! optimizer states, lambda; see `rac_agent::checkpoint`), `state.json` (the step and update
+//! counters, the loop's random generator, the env's identity and its episode as an
+//! [`EpisodeLog`]) and, when `save_buffer` says so, the replay buffer (`buffer.json` +
+//! `buffer.bin`, its raw bytes). Together they are everything the run's future depends on, so a
+//! resumed run continues bit for bit. Written atomically: into `checkpoint.tmp/`, then swapped
+//! in by renames, so a crash mid-write leaves the previous checkpoint intact.
 
 use super::buffer::ReplayBuffer;
+use super::episode_log::EpisodeLog;
 use super::learner::Learner;
 use anyhow::{Context, Result};
 use rand::SeedableRng;
@@ -29,6 +31,10 @@ pub struct LoopState {
     /// The env and its spaces (absent in checkpoints written before they were recorded).
     #[serde(default)]
     pub identity: Option<RunIdentity>,
+    /// The training env's state, as the calls that rebuild it (absent in checkpoints written
+    /// before it was saved: those resume with a new episode).
+    #[serde(default)]
+    pub episode: Option<EpisodeLog>,
 }
 
 /// What a checkpoint's networks were built for: the env id and its spaces. A resume into another
@@ -60,9 +66,11 @@ impl LoopState {
         learner: &Learner,
         rng: &ChaCha8Rng,
         identity: &RunIdentity,
+        episode: &EpisodeLog,
     ) -> Self {
         LoopState {
             identity: Some(identity.clone()),
+            episode: Some(episode.clone()),
             step,
             updates: learner.updates(),
             rng_seed: rng.get_seed(),

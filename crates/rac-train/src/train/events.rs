@@ -86,6 +86,9 @@ fn now() -> f64 {
         .map_or(0.0, |d| d.as_secs_f64())
 }
 
+/// The prefix of TensorBoard event file names (`events.out.tfevents.<secs>.<host>...`).
+pub const EVENT_FILE_PREFIX: &str = "events.out.tfevents.";
+
 /// Writes TensorBoard events to `W` (a file of the run directory).
 #[derive(Debug)]
 pub struct EventWriter<W: Write> {
@@ -105,6 +108,11 @@ impl<W: Write> EventWriter<W> {
     /// One scalar: `value` under `tag` at `step` (TensorBoard stores `f32`).
     pub fn scalar(&mut self, tag: &str, step: u64, value: f32) -> io::Result<()> {
         self.record(&event(now(), step, &scalar_summary(tag, value)))
+    }
+
+    /// The writer, with what was written to it.
+    pub fn into_inner(self) -> W {
+        self.out
     }
 
     /// Flushes the buffered records to the writer.

@@ -3,6 +3,7 @@
 
 use super::buffer::Sample;
 use anyhow::Result;
+use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig, UpdateMetrics};
 use rac_agent::discrete::{DiscreteBatch, DiscreteRac};
@@ -10,6 +11,7 @@ use rac_agent::temperature::LambdaSetting;
 use rac_core::SharedRegularizer;
 use rac_envs::{Action, Space};
 use rand::Rng;
+use rand_distr::StandardNormal;
 
 /// How to act: sample the policy (training) or take its mode (evaluation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -33,6 +35,15 @@ fn values(t: Tensor<2>) -> Vec<f64> {
         .convert::<f64>()
         .try_to_vec::<f64>()
         .unwrap_or_default()
+}
+
+/// A `[rows, cols]` tensor of standard-normal `f32` noise drawn from `rng` on `dev` (row-major,
+/// so the same generator state gives the same noise on every backend).
+fn normal(rng: &mut impl Rng, rows: usize, cols: usize, dev: &Device) -> Tensor<2> {
+    let v: Vec<f32> = (0..rows * cols)
+        .map(|_| rng.sample::<f32, _>(StandardNormal))
+        .collect();
+    Tensor::<1>::from_floats(v.as_slice(), dev).reshape([rows as i32, cols as i32])
 }
 
 /// An index drawn from `probs` (which sum to 1 up to rounding).
@@ -136,14 +147,15 @@ impl Learner {
         }
     }
 
-    /// The action for one observation, computed on the plain (non-autodiff) device `dev`; an
-    /// error where the discrete policy's probabilities are not finite (a divergence, not
-    /// action 0).
+    /// The action for one observation, computed on the plain (non-autodiff) device `dev`, with
+    /// every random number (the Gaussian noise, the categorical draw) from `rng`; an error where
+    /// the discrete policy's probabilities are not finite (a divergence, not action 0).
     pub fn act(&self, obs: &[f64], mode: Mode, dev: &Device, rng: &mut impl Rng) -> Result<Action> {
         let x = obs_tensor(obs, dev);
         Ok(match (self, mode) {
             (Learner::Continuous(rac), Mode::Explore) => {
-                Action::Continuous(values(rac.actor.valid_sample(x)))
+                let eps = normal(rng, 1, rac.actor.act_dim(), dev);
+                Action::Continuous(values(rac.actor.valid().sample_with(x, eps).action))
             }
             (Learner::Continuous(rac), Mode::Greedy) => {
                 Action::Continuous(values(rac.actor.valid_deterministic(x)))
@@ -167,13 +179,15 @@ impl Learner {
         })
     }
 
-    /// One update from a sampled batch; returns the metrics and, for discrete actions, the
-    /// fraction of zero-probability actions on the batch.
+    /// One update from a sampled batch, its noise drawn from `rng` (so that the loop's one
+    /// generator, saved in every checkpoint, decides the whole run); returns the metrics and,
+    /// for discrete actions, the fraction of zero-probability actions on the batch.
     pub fn update(
         &mut self,
         s: Sample,
         obs_dim: usize,
         dev: &Device,
+        rng: &mut impl Rng,
     ) -> Result<(UpdateMetrics, Option<f64>)> {
         let b = s.reward.len() as i32;
         let m = |v: &[f32], d: usize| Tensor::<1>::from_floats(v, dev).reshape([b, d as i32]);
@@ -190,7 +204,10 @@ impl Learner {
                     next_obs,
                     terminated,
                 };
-                Ok((rac.update(&batch)?, None))
+                let plain = dev.clone().inner();
+                let eps_next = normal(rng, b as usize, act_dim, &plain);
+                let eps_pi = normal(rng, b as usize, act_dim, &plain);
+                Ok((rac.update_with_noise(&batch, eps_next, eps_pi)?, None))
             }
             Learner::Discrete(rac) => {
                 let idx: Vec<i64> = s.action.iter().map(|&a| a as i64).collect();

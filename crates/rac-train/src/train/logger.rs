@@ -1,7 +1,8 @@
-//! The run logger: every scalar of a run goes to two sinks in the run directory,
-//! `metrics.csv` (`step,tag,value`, one row per scalar) and a TensorBoard event file
-//! (`events.out.tfevents.<secs>.<host>.<pid>.<n>`, written by [`super::events`]), so that
-//! `tensorboard --logdir runs/` shows each run directory as one run.
+//! The run logger: every scalar of a run goes to two sinks in the run directory, a CSV
+//! (`step,tag,value`, one row per scalar: `metrics.csv`, or `perf.csv` for the wall-clock
+//! `perf/` tags) and a TensorBoard event file (`events.out.tfevents.<secs>.<host>.<pid>.<n>`,
+//! written by [`super::events`]), so that `tensorboard --logdir runs/` shows each run directory
+//! as one run.
 //!
 //! Tags follow the workspace's metric names: `rollout/ep_return`, `rollout/ep_length`,
 //! `eval/return`, `train/critic_loss`, `train/actor_loss`, `train/lambda`, `train/q_mean`,
@@ -20,21 +21,65 @@
 //! and every write error (a full disk, a removed directory) is an error naming the file, never a
 //! panic.
 
-use super::events::EventWriter;
+use super::event_files::event_files;
+use super::events::{EventWriter, EVENT_FILE_PREFIX};
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// The prefix of TensorBoard event file names.
-const EVENT_FILE_PREFIX: &str = "events.out.tfevents.";
-
-/// Writes each scalar to `RUN_DIR/metrics.csv` and to a TensorBoard event file in `RUN_DIR`.
+/// Writes each scalar to `RUN_DIR/metrics.csv` (or `perf.csv`) and to a TensorBoard event file
+/// in `RUN_DIR`.
 pub struct Logger {
-    run_dir: PathBuf,
-    csv: BufWriter<File>,
+    metrics: Rows,
+    perf: Rows,
     tb: EventWriter<BufWriter<File>>,
     tb_path: PathBuf,
+}
+
+/// Tags under this prefix are wall-clock measurements (`perf/sps`, `perf/checkpoint_seconds`):
+/// they go to `perf.csv`, so that `metrics.csv` holds only what the seed decides and two runs of
+/// one seed (or a run and its resumed copy) give equal files.
+const PERF_PREFIX: &str = "perf/";
+
+/// One `step,tag,value` CSV file of the run directory, buffered.
+struct Rows {
+    path: PathBuf,
+    w: BufWriter<File>,
+}
+
+impl Rows {
+    /// Creates `path` with its header, or with `append` continues it (a header if it is new).
+    fn open(path: PathBuf, append: bool) -> Result<Self> {
+        let fresh = !(append && path.exists());
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .write(true)
+            .append(append)
+            .truncate(!append)
+            .open(&path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        let mut rows = Rows {
+            w: BufWriter::new(file),
+            path,
+        };
+        if fresh {
+            writeln!(rows.w, "step,tag,value").with_context(|| rows.cannot())?;
+        }
+        Ok(rows)
+    }
+
+    fn cannot(&self) -> String {
+        format!("cannot write {}", self.path.display())
+    }
+
+    fn row(&mut self, step: usize, tag: &str, value: f64) -> Result<()> {
+        writeln!(self.w, "{step},{tag},{value}").with_context(|| self.cannot())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        self.w.flush().with_context(|| self.cannot())
+    }
 }
 
 /// Creates a new event file in `run_dir` (a name no other file has) and its writer.
@@ -71,76 +116,58 @@ fn new_event_file(run_dir: &Path) -> Result<(EventWriter<BufWriter<File>>, PathB
 }
 
 impl Logger {
-    /// Creates `run_dir` if needed, `run_dir/metrics.csv` (truncated, header `step,tag,value`)
-    /// and a new event file. A `Logger` starts a fresh run: like `metrics.csv`, which it
-    /// truncates, it removes the event files an earlier run left directly in `run_dir`, so that
-    /// TensorBoard does not draw two runs' curves on top of each other.
+    /// Creates `run_dir` if needed, `metrics.csv` and `perf.csv` (truncated, header
+    /// `step,tag,value`) and a new event file. A `Logger` starts a fresh run: like the CSVs,
+    /// which it truncates, it removes the event files an earlier run left directly in `run_dir`,
+    /// so that TensorBoard does not draw two runs' curves on top of each other.
     pub fn new(run_dir: &Path) -> Result<Self> {
         std::fs::create_dir_all(run_dir)
             .with_context(|| format!("cannot create the run directory {}", run_dir.display()))?;
-        let path = run_dir.join("metrics.csv");
-        let file =
-            File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
-        let mut csv = BufWriter::new(file);
-        writeln!(csv, "step,tag,value")
-            .with_context(|| format!("cannot write {}", path.display()))?;
         remove_event_files(run_dir)?;
-        Self::with_csv(run_dir, csv)
+        Self::open(run_dir, false)
     }
 
-    /// Continues a resumed run: appends to `metrics.csv` (created with its header if missing)
-    /// and adds a new event file beside the earlier ones (TensorBoard reads them as one run).
+    /// Continues a resumed run: appends to `metrics.csv` and `perf.csv` (each created with its
+    /// header if missing) and adds a new event file beside the earlier ones (TensorBoard reads
+    /// them as one run; the caller has cut them back to the checkpoint with
+    /// [`super::event_files::cut_event_files`]).
     pub fn resume(run_dir: &Path) -> Result<Self> {
-        let path = run_dir.join("metrics.csv");
-        let fresh = !path.exists();
-        let file = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)
-            .with_context(|| format!("cannot open {}", path.display()))?;
-        let mut csv = BufWriter::new(file);
-        if fresh {
-            writeln!(csv, "step,tag,value")
-                .with_context(|| format!("cannot write {}", path.display()))?;
-        }
-        Self::with_csv(run_dir, csv)
+        Self::open(run_dir, true)
     }
 
-    /// The logger of `run_dir` with its `metrics.csv` writer and a new event file.
-    fn with_csv(run_dir: &Path, csv: BufWriter<File>) -> Result<Self> {
+    fn open(run_dir: &Path, append: bool) -> Result<Self> {
+        let metrics = Rows::open(run_dir.join("metrics.csv"), append)?;
+        let perf = Rows::open(run_dir.join("perf.csv"), append)?;
         let (tb, tb_path) = new_event_file(run_dir)?;
         Ok(Logger {
-            run_dir: run_dir.to_path_buf(),
-            csv,
+            metrics,
+            perf,
             tb,
             tb_path,
         })
     }
 
-    /// Logs `value` under `tag` at env step `step`: one row of `metrics.csv`, one `f32` event
-    /// in TensorBoard (see the module doc for the conversion and for non-finite values).
-    /// A tag must be non-empty and hold no comma, quote or line break (it is a CSV field).
+    /// Logs `value` under `tag` at env step `step`: one row of `metrics.csv` (`perf.csv` for a
+    /// `perf/` tag), one `f32` event in TensorBoard (see the module doc for the conversion and
+    /// for non-finite values). A tag must be non-empty and hold no comma, quote or line break
+    /// (it is a CSV field).
     pub fn scalar(&mut self, tag: &str, step: usize, value: f64) -> Result<()> {
         check_tag(tag)?;
-        writeln!(self.csv, "{step},{tag},{value}").with_context(|| {
-            format!(
-                "cannot write {}",
-                self.run_dir.join("metrics.csv").display()
-            )
-        })?;
+        let rows = if tag.starts_with(PERF_PREFIX) {
+            &mut self.perf
+        } else {
+            &mut self.metrics
+        };
+        rows.row(step, tag, value)?;
         self.tb
             .scalar(tag, step as u64, value as f32)
             .with_context(|| format!("cannot write {}", self.tb_path.display()))
     }
 
-    /// Writes the buffered rows of `metrics.csv` and the buffered events to disk.
+    /// Writes the buffered rows of the CSVs and the buffered events to disk.
     pub fn flush(&mut self) -> Result<()> {
-        self.csv.flush().with_context(|| {
-            format!(
-                "cannot write {}",
-                self.run_dir.join("metrics.csv").display()
-            )
-        })?;
+        self.metrics.flush()?;
+        self.perf.flush()?;
         self.tb
             .flush()
             .with_context(|| format!("cannot write {}", self.tb_path.display()))
@@ -148,14 +175,13 @@ impl Logger {
 }
 
 impl Drop for Logger {
-    /// Flushes `metrics.csv` and the event file (an error can only be reported, not returned:
-    /// call `flush` first to handle it).
+    /// Flushes the CSVs and the event file (an error can only be reported, not returned: call
+    /// `flush` first to handle it).
     fn drop(&mut self) {
-        if let Err(err) = self.csv.flush() {
-            eprintln!(
-                "warning: cannot write {}: {err}",
-                self.run_dir.join("metrics.csv").display()
-            );
+        for rows in [&mut self.metrics, &mut self.perf] {
+            if let Err(err) = rows.flush() {
+                eprintln!("warning: {err:#}");
+            }
         }
         if let Err(err) = self.tb.flush() {
             eprintln!("warning: cannot write {}: {err}", self.tb_path.display());
@@ -173,18 +199,9 @@ fn check_tag(tag: &str) -> Result<()> {
 
 /// Removes the files named `events.out.tfevents.*` directly in `dir`.
 fn remove_event_files(dir: &Path) -> Result<()> {
-    for entry in std::fs::read_dir(dir)
-        .with_context(|| format!("cannot list the run directory {}", dir.display()))?
-    {
-        let path = entry?.path();
-        let is_event_file = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n.starts_with(EVENT_FILE_PREFIX));
-        if is_event_file && path.is_file() {
-            std::fs::remove_file(&path)
-                .with_context(|| format!("cannot remove the old event file {}", path.display()))?;
-        }
+    for path in event_files(dir)? {
+        std::fs::remove_file(&path)
+            .with_context(|| format!("cannot remove the old event file {}", path.display()))?;
     }
     Ok(())
 }
@@ -192,7 +209,6 @@ fn remove_event_files(dir: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::train::events::masked_crc32c;
 
     /// A fresh, empty scratch directory for one test.
     fn scratch_dir(name: &str) -> crate::scratch::Scratch {
@@ -217,29 +233,13 @@ mod tests {
 
     /// The payloads of a TFRecord file (`u64 len, u32 masked_crc(len), data, u32 masked_crc(data)`,
     /// little-endian), with both checksums checked.
+    /// The data of every record, checking that the file is whole (every byte in a record
+    /// whose two CRCs match).
     fn records(bytes: &[u8]) -> Vec<&[u8]> {
-        let mut out = Vec::new();
-        let mut rest = bytes;
-        while !rest.is_empty() {
-            assert!(rest.len() >= 12, "truncated record header");
-            let len_bytes = &rest[..8];
-            let len = u64::from_le_bytes(len_bytes.try_into().unwrap()) as usize;
-            assert_eq!(
-                u32::from_le_bytes(rest[8..12].try_into().unwrap()),
-                masked_crc32c(len_bytes),
-                "length checksum"
-            );
-            assert!(rest.len() >= 12 + len + 4, "truncated record");
-            let data = &rest[12..12 + len];
-            assert_eq!(
-                u32::from_le_bytes(rest[12 + len..16 + len].try_into().unwrap()),
-                masked_crc32c(data),
-                "data checksum"
-            );
-            out.push(data);
-            rest = &rest[16 + len..];
-        }
-        out
+        let all = crate::train::event_files::records(bytes);
+        let whole: usize = all.iter().map(|r| r.len()).sum();
+        assert_eq!(whole, bytes.len(), "a truncated or corrupt record");
+        all.iter().map(|r| &r[12..r.len() - 4]).collect()
     }
 
     fn contains(haystack: &[u8], needle: &[u8]) -> bool {
@@ -264,11 +264,15 @@ mod tests {
                         1000,train/critic_loss,0.1\n\
                         1000,train/lambda,0.0000001\n\
                         1000,train/actor_loss,NaN\n\
-                        1000,train/q_mean,-inf\n\
-                        1000,perf/sps,512.25\n";
+                        1000,train/q_mean,-inf\n";
         assert_eq!(
             std::fs::read_to_string(dir.join("metrics.csv")).unwrap(),
             expected
+        );
+        // Wall-clock measurements go to perf.csv.
+        assert_eq!(
+            std::fs::read_to_string(dir.join("perf.csv")).unwrap(),
+            "step,tag,value\n1000,perf/sps,512.25\n"
         );
         // Rows written after the last flush reach the file when the logger is dropped.
         log.scalar("eval/return", 1200, -150.0).unwrap();

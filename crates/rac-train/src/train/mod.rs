@@ -6,7 +6,7 @@
 //! one gradient step per env step; evaluate every `eval_every` steps with the deterministic
 //! action `tanh(mean)` (the argmax for discrete actions). Settings: defaults < `--config` TOML <
 //! flags ([`RunConfig`]). Everything of a run goes to `--run-dir`: `config.json` (the resolved
-//! options), `eval.csv` (`step,mean_return,std_return`), `metrics.csv` (`step,tag,value`) and the same scalars in a TensorBoard event file
+//! options), `eval.csv` (`step,mean_return,std_return`), `metrics.csv` (`step,tag,value`; the wall-clock `perf/` rows in `perf.csv`) and the same scalars in a TensorBoard event file
 //! (`events.out.tfevents.*`, written by [`events`]).
 //!
 //! Also: `train_freq` env steps between rounds of `gradient_steps` updates, target updates every
@@ -22,7 +22,9 @@ mod csv;
 mod device;
 mod diverged;
 mod env;
+mod episode_log;
 mod eval;
+pub mod event_files;
 pub mod events;
 mod finished;
 mod lambda_arg;
@@ -32,6 +34,7 @@ use logger::Logger;
 mod progress;
 mod run;
 pub mod run_dir;
+mod save_buffer;
 mod session;
 pub mod settings;
 pub mod stop;
@@ -42,5 +45,6 @@ pub use finished::{read_finished, Finished, Reason};
 pub use lambda_arg::LambdaArg;
 pub use run::{check_config, train, train_in, train_with};
 pub use run_dir::Start;
+pub use save_buffer::SaveBuffer;
 pub use settings::{RunConfig, SettingFlags, SETTINGS};
 pub use stop::{Interrupted, EXIT_INTERRUPTED};

@@ -5,7 +5,7 @@ use super::config::RunConfig;
 use super::env::make_env;
 use super::run_dir::Start;
 use super::session::{End, Session, Step};
-use super::stop::{install_ctrl_c, stop_requested};
+use super::stop::{install_stop_handler, stop_requested};
 use crate::spec::{check_lambda, parse_regularizer};
 use anyhow::{bail, Result};
 use rac_core::{RegularizerExt, SharedRegularizer};
@@ -95,7 +95,7 @@ pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Resul
     reg.validate()?;
     let fixed_lambda = validate(opts)?;
     let mut session = Session::open(opts, reg, fixed_lambda, start)?;
-    install_ctrl_c();
+    install_stop_handler();
     let outcome = run_steps(&mut session, opts.total_steps);
     session.finish(outcome)
 }

@@ -12,11 +12,14 @@ use super::config::RunConfig;
 use super::csv::{cut_after, Csv};
 use super::diverged::{check_action, stop_diverged};
 use super::env::make_env;
+use super::episode_log::EpisodeLog;
 use super::eval::evaluate;
+use super::event_files::cut_event_files;
 use super::finished::{clear_finished, write_finished, Reason};
 use super::learner::{Learner, Mode};
 use super::progress::Progress;
 use super::run_dir::{prepare_fresh, RunLock, Start};
+use super::save_buffer::SaveBuffer;
 use super::stop::{stop_requested, Interrupted};
 use super::Logger;
 use crate::stats::mean_std;
@@ -26,7 +29,7 @@ use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
 use rac_core::{DensityPhi, SharedRegularizer};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Action, Env, Obs, Space};
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -87,6 +90,8 @@ pub(super) struct Session<'a> {
     progress: Progress,
     /// The observation the next action is taken in.
     obs: Obs,
+    /// The calls made on `env` since its last real reset (its state, in every checkpoint).
+    episode: EpisodeLog,
     /// The first step this process runs (1, or the checkpoint's step + 1 on resume).
     pub(super) first_step: usize,
     /// The step of the checkpoint on disk (kept when a run diverges with broken weights).
@@ -143,6 +148,7 @@ impl<'a> Session<'a> {
         let mut first_step = 1;
         let mut last_saved = None;
         let mut refill = String::new();
+        let mut episode = (!resume).then(|| EpisodeLog::new(opts.seed));
         if resume {
             checkpoint::recover(&run_dir)?;
             let (loaded, state) = checkpoint::load(&run_dir, learner)?;
@@ -155,22 +161,39 @@ impl<'a> Session<'a> {
             rng = state.rng()?;
             first_step = state.step + 1;
             last_saved = Some(state.step);
-            // A new episode and new network noise: the env and device states are not saved.
-            base.seed(opts.seed.wrapping_add(state.step as u64));
+            episode = state.episode.clone();
             refill = if checkpoint::load_buffer(&run_dir, &mut buffer)? {
                 format!("{} transitions restored", buffer.len())
             } else {
-                "the replay buffer refills first".into()
+                "the replay buffer was not saved: it refills first, so the run goes on from \
+                 here but not as it would have without the stop"
+                    .into()
             };
         }
+        // The env as the checkpoint left it (the replay of its episode), or its first reset (a
+        // fresh run's log holds just the seed).
+        let mut env = env;
+        let (episode, obs) = match episode {
+            Some(log) => {
+                let obs = log.replay(&mut env)?;
+                (log, obs)
+            }
+            None => {
+                // A checkpoint from before episodes were saved starts a new one.
+                let seed = opts.seed.wrapping_add(first_step as u64 - 1);
+                (EpisodeLog::new(seed), env.reset(Some(seed)).0)
+            }
+        };
 
         // Checked; from here on the directory is written.
         // Written again when this run is over (a resumed run with more steps is not finished).
         clear_finished(&run_dir);
         if let Some(step) = last_saved {
-            // The rows written after the checkpoint are written again from it.
-            cut_after(&run_dir.join("eval.csv"), step)?;
-            cut_after(&run_dir.join("metrics.csv"), step)?;
+            // The rows and events written after the checkpoint are written again from it.
+            for csv in ["eval.csv", "metrics.csv", "perf.csv"] {
+                cut_after(&run_dir.join(csv), step)?;
+            }
+            cut_event_files(&run_dir, step)?;
         }
         let resolved = RunConfig {
             run_dir: Some(run_dir.clone()),
@@ -196,8 +219,6 @@ impl<'a> Session<'a> {
                 run_dir.display()
             );
         }
-        let mut env = env;
-        let (obs, _) = env.reset(Some(opts.seed.wrapping_add(first_step as u64 - 1)));
         eprintln!(
             "training {} with {} (lambda {:?}) on {:?} for {} steps -> {} (replay buffer {:.1} MB)",
             env.id(),
@@ -208,6 +229,14 @@ impl<'a> Session<'a> {
             run_dir.display(),
             buffer.bytes() as f64 / 1e6
         );
+        if opts.save_buffer == SaveBuffer::Auto && !opts.save_buffer.saves(buffer.bytes()) {
+            eprintln!(
+                "note: the replay buffer ({:.1} GB) is over the 2 GB of save_buffer = auto: \
+                 checkpoints leave it out, so a resumed run refills it (--save-buffer always \
+                 keeps it)",
+                buffer.bytes() as f64 / 1e9
+            );
+        }
         Ok(Session {
             opts,
             run_dir,
@@ -225,6 +254,7 @@ impl<'a> Session<'a> {
             eval_csv,
             progress: Progress::new(first_step - 1, opts.total_steps),
             obs,
+            episode,
             first_step,
             last_saved,
             min_fill: opts.batch_size.min(opts.learning_starts).max(1),
@@ -254,6 +284,7 @@ impl<'a> Session<'a> {
             cause,
         })?;
         let step = self.env.step(&action).map_err(anyhow::Error::from)?;
+        self.episode.step(&action);
         let stored = match &action {
             Action::Continuous(a) => a.clone(),
             Action::Discrete(i) => vec![*i as f64],
@@ -271,7 +302,16 @@ impl<'a> Session<'a> {
             self.progress.episode(ep.ret);
         }
         self.obs = if step.done() {
-            self.env.reset(None).0
+            if step.info.episode.is_some() {
+                // A real end: the next episode gets its own seed from the loop's generator.
+                let seed = self.rng.random::<u64>();
+                self.episode = EpisodeLog::new(seed);
+                self.env.reset(Some(seed)).0
+            } else {
+                // A lost life inside an episode (EpisodicLife): the game goes on.
+                self.episode.soft_reset();
+                self.env.reset(None).0
+            }
         } else {
             step.obs
         };
@@ -290,7 +330,7 @@ impl<'a> Session<'a> {
             let sample = self.buffer.sample(o.batch_size, &mut self.rng);
             let (m, sparsity) = self
                 .learner
-                .update(sample, self.obs_dim, &self.learner_dev)
+                .update(sample, self.obs_dim, &self.learner_dev, &mut self.rng)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
                     weights_finite: self.learner.params_finite(),
@@ -388,6 +428,7 @@ impl<'a> Session<'a> {
             learner: &self.learner,
             buffer: &self.buffer,
             rng: &self.rng,
+            episode: &self.episode,
         }
         .save(t)?;
         let seconds = started.elapsed().as_secs_f64();
@@ -422,6 +463,7 @@ impl<'a> Session<'a> {
                     learner: &self.learner,
                     buffer: &self.buffer,
                     rng: &self.rng,
+                    episode: &self.episode,
                 };
                 let save_before = |s| snapshot.save(s);
                 let keep: Option<&dyn Fn(usize) -> Result<()>> =
@@ -494,17 +536,21 @@ struct Snapshot<'s> {
     learner: &'s Learner,
     buffer: &'s ReplayBuffer,
     rng: &'s ChaCha8Rng,
+    episode: &'s EpisodeLog,
 }
 
 impl Snapshot<'_> {
     /// Writes `RUN_DIR/checkpoint/` as of step `t` (the buffer too with `save_buffer`).
     fn save(&self, t: usize) -> Result<()> {
-        let state = LoopState::capture(t, self.learner, self.rng, self.identity);
+        let state = LoopState::capture(t, self.learner, self.rng, self.identity, self.episode);
         checkpoint::save(
             self.run_dir,
             self.learner,
             &state,
-            self.opts.save_buffer.then_some(self.buffer),
+            self.opts
+                .save_buffer
+                .saves(self.buffer.bytes())
+                .then_some(self.buffer),
         )
     }
 }

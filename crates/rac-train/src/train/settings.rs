@@ -8,6 +8,7 @@
 
 use super::device::DeviceArg;
 use super::lambda_arg::LambdaArg;
+use super::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
 use rac_core::DensityExtension;
 use serde::{Deserialize, Serialize};
@@ -41,7 +42,8 @@ plain_settings!(
     Vec<usize>,
     LambdaArg,
     DensityExtension,
-    DeviceArg
+    DeviceArg,
+    SaveBuffer
 );
 
 impl<T> Setting for Option<T> {
@@ -184,10 +186,11 @@ settings! {
     train_freq: usize = 1, "1", fixed;
     /// Gradient steps per round.
     gradient_steps: usize = 1, "1", fixed;
-    /// Save the replay buffer in checkpoints too (~108 MB for a full 1e6 Hopper buffer), so
-    /// that --resume continues with it instead of refilling.
-    #[arg(num_args = 0..=1, default_missing_value = "true")]
-    save_buffer: bool = false, "false", may_change;
+    /// Put the replay buffer in checkpoints, so that --resume continues the run bit for bit:
+    /// auto (when its storage is at most 2 GB: ~108 MB for a full 1e6 Hopper buffer), always
+    /// or never (--resume then refills it).
+    #[arg(num_args = 0..=1, default_missing_value = "always")]
+    save_buffer: SaveBuffer = SaveBuffer::Auto, "auto", may_change;
     /// Burn backend: flex (CPU), ndarray or wgpu (each of the last two needs the cargo feature
     /// of its name).
     device: DeviceArg = DeviceArg::Flex, "flex", may_change;

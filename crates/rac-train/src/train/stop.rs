@@ -1,5 +1,6 @@
-//! Ctrl-C and SIGTERM: the handler sets a flag that the loop (and a long evaluation) reads between steps, so
-//! that a run stops at a step boundary with a checkpoint.
+//! SIGINT (Ctrl-C), SIGTERM, SIGHUP and SIGUSR1: the handler sets a flag that the loop (and a
+//! long evaluation, and a sweep) reads between steps, so that a run stops at a step boundary
+//! with a checkpoint.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -38,12 +39,38 @@ impl std::error::Error for Interrupted {}
 pub const EXIT_INTERRUPTED: u8 = 3;
 
 /// Installs the handler of SIGINT (Ctrl-C), SIGTERM (what Slurm and Kubernetes send before a
-/// kill) and SIGHUP: each sets the flag; the loop saves a checkpoint at the next step boundary.
-pub(crate) fn install_ctrl_c() {
+/// kill), SIGHUP and SIGUSR1 (the warning signal Slurm's `--signal=B:USR1@120` sends before a
+/// time limit): each sets the flag; the loop saves a checkpoint at the next step boundary. A
+/// second signal while the checkpoint is written only sets the flag again. Installed once per
+/// process (a sweep and the run it drives share it).
+pub(crate) fn install_stop_handler() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
             eprintln!("warning: Ctrl-C and SIGTERM will not save a checkpoint ({e})");
         }
+        #[cfg(unix)]
+        install_usr1();
     });
+}
+
+/// SIGUSR1 sets the flag (ctrlc covers INT, TERM and HUP only).
+#[cfg(unix)]
+fn install_usr1() {
+    extern "C" fn on_usr1(_: libc::c_int) {
+        // An atomic store is async-signal-safe.
+        STOP.store(true, Ordering::SeqCst);
+    }
+    // SAFETY: the handler only stores to an atomic; `sigaction` with an empty mask and
+    // SA_RESTART is the documented way to install it.
+    let ok = unsafe {
+        let mut action: libc::sigaction = std::mem::zeroed();
+        action.sa_sigaction = on_usr1 as extern "C" fn(libc::c_int) as libc::sighandler_t;
+        action.sa_flags = libc::SA_RESTART;
+        libc::sigemptyset(&mut action.sa_mask);
+        libc::sigaction(libc::SIGUSR1, &action, std::ptr::null_mut()) == 0
+    };
+    if !ok {
+        eprintln!("warning: SIGUSR1 will not save a checkpoint");
+    }
 }

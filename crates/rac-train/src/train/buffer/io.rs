@@ -1,4 +1,4 @@
-//! Saving the replay buffer into a checkpoint (`save_buffer = true`): `buffer.json` (shape and
+//! Saving the replay buffer into a checkpoint (`save_buffer`, see `train::save_buffer`): `buffer.json` (shape and
 //! ring position) and `buffer.bin` (the stored rows of each field, little-endian `f32`, in the
 //! order obs, next_obs, action, reward, terminated).
 
