@@ -152,8 +152,9 @@ fn spawn(args: &[&str]) -> std::process::Child {
         .unwrap()
 }
 
-/// A long Pendulum run into `d`, stopped by `signal` once it trains: a checkpoint, exit status
-/// 3, the lock released, and `--resume` continues it to the end.
+/// A long Pendulum run into `d`, stopped by `signal` (sent twice, the second during the save)
+/// once it trains: a checkpoint, exit status 3, the lock released, and `--resume` continues it
+/// to the end.
 fn a_signal_stops_the_run_resumably(signal: &str, name: &str) {
     let dir = scratch(name);
     let d = dir.to_str().unwrap();
@@ -190,6 +191,11 @@ fn a_signal_stops_the_run_resumably(signal: &str, name: &str) {
         .status()
         .unwrap();
     assert!(status.success());
+    // A second signal while the checkpoint is being written only asks again.
+    std::thread::sleep(Duration::from_millis(20));
+    let _ = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status();
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(3), "{signal}: {err}");
