@@ -25,8 +25,8 @@ use std::time::Instant;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Distribution, Tensor};
+use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::losses::{actor_loss, critic_loss, critic_target};
 use rac_agent::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi, SharedRegularizer};
 
@@ -85,12 +85,11 @@ fn critic_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
         let next_q_min = rac.critic_target.min_q(next_obs, next.action);
         let y = critic_target(
             data.reward.clone().inner(),
-            data.terminated.clone().inner(),
+            discount(data.terminated.clone().inner(), gamma),
             next_q_min,
             next.log_prob,
             &DensityPhi::from(rac.reg.clone()),
             LAMBDA,
-            gamma,
         );
         let (q1, q2) = rac.critic.forward(data.obs.clone(), data.action.clone());
         let q_mean = first((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());

@@ -25,6 +25,51 @@ pub struct RacConfig {
     /// functions as they are.
     #[serde(default)]
     pub density_extension: DensityExtension,
+    /// The order of the two halves of an update (see [`UpdateOrder`]).
+    #[serde(default)]
+    pub update_order: UpdateOrder,
+}
+
+/// The order of an update's two halves.
+///
+/// - `side-by-side` (the default): the actor loss uses the critics as they were before this
+///   update's critic step, so the critic half and the actor half are independent and run at
+///   once on two threads (`crate::threads`); the Adam steps follow. This is the order of the
+///   SAC authors' reference implementation (softlearning, one graph) and of the paper's
+///   Algorithm 1, which computes every gradient from the same parameters.
+/// - `critic-first`: the critic steps first, then the actor loss is computed on the stepped
+///   critics (Stable-Baselines3's and CleanRL's order); sequential. A non-finite actor loss then
+///   leaves the critic step done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UpdateOrder {
+    /// Both halves on the networks before the update, on two threads.
+    #[default]
+    SideBySide,
+    /// The critic step first, then the actor on the stepped critics.
+    CriticFirst,
+}
+
+impl std::str::FromStr for UpdateOrder {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "side-by-side" => Ok(UpdateOrder::SideBySide),
+            "critic-first" => Ok(UpdateOrder::CriticFirst),
+            other => Err(format!(
+                "unknown update order '{other}': use 'side-by-side' (the default) or 'critic-first'"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for UpdateOrder {
+    fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        out.write_str(match self {
+            UpdateOrder::SideBySide => "side-by-side",
+            UpdateOrder::CriticFirst => "critic-first",
+        })
+    }
 }
 
 impl Default for RacConfig {
@@ -37,6 +82,7 @@ impl Default for RacConfig {
             adam_eps: 1e-8,
             target_update_interval: 1,
             density_extension: DensityExtension::Tangent,
+            update_order: UpdateOrder::SideBySide,
         }
     }
 }

@@ -9,10 +9,12 @@
 //!    target critics moved (Polyak, every `target_update_interval` updates), one step of a
 //!    learned lambda.
 //!
-//! On a non-finite loss nothing is changed and the error names the loss.
+//! On a non-finite loss nothing is changed and the error names the loss. That is the default
+//! order, `side-by-side`; `critic-first` ([`UpdateOrder`]) steps the critics before the actor
+//! half reads them, as Stable-Baselines3 and CleanRL do (docs/design.md has both measured).
 
 use crate::adam::{AdamConstants, FusedAdam};
-use crate::config::RacConfig;
+use crate::config::{RacConfig, UpdateOrder};
 use crate::losses::critic_loss;
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
@@ -61,7 +63,7 @@ pub(crate) struct ActorHalf {
 
 impl CriticHalf {
     /// From the twin heads `q1`, `q2` (`[batch]`, autodiff) and the target `y` (a constant):
-    /// `L_Q` (crate::losses::critic_loss), its value, the mean Q and the critics' gradients.
+    /// `L_Q` ([`crate::losses::critic_loss`]), its value, the mean Q and the critics' gradients.
     pub(crate) fn new<C: Module>(
         q1: Tensor<1>,
         q2: Tensor<1>,
@@ -98,6 +100,27 @@ impl ActorHalf {
             sparsity,
         })
     }
+}
+
+/// One Adam step of the critics on `L_Q`'s gradients, then, when `tau` is given, the Polyak
+/// update of the target critics.
+fn critic_step<C: Module>(
+    critic: &mut C,
+    target: &mut C,
+    opt: &mut FusedAdam,
+    grads: GradientsParams,
+    lr: f64,
+    tau: Option<f64>,
+) {
+    *critic = opt.step(lr, critic.clone(), grads);
+    if let Some(tau) = tau {
+        *target = polyak_update(target.clone(), critic, tau);
+    }
+}
+
+/// One Adam step of the actor on `J_pi`'s gradients.
+fn actor_step<A: Module>(actor: &mut A, opt: &mut FusedAdam, grads: GradientsParams, lr: f64) {
+    *actor = opt.step(lr, actor.clone(), grads);
 }
 
 /// A loss or value that is not finite: training must stop.
@@ -143,53 +166,80 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         }
     }
 
-    /// One update from the two halves (see the module doc).
+    /// One update from the two halves, in the configured [`UpdateOrder`] (see the module doc):
+    /// `critic_half(critic, target, actor)` gives `L_Q`'s gradients, `actor_half(actor, critic)`
+    /// `J_pi`'s.
     pub(crate) fn update_with<FC, FA>(
         &mut self,
         critic_half: FC,
         actor_half: FA,
-    ) -> Result<(UpdateMetrics, Option<f64>), NonFinite>
+    ) -> Result<UpdateMetrics, NonFinite>
     where
         FC: FnOnce(&C, &C, &A) -> Result<CriticHalf, NonFinite> + Send,
         FA: FnOnce(&A, &C) -> Result<ActorHalf, NonFinite> + Send,
     {
         let lambda = self.temperature.value();
         let lr = self.config.lr;
-        let (critic, critic_target, actor) = (&self.critic, &self.critic_target, &self.actor);
-        let (c, a) = side_by_side(
-            || critic_half(critic, critic_target, actor),
-            || actor_half(actor, critic),
-        );
-        let (c, a) = (c?, a?);
-        let (polyak_due, tau) = (
-            self.updates.tick(self.config.target_update_interval),
-            self.config.tau,
-        );
-        let Rac {
-            actor,
-            critic,
-            critic_target,
-            actor_opt,
-            critic_opt,
-            ..
-        } = self;
-        side_by_side(
-            || {
-                *critic = critic_opt.step(lr, critic.clone(), c.grads);
-                if polyak_due {
-                    *critic_target = polyak_update(critic_target.clone(), critic, tau);
-                }
-            },
-            || *actor = actor_opt.step(lr, actor.clone(), a.grads),
-        );
-        self.temperature.update(a.h_phi, lr);
-        let metrics = UpdateMetrics {
-            critic_loss: c.loss,
-            actor_loss: a.loss,
-            q_mean: c.q_mean,
-            lambda,
+        // Polyak theta_bar <- tau theta + (1 - tau) theta_bar, every target_update_interval.
+        let polyak = |due: bool| due.then_some(self.config.tau);
+        let (c, a) = match self.config.update_order {
+            UpdateOrder::SideBySide => {
+                let (critic, critic_target, actor) =
+                    (&self.critic, &self.critic_target, &self.actor);
+                let (c, a) = side_by_side(
+                    || critic_half(critic, critic_target, actor),
+                    || actor_half(actor, critic),
+                );
+                let (c, a) = (c?, a?);
+                let tau = polyak(self.updates.tick(self.config.target_update_interval));
+                let Rac {
+                    actor,
+                    critic,
+                    critic_target,
+                    actor_opt,
+                    critic_opt,
+                    ..
+                } = self;
+                let (critic_grads, actor_grads) = (c.grads, a.grads);
+                side_by_side(
+                    || critic_step(critic, critic_target, critic_opt, critic_grads, lr, tau),
+                    || actor_step(actor, actor_opt, actor_grads, lr),
+                );
+                ((c.loss, c.q_mean), (a.loss, a.h_phi, a.sparsity))
+            }
+            UpdateOrder::CriticFirst => {
+                let c = critic_half(&self.critic, &self.critic_target, &self.actor)?;
+                let tau = polyak(self.updates.tick(self.config.target_update_interval));
+                let Rac {
+                    critic,
+                    critic_target,
+                    critic_opt,
+                    ..
+                } = self;
+                critic_step(critic, critic_target, critic_opt, c.grads, lr, tau);
+                let a = actor_half(&self.actor, &self.critic)?;
+                actor_step(&mut self.actor, &mut self.actor_opt, a.grads, lr);
+                ((c.loss, c.q_mean), (a.loss, a.h_phi, a.sparsity))
+            }
         };
-        Ok((metrics, a.sparsity))
+        let ((critic_loss, q_mean), (actor_loss, h_phi, sparsity)) = (c, a);
+        // The lambda step on J(lambda) = lambda (H_phi - target) (crate::temperature).
+        self.temperature.update(h_phi, lr);
+        Ok(UpdateMetrics {
+            critic_loss,
+            actor_loss,
+            q_mean,
+            lambda,
+            sparsity,
+        })
+    }
+
+    /// [`Self::load`] of a boxed learner (what [`crate::agent::Agent::load`] does).
+    pub(crate) fn load_boxed(
+        self: Box<Self>,
+        dir: &std::path::Path,
+    ) -> Result<Box<Self>, crate::checkpoint::CheckpointError> {
+        Ok(Box::new((*self).load(dir)?))
     }
 
     /// True if the actor, the critics and the target critics hold only finite parameters.

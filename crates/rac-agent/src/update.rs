@@ -46,6 +46,17 @@ pub struct UpdateMetrics {
     pub q_mean: f64,
     /// Lambda used in this update.
     pub lambda: f64,
+    /// Discrete actions: the fraction of zero-probability actions on the batch (the sparsity
+    /// of the policy); `None` for continuous actions.
+    pub sparsity: Option<f64>,
+}
+
+/// A tensor's values as `f64` (empty if they cannot be read).
+pub(crate) fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
+    t.into_data()
+        .convert::<f64>()
+        .try_to_vec::<f64>()
+        .unwrap_or_default()
 }
 
 /// The first value of a tensor as `f64` (NaN if it cannot be read).

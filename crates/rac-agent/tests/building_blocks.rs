@@ -4,9 +4,9 @@
 
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
-use rac_agent::actor::{tanh_gaussian_log_prob, TanhGaussianActor};
-use rac_agent::critic::TwinQ;
-use rac_agent::losses::{actor_loss, critic_loss, critic_target};
+use rac_agent::continuous::actor::{tanh_gaussian_log_prob, TanhGaussianActor};
+use rac_agent::continuous::critic::TwinQ;
+use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi};
 
@@ -164,12 +164,11 @@ fn losses_match_hand_computed_values_and_shannon_is_sac() {
     let shannon = parse_spec("shannon").unwrap();
     let y = values(critic_target(
         t1(&reward, &dev),
-        t1(&terminated, &dev),
+        discount(t1(&terminated, &dev), gamma),
         t1(&next_q_min, &dev),
         t1(&next_log_prob, &dev),
         &DensityPhi::from(shannon.clone()),
         lambda,
-        gamma,
     ));
     for i in 0..3 {
         // SAC: y = r + gamma (1 - d) (min Qbar - alpha log pi), alpha = lambda.

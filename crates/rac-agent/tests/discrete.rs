@@ -9,6 +9,7 @@ use rac_agent::discrete::{
     discrete_actor_loss, discrete_critic_target, relu_leaky_backward, DiscreteActor, DiscreteBatch,
     DiscreteRac, RELU_BACKWARD_LEAK,
 };
+use rac_agent::losses::discount;
 use rac_core::parse_spec;
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
@@ -77,12 +78,11 @@ fn discrete_losses_match_hand_computed_values() {
     let shannon = parse_spec("shannon").unwrap();
     let y = values(discrete_critic_target(
         t1(&reward, &dev),
-        t1(&terminated, &dev),
+        discount(t1(&terminated, &dev), gamma),
         t2(&probs, &dev),
         t2(&q, &dev),
         shannon.as_ref(),
         lambda,
-        gamma,
     ));
     // SAC-discrete: y = r + gamma sum_a pi (Q - lambda log pi); the pi = 0 action adds nothing.
     let sac0 = 1.0 + 0.9 * (0.5 * (1.0 - 0.5 * 0.5f64.ln()) + 0.5 * (3.0 - 0.5 * 0.5f64.ln()));
@@ -142,10 +142,10 @@ fn the_discrete_learner_fits_terminal_rewards() {
             next_obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-1.0, 1.0), &dev),
             terminated: Tensor::ones([b], &dev),
         };
-        let (first, _) = rac.update(&batch).unwrap();
+        let first = rac.update(&batch).unwrap();
         let mut last = first;
         for _ in 0..200 {
-            last = rac.update(&batch).unwrap().0;
+            last = rac.update(&batch).unwrap();
         }
         assert!(
             (last.q_mean - 1.0).abs() < 0.1,
@@ -200,9 +200,9 @@ fn the_discrete_learner_on_minatar_sized_grids_uses_the_cnn_and_fits_a_target() 
     };
     let probs = values(rac.actor.probs(batch.obs.clone()).inner());
     assert_eq!(probs.len(), b * 6);
-    let mut last = rac.update(&batch).unwrap().0;
+    let mut last = rac.update(&batch).unwrap();
     for _ in 0..150 {
-        last = rac.update(&batch).unwrap().0;
+        last = rac.update(&batch).unwrap();
     }
     assert!(
         (last.q_mean - 1.0).abs() < 0.1,

@@ -8,8 +8,8 @@
 
 use super::buffer::ReplayBuffer;
 use super::episode_log::EpisodeLog;
-use super::learner::Learner;
 use anyhow::{Context, Result};
+use rac_agent::agent::Agent;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -63,7 +63,7 @@ impl RunIdentity {
 impl LoopState {
     pub fn capture(
         step: usize,
-        learner: &Learner,
+        learner: &dyn Agent,
         rng: &ChaCha8Rng,
         identity: &RunIdentity,
         episode: &EpisodeLog,
@@ -127,7 +127,7 @@ pub fn checkpoint_dir(run_dir: &Path) -> PathBuf {
 /// or `checkpoint.old/`, which [`recover`] puts back.
 pub fn save(
     run_dir: &Path,
-    learner: &Learner,
+    learner: &dyn Agent,
     state: &LoopState,
     buffer: Option<&ReplayBuffer>,
 ) -> Result<()> {
@@ -214,7 +214,7 @@ pub fn recover(run_dir: &Path) -> Result<()> {
 }
 
 /// Loads `RUN_DIR/checkpoint/` into `learner` (built with the run's config).
-pub fn load(run_dir: &Path, learner: Learner) -> Result<(Learner, LoopState)> {
+pub fn load(run_dir: &Path, learner: Box<dyn Agent>) -> Result<(Box<dyn Agent>, LoopState)> {
     let dir = checkpoint_dir(run_dir);
     let state_path = dir.join("state.json");
     let text = std::fs::read_to_string(&state_path).with_context(|| {

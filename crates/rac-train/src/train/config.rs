@@ -18,6 +18,7 @@ impl RunConfig {
             adam_eps: self.adam_eps,
             target_update_interval: self.target_update_interval,
             density_extension: self.density_extension,
+            update_order: self.update_order,
         }
     }
 

@@ -3,11 +3,12 @@
 use super::checkpoint;
 use super::config::RunConfig;
 use super::env::make_env;
-use super::learner::{Learner, Mode};
+use super::learner::{env_action, make_agent, Mode};
 use crate::spec::parse_regularizer;
 use crate::stats::mean_std;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
+use rac_agent::agent::Agent;
 use rac_agent::temperature::LambdaSetting;
 use rac_envs::Env;
 use rand::SeedableRng;
@@ -25,7 +26,7 @@ pub const EVAL_MAX_STEPS: usize = 27_000;
 /// lives with clipped rewards) is played until a whole game ends, and its raw return is the
 /// episode's return.
 pub fn evaluate(
-    learner: &Learner,
+    learner: &dyn Agent,
     env: &mut dyn Env,
     episodes: usize,
     seed: u64,
@@ -38,7 +39,8 @@ pub fn evaluate(
         let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
         let mut ret = 0.0;
         for _ in 0..EVAL_MAX_STEPS {
-            let step = env.step(&learner.act(&obs, Mode::Greedy, dev, rng)?)?;
+            let action = env_action(learner.act(&obs, Mode::Greedy, dev, rng)?);
+            let step = env.step(&action)?;
             ret += step.reward;
             if super::stop::stop_requested() {
                 break;
@@ -78,7 +80,7 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     let action_space = env.action_space().clone();
     let base = opts.device.device()?;
     base.seed(seed);
-    let fresh = Learner::new(
+    let fresh = make_agent(
         env.observation_space(),
         &action_space,
         reg,
@@ -89,7 +91,14 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     // A fixed-lambda learner ignores the temperature files: acting needs only the networks.
     let learner = checkpoint::load(&run_dir, fresh)?.0;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let returns = evaluate(&learner, env.as_mut(), episodes, seed, &base, &mut rng)?;
+    let returns = evaluate(
+        learner.as_ref(),
+        env.as_mut(),
+        episodes,
+        seed,
+        &base,
+        &mut rng,
+    )?;
     let (mean, std) = mean_std(&returns);
     println!(
         "{}",

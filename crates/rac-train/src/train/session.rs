@@ -16,7 +16,7 @@ use super::episode_log::EpisodeLog;
 use super::eval::evaluate;
 use super::event_files::cut_event_files;
 use super::finished::{clear_finished, write_finished, Reason};
-use super::learner::{Learner, Mode};
+use super::learner::{env_action, host_batch, make_agent, random_action, stored_action_dim, Mode};
 use super::progress::Progress;
 use super::run_dir::{prepare_fresh, RunLock, Start};
 use super::save_buffer::SaveBuffer;
@@ -25,6 +25,7 @@ use super::Logger;
 use crate::stats::mean_std;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
+use rac_agent::agent::Agent;
 use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
 use rac_core::{DensityPhi, SharedRegularizer};
 use rac_envs::wrappers::RecordEpisodeStatistics;
@@ -77,11 +78,10 @@ pub(super) struct Session<'a> {
     env: RecordEpisodeStatistics<Box<dyn Env>>,
     eval_env: Box<dyn Env>,
     action_space: Space,
-    obs_dim: usize,
     /// The acting device (`valid()` copies) and the learner's autodiff device.
     base: Device,
     learner_dev: Device,
-    learner: Learner,
+    learner: Box<dyn Agent>,
     buffer: ReplayBuffer,
     /// The loop's random stream: warm-up actions, exploration, minibatches, evaluation noise.
     rng: ChaCha8Rng,
@@ -123,15 +123,14 @@ impl<'a> Session<'a> {
         }
         let env = RecordEpisodeStatistics::new(make_env(&opts.env)?);
         let eval_env = make_env(&opts.env)?;
-        let obs_dim = env.observation_space().flat_dim();
         let action_space = env.action_space().clone();
-        let act_dim = Learner::stored_action_dim(&action_space);
+        let act_dim = stored_action_dim(&action_space);
         let identity = RunIdentity::of(env.id(), env.observation_space(), &action_space);
         let base = opts.device.device()?;
         base.seed(opts.seed);
         let learner_dev = base.clone().autodiff();
         let lambda = lambda_setting(opts, &reg, fixed_lambda, &action_space);
-        let mut learner = Learner::new(
+        let mut learner = make_agent(
             env.observation_space(),
             &action_space,
             reg,
@@ -244,7 +243,6 @@ impl<'a> Session<'a> {
             env,
             eval_env,
             action_space,
-            obs_dim,
             base,
             learner_dev,
             learner,
@@ -268,15 +266,17 @@ impl<'a> Session<'a> {
     ///    bootstraps), reset at the end of an episode.
     pub(super) fn collect(&mut self, t: usize) -> Step {
         let action = if t <= self.opts.learning_starts {
-            Learner::random_action(&self.action_space, &mut self.rng)
+            random_action(&self.action_space, &mut self.rng)
         } else {
-            self.learner
+            let act = self
+                .learner
                 .act(&self.obs, Mode::Explore, &self.base, &mut self.rng)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
                     weights_finite: false,
-                    cause,
-                })?
+                    cause: cause.into(),
+                })?;
+            env_action(act)
         };
         check_action(&action).map_err(|cause| Halt::Diverged {
             step: t,
@@ -328,16 +328,16 @@ impl<'a> Session<'a> {
         }
         for _ in 0..o.gradient_steps {
             let sample = self.buffer.sample(o.batch_size, &mut self.rng);
-            let (m, sparsity) = self
+            let m = self
                 .learner
-                .update(sample, self.obs_dim, &self.learner_dev, &mut self.rng)
+                .update(&host_batch(&sample), &self.learner_dev, &mut self.rng)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
                     weights_finite: self.learner.params_finite(),
-                    cause,
+                    cause: cause.into(),
                 })?;
             if t % 1000 < o.train_freq {
-                if let Some(sparsity) = sparsity {
+                if let Some(sparsity) = m.sparsity {
                     self.log.scalar("train/policy_sparsity", t, sparsity)?;
                 }
                 self.log.scalar("train/critic_loss", t, m.critic_loss)?;
@@ -362,7 +362,7 @@ impl<'a> Session<'a> {
             return Ok(false);
         }
         let returns = evaluate(
-            &self.learner,
+            self.learner.as_ref(),
             self.eval_env.as_mut(),
             self.opts.eval_episodes,
             self.opts.seed.wrapping_add(1_000_000),
@@ -425,7 +425,7 @@ impl<'a> Session<'a> {
             opts: self.opts,
             identity: &self.identity,
             run_dir: &self.run_dir,
-            learner: &self.learner,
+            learner: self.learner.as_ref(),
             buffer: &self.buffer,
             rng: &self.rng,
             episode: &self.episode,
@@ -460,7 +460,7 @@ impl<'a> Session<'a> {
                     opts: self.opts,
                     identity: &self.identity,
                     run_dir,
-                    learner: &self.learner,
+                    learner: self.learner.as_ref(),
                     buffer: &self.buffer,
                     rng: &self.rng,
                     episode: &self.episode,
@@ -533,7 +533,7 @@ struct Snapshot<'s> {
     opts: &'s RunConfig,
     identity: &'s RunIdentity,
     run_dir: &'s PathBuf,
-    learner: &'s Learner,
+    learner: &'s dyn Agent,
     buffer: &'s ReplayBuffer,
     rng: &'s ChaCha8Rng,
     episode: &'s EpisodeLog,

@@ -10,6 +10,7 @@ use super::device::DeviceArg;
 use super::lambda_arg::LambdaArg;
 use super::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
+use rac_agent::config::UpdateOrder;
 use rac_core::DensityExtension;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -43,7 +44,8 @@ plain_settings!(
     LambdaArg,
     DensityExtension,
     DeviceArg,
-    SaveBuffer
+    SaveBuffer,
+    UpdateOrder
 );
 
 impl<T> Setting for Option<T> {
@@ -186,6 +188,10 @@ settings! {
     train_freq: usize = 1, "1", fixed;
     /// Gradient steps per round.
     gradient_steps: usize = 1, "1", fixed;
+    /// The order of an update's halves: side-by-side (the actor on the critics before their
+    /// step; both halves at once on two threads) or critic-first (the actor on the stepped
+    /// critics, as SB3 and CleanRL do).
+    update_order: UpdateOrder = UpdateOrder::SideBySide, "side-by-side", fixed;
     /// Put the replay buffer in checkpoints, so that --resume continues the run bit for bit:
     /// auto (when its storage is at most 2 GB: ~108 MB for a full 1e6 Hopper buffer), always
     /// or never (--resume then refills it).

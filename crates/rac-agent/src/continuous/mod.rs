@@ -4,15 +4,23 @@
 //! The learner lives on an autodiff device; target critics and acting use `valid()` copies.
 //! The parts both learners share (the optimizers, the order of an update) are in [`crate::rac`].
 
-use crate::actor::TanhGaussianActor;
-use crate::critic::TwinQ;
-use crate::losses::{actor_loss, critic_target};
+use self::actor::TanhGaussianActor;
+use self::critic::TwinQ;
+use self::losses::{actor_loss, critic_target, discount};
+use crate::agent::{normal, obs_row, Act, Agent, HostBatch, Mode};
+use crate::checkpoint::CheckpointError;
 use crate::rac::{ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
-use crate::update::scalar;
+use crate::update::{scalar, values};
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_core::{DensityPhi, SharedRegularizer};
+use rand::RngCore;
+use std::path::Path;
+
+pub mod actor;
+pub mod critic;
+pub mod losses;
 
 pub use crate::config::RacConfig;
 pub use crate::rac::NonFinite;
@@ -72,12 +80,11 @@ impl ContinuousRac {
             let next = actor.valid().sample_with(next_obs.clone(), eps_next);
             let y = critic_target(
                 batch.reward.clone().inner(),
-                batch.terminated.clone().inner(),
+                discount(batch.terminated.clone().inner(), gamma),
                 target.min_q(next_obs, next.action),
                 next.log_prob,
                 phi,
                 lambda,
-                gamma,
             );
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
             CriticHalf::new(q1, q2, y, critic)
@@ -95,6 +102,66 @@ impl ContinuousRac {
             let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda);
             ActorHalf::new(loss_pi, actor, h_phi, None)
         };
-        self.update_with(critic_half, actor_half).map(|(m, _)| m)
+        self.update_with(critic_half, actor_half)
+    }
+}
+
+impl Agent for ContinuousRac {
+    fn act(
+        &self,
+        obs: &[f64],
+        mode: Mode,
+        dev: &Device,
+        rng: &mut dyn RngCore,
+    ) -> Result<Act, NonFinite> {
+        let x = obs_row(obs, dev);
+        let action = match mode {
+            Mode::Explore => {
+                let eps = normal(rng, 1, self.actor.act_dim(), dev);
+                self.actor.valid().sample_with(x, eps).action
+            }
+            Mode::Greedy => self.actor.valid_deterministic(x),
+        };
+        Ok(Act::Continuous(values(action)))
+    }
+
+    fn update(
+        &mut self,
+        batch: &HostBatch,
+        dev: &Device,
+        rng: &mut dyn RngCore,
+    ) -> Result<UpdateMetrics, NonFinite> {
+        let tensors = Batch {
+            obs: batch.rows(batch.obs, dev),
+            action: batch.rows(batch.action, dev),
+            reward: batch.column(batch.reward, dev),
+            next_obs: batch.rows(batch.next_obs, dev),
+            terminated: batch.column(batch.terminated, dev),
+        };
+        let (b, act_dim) = (batch.len(), self.actor.act_dim());
+        let plain = dev.clone().inner();
+        let eps_next = normal(rng, b, act_dim, &plain);
+        let eps_pi = normal(rng, b, act_dim, &plain);
+        self.update_with_noise(&tensors, eps_next, eps_pi)
+    }
+
+    fn save(&self, dir: &Path) -> Result<(), CheckpointError> {
+        Rac::save(self, dir)
+    }
+
+    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError> {
+        Ok(self.load_boxed(dir)?)
+    }
+
+    fn updates(&self) -> u64 {
+        self.updates.done
+    }
+
+    fn set_updates(&mut self, done: u64) {
+        self.updates.done = done;
+    }
+
+    fn params_finite(&self) -> bool {
+        Rac::params_finite(self)
     }
 }

@@ -1,0 +1,123 @@
+//! The one interface a training loop drives, whatever the action space: [`Agent`] (act,
+//! update, save, load), implemented by the continuous and the discrete learner. The loop hands
+//! it host data (an observation, a row-major minibatch) and its random generator, and the agent
+//! builds its tensors, so that every random number of a run comes from the loop's generator.
+
+use crate::checkpoint::CheckpointError;
+use crate::rac::NonFinite;
+use crate::update::UpdateMetrics;
+use burn::tensor::{Device, Tensor};
+use rand::{Rng, RngCore};
+use rand_distr::StandardNormal;
+use std::path::Path;
+
+/// How to act: sample the policy (training) or take its mode (evaluation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// A sample of the policy.
+    Explore,
+    /// The deterministic action: `tanh(mean)`, or the most probable action.
+    Greedy,
+}
+
+/// An action as an agent chooses it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Act {
+    /// A vector in `[-1, 1]^dim(A)`.
+    Continuous(Vec<f64>),
+    /// An action index.
+    Discrete(usize),
+}
+
+/// A minibatch as the replay buffer samples it: row-major `f32`, `batch` rows each. `action`
+/// holds `dim(A)` values per row (the index, as a float, for discrete actions); `terminated`
+/// is 1 for a terminal transition (no bootstrap), 0 otherwise, time-limit truncations included.
+#[derive(Debug, Clone, Copy)]
+pub struct HostBatch<'a> {
+    /// Observations `s`, `[batch * obs_dim]`.
+    pub obs: &'a [f32],
+    /// Actions `a`, `[batch * act_dim]`.
+    pub action: &'a [f32],
+    /// Rewards `r`, `[batch]`.
+    pub reward: &'a [f32],
+    /// Next observations `s'`, `[batch * obs_dim]`.
+    pub next_obs: &'a [f32],
+    /// 1 for a terminal transition, else 0, `[batch]`.
+    pub terminated: &'a [f32],
+}
+
+impl HostBatch<'_> {
+    /// Rows in the batch.
+    pub fn len(&self) -> usize {
+        self.reward.len()
+    }
+
+    /// True for a batch of no rows.
+    pub fn is_empty(&self) -> bool {
+        self.reward.is_empty()
+    }
+
+    /// `[batch, values / batch]` of `values` on `dev`.
+    pub fn rows(&self, values: &[f32], dev: &Device) -> Tensor<2> {
+        let b = self.len();
+        Tensor::<1>::from_floats(values, dev).reshape([b as i32, (values.len() / b.max(1)) as i32])
+    }
+
+    /// `[batch]` of `values` on `dev`.
+    pub fn column(&self, values: &[f32], dev: &Device) -> Tensor<1> {
+        Tensor::from_floats(values, dev)
+    }
+}
+
+/// A `[rows, cols]` tensor of standard-normal `f32` noise drawn from `rng` on `dev` (row-major,
+/// so the same generator state gives the same noise on every backend).
+pub fn normal(rng: &mut dyn RngCore, rows: usize, cols: usize, dev: &Device) -> Tensor<2> {
+    let v: Vec<f32> = (0..rows * cols)
+        .map(|_| rng.sample::<f32, _>(StandardNormal))
+        .collect();
+    Tensor::<1>::from_floats(v.as_slice(), dev).reshape([rows as i32, cols as i32])
+}
+
+/// One observation as a `[1, len]` tensor on `dev`.
+pub fn obs_row(obs: &[f64], dev: &Device) -> Tensor<2> {
+    let v: Vec<f32> = obs.iter().map(|&x| x as f32).collect();
+    Tensor::<1>::from_floats(v.as_slice(), dev).reshape([1, obs.len() as i32])
+}
+
+/// A RAC learner as the training loop sees it.
+pub trait Agent: Send {
+    /// The action for one observation, computed on the plain (non-autodiff) device `dev`, every
+    /// random number (Gaussian noise, a categorical draw) from `rng`. Non-finite action
+    /// probabilities are an error (a divergence, not action 0).
+    fn act(
+        &self,
+        obs: &[f64],
+        mode: Mode,
+        dev: &Device,
+        rng: &mut dyn RngCore,
+    ) -> Result<Act, NonFinite>;
+
+    /// One update (Algorithm 1's inner loop) from `batch`, built on the learner's autodiff
+    /// device `dev`, its noise drawn from `rng`. On a non-finite loss nothing changes.
+    fn update(
+        &mut self,
+        batch: &HostBatch,
+        dev: &Device,
+        rng: &mut dyn RngCore,
+    ) -> Result<UpdateMetrics, NonFinite>;
+
+    /// Writes the learner's state (networks, targets, optimizers, lambda) into `dir`.
+    fn save(&self, dir: &Path) -> Result<(), CheckpointError>;
+
+    /// Loads what [`Agent::save`] wrote into this learner (built with the same shapes).
+    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError>;
+
+    /// Gradient steps done so far.
+    fn updates(&self) -> u64;
+
+    /// Restores the gradient-step count (resume).
+    fn set_updates(&mut self, done: u64);
+
+    /// True if every network parameter is finite.
+    fn params_finite(&self) -> bool;
+}

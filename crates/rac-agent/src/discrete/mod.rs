@@ -1,0 +1,185 @@
+//! RAC for discrete actions (the paper's Appendix H.2): twin Q networks with `|A|` outputs, a
+//! policy head that can put exact zeros on actions, and losses that take the exact expectation
+//! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
+
+use crate::agent::{obs_row, Act, Agent, HostBatch, Mode};
+use crate::checkpoint::CheckpointError;
+use crate::config::RacConfig;
+use crate::losses::discount;
+use crate::rac::NonFinite;
+use crate::rac::{ActorHalf, CriticHalf, Rac};
+use crate::temperature::LambdaSetting;
+use crate::update::{scalar, values, UpdateMetrics};
+use burn::module::Module;
+use burn::tensor::{Device, Int, Tensor};
+use rac_core::{RegularizerExt, SharedRegularizer};
+use rand::{Rng, RngCore};
+use std::path::Path;
+
+pub mod actor;
+pub mod critic;
+pub mod losses;
+
+pub use actor::{relu_leaky_backward, DiscreteActor, RELU_BACKWARD_LEAK, RELU_BRANCH_BIAS};
+pub use critic::DiscreteTwinQ;
+pub use losses::{discrete_actor_loss, discrete_critic_target};
+
+/// A discrete minibatch: `action` holds action indices.
+#[derive(Debug, Clone)]
+pub struct DiscreteBatch {
+    /// Observations `s`, `[batch, obs_dim]` (grids flattened).
+    pub obs: Tensor<2>,
+    /// Action indices `a`, `[batch]`.
+    pub action: Tensor<1, Int>,
+    /// Rewards `r`, `[batch]`.
+    pub reward: Tensor<1>,
+    /// Next observations `s'`, like `obs`.
+    pub next_obs: Tensor<2>,
+    /// 1 for a terminal transition, else 0, `[batch]`.
+    pub terminated: Tensor<1>,
+}
+
+/// The discrete-action RAC learner.
+pub type DiscreteRac = Rac<DiscreteActor, DiscreteTwinQ>;
+
+impl DiscreteRac {
+    /// The head is a softmax for regularizers that cannot be sparse (shannon, mix), the paper's
+    /// softmax-times-ReLU head otherwise. `obs_shape` is `[obs_dim]` for vectors, `[H, W, C]`
+    /// for grids (MinAtar's CNN).
+    pub fn new(
+        obs_shape: &[usize],
+        n_actions: usize,
+        reg: SharedRegularizer,
+        lambda: impl Into<LambdaSetting>,
+        config: RacConfig,
+        device: &Device,
+    ) -> Self {
+        let actor = DiscreteActor::new(
+            obs_shape,
+            n_actions,
+            &config.hidden,
+            reg.can_be_sparse(),
+            device,
+        );
+        let critic = DiscreteTwinQ::new(obs_shape, n_actions, &config.hidden, device);
+        Rac::assemble(actor, critic, reg, lambda.into(), config, device)
+    }
+
+    /// One gradient step of the critics and the actor, then the target update; the metrics
+    /// hold the policy's sparsity on the batch.
+    pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
+        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let reg = self.reg.clone();
+        let reg = reg.as_ref();
+        let critic_half =
+            |critic: &DiscreteTwinQ, target: &DiscreteTwinQ, actor: &DiscreteActor| {
+                let next_obs = batch.next_obs.clone().inner();
+                let y = discrete_critic_target(
+                    batch.reward.clone().inner(),
+                    discount(batch.terminated.clone().inner(), gamma),
+                    actor.valid().probs(next_obs.clone()),
+                    target.min_q(next_obs),
+                    reg,
+                    lambda,
+                );
+                let (q1_all, q2_all) = critic.forward(batch.obs.clone());
+                let [b] = batch.action.dims();
+                let idx = batch.action.clone().reshape([b as i32, 1]);
+                let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
+                let q2 = q2_all.gather(1, idx).squeeze_dim(1);
+                CriticHalf::new(q1, q2, y, critic)
+            };
+        let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
+            let probs = actor.probs(batch.obs.clone());
+            let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
+            let q_min = critic.valid().min_q(batch.obs.clone().inner());
+            let h_phi = scalar(
+                reg.f_t(probs.clone().inner())
+                    .sum_dim(1)
+                    .squeeze_dim::<1>(1)
+                    .mean(),
+            );
+            let loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
+            ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity))
+        };
+        self.update_with(critic_half, actor_half)
+    }
+}
+
+/// An index drawn from `probs` (which sum to 1 up to rounding).
+fn categorical(probs: &[f64], rng: &mut dyn RngCore) -> usize {
+    let u: f64 = rng.random::<f64>() * probs.iter().sum::<f64>();
+    let mut acc = 0.0;
+    for (i, p) in probs.iter().enumerate() {
+        acc += p;
+        if u < acc {
+            return i;
+        }
+    }
+    probs.iter().rposition(|&p| p > 0.0).unwrap_or(0)
+}
+
+impl Agent for DiscreteRac {
+    fn act(
+        &self,
+        obs: &[f64],
+        mode: Mode,
+        dev: &Device,
+        rng: &mut dyn RngCore,
+    ) -> Result<Act, NonFinite> {
+        let probs = values(self.actor.valid_probs(obs_row(obs, dev)));
+        if let Some(&bad) = probs.iter().find(|p| !p.is_finite()) {
+            return Err(NonFinite {
+                what: "an action probability of the policy",
+                value: bad,
+            });
+        }
+        Ok(Act::Discrete(match mode {
+            Mode::Explore => categorical(&probs, rng),
+            Mode::Greedy => {
+                probs
+                    .iter()
+                    .enumerate()
+                    .fold(0, |best, (i, &p)| if p > probs[best] { i } else { best })
+            }
+        }))
+    }
+
+    fn update(
+        &mut self,
+        batch: &HostBatch,
+        dev: &Device,
+        _rng: &mut dyn RngCore,
+    ) -> Result<UpdateMetrics, NonFinite> {
+        // The losses are exact expectations over actions: no noise.
+        let idx: Vec<i64> = batch.action.iter().map(|&a| a as i64).collect();
+        let tensors = DiscreteBatch {
+            obs: batch.rows(batch.obs, dev),
+            action: Tensor::<1, Int>::from_ints(idx.as_slice(), dev),
+            reward: batch.column(batch.reward, dev),
+            next_obs: batch.rows(batch.next_obs, dev),
+            terminated: batch.column(batch.terminated, dev),
+        };
+        DiscreteRac::update(self, &tensors)
+    }
+
+    fn save(&self, dir: &Path) -> Result<(), CheckpointError> {
+        Rac::save(self, dir)
+    }
+
+    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError> {
+        Ok(self.load_boxed(dir)?)
+    }
+
+    fn updates(&self) -> u64 {
+        self.updates.done
+    }
+
+    fn set_updates(&mut self, done: u64) {
+        self.updates.done = done;
+    }
+
+    fn params_finite(&self) -> bool {
+        Rac::params_finite(self)
+    }
+}
