@@ -55,6 +55,11 @@ pub struct PlotArgs {
     /// `std`, +- one sample standard deviation over seeds.
     #[arg(long, value_enum, default_value_t = Band::Ci)]
     pub band: Band,
+    /// Split each regularizer's runs by the value of this setting of their config.json (e.g.
+    /// `update_order`, `lr`): the groups are labelled `reg[KEY=VALUE]`, and `--baseline` takes
+    /// such a label, e.g. `--split update_order --baseline 'shannon[update_order=side-by-side]'`.
+    #[arg(long)]
+    pub split: Option<String>,
 }
 
 /// Writes `curves.png`, `curves.svg`, `summary.md` and `summary.json` into `--out` (default:
@@ -64,9 +69,10 @@ pub struct PlotArgs {
 /// stderr (no comparisons).
 pub fn plot(args: &PlotArgs) -> Result<()> {
     let (runs_dir, curve) = (args.runs_dir.as_path(), args.curve);
-    let (runs, unfinished): (Vec<_>, Vec<_>) = runs::find_runs(runs_dir, curve)?
-        .into_iter()
-        .partition(|r| r.eval.last().is_some_and(|e| e.0 >= args.min_steps));
+    let (runs, unfinished): (Vec<_>, Vec<_>) =
+        runs::find_runs(runs_dir, curve, args.split.as_deref())?
+            .into_iter()
+            .partition(|r| r.eval.last().is_some_and(|e| e.0 >= args.min_steps));
     for r in &unfinished {
         eprintln!(
             "left out (curve up to step {} < --min-steps {}): {} {} lambda={} seed {}",

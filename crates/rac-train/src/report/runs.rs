@@ -115,13 +115,50 @@ fn lambda_label(lambda: &serde_json::Value) -> String {
 }
 
 /// Every run directory (one with `config.json` and `eval.csv`) under `root`, sorted by path,
-/// with the `curve` asked for.
-pub fn find_runs(root: &Path, curve: Curve) -> Result<Vec<Run>> {
+/// with the `curve` asked for. With `split = Some(KEY)` each run's `reg` is labelled with its
+/// value of the setting KEY, `reg[KEY=VALUE]`, so that runs of one regularizer that differ in
+/// KEY form groups of their own (a run whose config.json lacks KEY has rac's default for it).
+pub fn find_runs(root: &Path, curve: Curve, split: Option<&str>) -> Result<Vec<Run>> {
     let mut dirs = Vec::new();
     collect(root, &mut dirs, &mut std::collections::HashSet::new())
         .with_context(|| format!("cannot read the runs directory {}", root.display()))?;
     dirs.sort();
-    dirs.into_iter().map(|d| read_run(&d, curve)).collect()
+    dirs.into_iter()
+        .map(|d| {
+            let mut run = read_run(&d, curve)?;
+            if let Some(key) = split {
+                let value = setting_of(&d, key)?;
+                run.config.reg = format!("{}[{key}={value}]", run.config.reg);
+            }
+            Ok(run)
+        })
+        .collect()
+}
+
+/// The value of setting `key` in `DIR/config.json` (rac's default where the file lacks it; an
+/// error for a key that is neither there nor a rac setting), as the label shows it.
+fn setting_of(dir: &Path, key: &str) -> Result<String> {
+    let path = dir.join("config.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let saved: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
+    let value = match saved.get(key) {
+        Some(v) => v.clone(),
+        None => serde_json::to_value(crate::train::RunConfig::default())?
+            .get(key)
+            .cloned()
+            .with_context(|| {
+                format!(
+                    "--split {key}: {} has no `{key}` and it is not a rac setting",
+                    path.display()
+                )
+            })?,
+    };
+    Ok(match value {
+        serde_json::Value::String(s) => s,
+        other => other.to_string(),
+    })
 }
 
 /// The run directories under `dir`, depth first in name order. Symlinks are followed (committed
@@ -252,6 +289,12 @@ mod tests {
         )
         .unwrap();
         let run = read_run(&dir, Curve::Eval).unwrap();
+        let split = find_runs(&dir, Curve::Eval, Some("update_order")).unwrap();
+        assert_eq!(
+            split[0].config.reg,
+            format!("{}[update_order=side-by-side]", run.config.reg)
+        );
+        assert!(find_runs(&dir, Curve::Eval, Some("colour")).is_err());
         assert_eq!((run.config.env.as_str(), run.config.seed), ("Hopper", 3));
         assert_eq!(run.lambda_label(), "0.1");
         assert_eq!(run.eval, vec![(5000, 12.5), (10000, 30.0)]);
