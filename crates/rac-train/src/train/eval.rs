@@ -167,8 +167,8 @@ mod tests {
         }
     }
 
-    fn learner(dev: &Device) -> Learner {
-        Learner::new(
+    fn learner(dev: &Device) -> Box<dyn Agent> {
+        make_agent(
             &Space::Box(BoxSpace::uniform(-1.0, 1.0, &[1], DType::Float64)),
             &Space::Discrete { n: 2 },
             parse_regularizer("tsallis").unwrap(),
@@ -190,7 +190,7 @@ mod tests {
         assert!(env.reports_episodes());
         let dev = burn::tensor::Device::flex();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(&learner(&dev), &mut env, 2, 0, &dev, &mut rng).unwrap();
+        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, &dev, &mut rng).unwrap();
         // 30 steps of reward 5 over 3 lives (not 10 clipped rewards of one life).
         assert_eq!(returns, vec![150.0; 2]);
     }
@@ -200,7 +200,7 @@ mod tests {
         let mut env = endless(None);
         let dev = burn::tensor::Device::flex();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(&learner(&dev), &mut env, 2, 0, &dev, &mut rng).unwrap();
+        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, &dev, &mut rng).unwrap();
         assert_eq!(returns, vec![EVAL_MAX_STEPS as f64; 2]);
     }
 }
