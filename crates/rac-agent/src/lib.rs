@@ -7,6 +7,7 @@
 //!   softmax x ReLU head), `critic` (twin Q networks), `losses` (the critic target and the policy
 //!   loss as pure functions of tensors) and, in the module itself, the learner (Algorithm 1);
 //!   [`losses`] holds what both share (the discount, the twin-critic loss).
+//! - [`stacked`]: K MLPs of one shape as `[K, in, out]` weights (a population's networks).
 //! - [`polyak`]: Polyak averaging of target networks.
 //! - [`adam`]: Adam fused into one host pass per parameter.
 //!
@@ -31,6 +32,7 @@ pub mod losses;
 pub mod mlp;
 pub mod polyak;
 pub mod rac;
+pub mod stacked;
 pub mod temperature;
 pub mod threads;
 pub mod update;

@@ -48,6 +48,11 @@ pub struct Mlp {
 }
 
 impl Mlp {
+    /// The linear layers, input first.
+    pub fn layers(&self) -> &[Linear] {
+        &self.layers
+    }
+
     /// `[batch, input] -> [batch, output]`.
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
         let last = self.layers.len() - 1;

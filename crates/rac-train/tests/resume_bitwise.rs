@@ -184,7 +184,7 @@ fn cartpole_resumes_bit_for_bit() {
 }
 
 #[test]
-#[ignore = "MuJoCo Hopper, ~1 min: cargo test -p rac-train --test resume_bitwise -- --ignored"]
+#[ignore = "MuJoCo Hopper, ~2 min: cargo test -p rac-train --test resume_bitwise -- --ignored"]
 fn hopper_resumes_bit_for_bit() {
     straight_equals_killed_and_resumed(
         "bitwise_hopper",
