@@ -11,8 +11,10 @@
 //!
 //! Run: `cargo bench -p rac-agent --bench stacked --profile dev`
 //! Overrides: `RAC_BENCH_WARMUP` (default 5), `RAC_BENCH_TIMED` (default 30),
-//! `RAC_BENCH_ROUNDS` (default 5), `RAC_BENCH_K` (default `1,4,8,16`).
+//! `RAC_BENCH_ROUNDS` (default 5), `RAC_BENCH_K` (default `1,4,8,16`), `RAC_BENCH_PART`
+//! (`step`, the default; `forward`: the forward pass alone; `backward`: forward and backward).
 
+use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::adam::{AdamConstants, FusedAdam};
@@ -47,8 +49,27 @@ struct Separate {
     y: Vec<Tensor<2>>,
 }
 
+/// What one timed step does: `step` (forward, loss, backward, Adam), `forward` (the forward
+/// pass alone, on the plain device) or `backward` (forward, loss and backward, no Adam).
+fn part() -> String {
+    std::env::var("RAC_BENCH_PART").unwrap_or_else(|_| "step".into())
+}
+
 impl Stacked {
     fn step(&mut self) {
+        match part().as_str() {
+            "forward" => {
+                let _ = self.net.valid().forward(self.x.clone().inner());
+                return;
+            }
+            "backward" => {
+                let out = self.net.forward(self.x.clone());
+                let loss = (out - self.y.clone()).square().mean_dim(1).sum();
+                let _ = loss.backward();
+                return;
+            }
+            _ => {}
+        }
         let out = self.net.forward(self.x.clone());
         // The sum over members of each member's mean squared error: no member's gradient
         // depends on another's.
@@ -60,7 +81,16 @@ impl Stacked {
 
 impl Separate {
     fn step(&mut self) {
+        let part = part();
         for ((net, opt), (x, y)) in self.nets.iter_mut().zip(self.x.iter().zip(&self.y)) {
+            if part == "forward" {
+                let _ = net.valid().forward(x.clone().inner());
+                continue;
+            }
+            if part == "backward" {
+                let _ = (net.forward(x.clone()) - y.clone()).square().mean().backward();
+                continue;
+            }
             let loss = (net.forward(x.clone()) - y.clone()).square().mean();
             let grads = GradientsParams::from_grads(loss.backward(), &*net);
             *net = opt.step(3e-4, net.clone(), grads);
