@@ -166,8 +166,14 @@ mod tests {
         let (y1, g1) = grads_of(x1);
         let (per_y, per_g) = (8 * 3, 5 * 32);
         for k in [0, 2] {
-            assert_eq!(y0[k * per_y..(k + 1) * per_y], y1[k * per_y..(k + 1) * per_y]);
-            assert_eq!(g0[k * per_g..(k + 1) * per_g], g1[k * per_g..(k + 1) * per_g]);
+            assert_eq!(
+                y0[k * per_y..(k + 1) * per_y],
+                y1[k * per_y..(k + 1) * per_y]
+            );
+            assert_eq!(
+                g0[k * per_g..(k + 1) * per_g],
+                g1[k * per_g..(k + 1) * per_g]
+            );
         }
         assert_ne!(g0[per_g..2 * per_g], g1[per_g..2 * per_g]);
     }

@@ -6,12 +6,14 @@
 //! split over rayon's threads was slower than one thread at SAC's sizes; docs/design.md has the
 //! measurement), and two independent halves use two cores without that synchronization.
 
-use rayon::{ThreadPool, ThreadPoolBuilder};
-use std::sync::OnceLock;
+//!
+//! The pools belong to the calling thread (made on its first update), so that learners on
+//! several threads (a population's members) each get their two threads.
 
-fn pools() -> &'static [ThreadPool; 2] {
-    static POOLS: OnceLock<[ThreadPool; 2]> = OnceLock::new();
-    POOLS.get_or_init(|| {
+use rayon::{ThreadPool, ThreadPoolBuilder};
+
+thread_local! {
+    static POOLS: [ThreadPool; 2] = {
         let pool = |i: usize| {
             ThreadPoolBuilder::new()
                 .num_threads(1)
@@ -20,7 +22,7 @@ fn pools() -> &'static [ThreadPool; 2] {
                 .expect("a one-thread rayon pool can be built")
         };
         [pool(0), pool(1)]
-    })
+    };
 }
 
 /// Runs `a` and `b` at the same time, each on its own thread with matmuls kept single-threaded,
@@ -29,13 +31,14 @@ pub fn side_by_side<RA: Send, RB: Send>(
     a: impl FnOnce() -> RA + Send,
     b: impl FnOnce() -> RB + Send,
 ) -> (RA, RB) {
-    let [pa, pb] = pools();
-    std::thread::scope(|s| {
-        let hb = s.spawn(|| pb.install(b));
-        let ra = pa.install(a);
-        match hb.join() {
-            Ok(rb) => (ra, rb),
-            Err(panic) => std::panic::resume_unwind(panic),
-        }
+    POOLS.with(|[pa, pb]| {
+        std::thread::scope(|s| {
+            let hb = s.spawn(|| pb.install(b));
+            let ra = pa.install(a);
+            match hb.join() {
+                Ok(rb) => (ra, rb),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        })
     })
 }

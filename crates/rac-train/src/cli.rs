@@ -45,6 +45,15 @@ pub struct TrainArgs {
     /// (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Train a population in this process: one member per seed of START..END (half-open, e.g.
+    /// 0..5 for seeds 0 to 4) and per lambda of `--lambda A,B,...`; each member an ordinary run
+    /// directory under --run-dir (default runs), named as a sweep names its runs. Running the
+    /// same command again skips finished members and resumes the others.
+    #[arg(long, value_name = "START..END", value_parser = crate::sweep::population::parse_seeds, conflicts_with = "resume")]
+    pub seeds: Option<std::ops::Range<u64>>,
+    /// Population members trained at once [default: one per two cores].
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
     /// Every setting (configs/README.md lists them).
     #[command(flatten)]
     pub settings: crate::train::SettingFlags,
@@ -97,6 +106,10 @@ pub enum Command {
         /// e.g. `--set 'seed=[0]'` (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Train the runs in this process, K at a time on threads (a population), instead of
+        /// one child process per run.
+        #[arg(long, value_name = "K", conflicts_with_all = ["emit", "index", "list"])]
+        population: Option<usize>,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -149,7 +162,20 @@ fn resolve(a: TrainArgs) -> Result<(crate::train::RunConfig, crate::train::Start
 /// Runs what the command line asks for: training, or a subcommand.
 pub fn run(cli: Cli) -> Result<()> {
     let Some(command) = cli.command else {
+        let (seeds, jobs) = (cli.train.seeds.clone(), cli.train.jobs);
         let (config, start) = resolve(cli.train)?;
+        let population = seeds.is_some() || config.lambda.values().len() > 1;
+        if population {
+            if start != crate::train::Start::Fresh {
+                anyhow::bail!("--resume and --overwrite take one run: to resume a population, run the same command again (finished members are skipped, the others resume)");
+            }
+            let root = config.run_dir.clone().unwrap_or_else(|| "runs".into());
+            let sweep = crate::sweep::population_of(&config, seeds, root)?;
+            return crate::sweep::run_population(
+                &sweep,
+                jobs.unwrap_or_else(crate::sweep::population::default_jobs),
+            );
+        }
         let reg = crate::spec::parse_regularizer(&config.reg)?;
         return crate::train::train_in(&config, reg, start);
     };
@@ -168,6 +194,7 @@ pub fn run(cli: Cli) -> Result<()> {
             index,
             list,
             set,
+            population,
         } => {
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
@@ -186,6 +213,8 @@ pub fn run(cli: Cli) -> Result<()> {
                 Ok(())
             } else if let Some(i) = index {
                 crate::sweep::run_one(&sweep, i)
+            } else if let Some(k) = population {
+                crate::sweep::run_population(&sweep, k)
             } else {
                 crate::sweep::run_local(&sweep, jobs)
             }

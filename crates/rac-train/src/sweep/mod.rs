@@ -23,9 +23,11 @@
 //! Every combination is checked (keys, regularizer, lambda, env name) before anything runs.
 
 mod exec;
+pub mod population;
 mod slurm;
 
 pub use exec::{run_local, run_one};
+pub use population::{population_of, run_population};
 pub use slurm::emit_slurm;
 
 use crate::train::settings::parse_override;
@@ -172,21 +174,18 @@ impl Sweep {
         };
         base.extend(file.run.clone());
         let mut grid = file.grid.clone();
-        for o in overrides {
-            let (key, value) = parse_override(o)?;
-            match (grid.contains_key(&key), value.is_array()) {
-                (true, true) => {
-                    grid.insert(key, value);
-                }
-                (true, false) => bail!(
-                    "--set {o}: `{key}` is a grid key of {}: give a list, e.g. --set '{key}=[...]'",
-                    path.display()
-                ),
-                (false, _) => {
-                    base.insert(key, value);
-                }
-            }
-        }
+        apply_overrides(path, overrides, &mut base, &mut grid)?;
+        Self::expand(path, file.out, base, grid)
+    }
+
+    /// The sweep of `grid` (every value a list) over the settings `base`, its runs under `out`;
+    /// `path` names the sweep in messages (its file, or the command line of a population).
+    pub fn expand(
+        path: &Path,
+        out: PathBuf,
+        base: toml::Table,
+        grid: toml::Table,
+    ) -> Result<Sweep> {
         for key in ["run_dir", "resume"] {
             if base.contains_key(key) || grid.contains_key(key) {
                 bail!(
@@ -240,7 +239,7 @@ impl Sweep {
                 name.push_str(&format!("-{k}={}", get(k).unwrap_or_default()));
             }
             name.push_str(&format!("-s{}", get("seed").unwrap_or_else(|| "0".into())));
-            let dir = file.out.join(env).join(name);
+            let dir = out.join(env).join(name);
             let config = check(&table, &dir).with_context(|| {
                 let what: Vec<String> = combo.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 format!("sweep file {}: the run {}", path.display(), what.join(" "))
@@ -249,7 +248,7 @@ impl Sweep {
         }
         Ok(Sweep {
             file: path.to_path_buf(),
-            out: file.out,
+            out,
             points,
         })
     }
@@ -289,4 +288,29 @@ fn product(axes: &[(String, Vec<toml::Value>)]) -> Vec<Vec<(String, toml::Value)
             })
             .collect()
     })
+}
+
+/// `--set KEY=VALUE` on a sweep: a list replaces a grid axis, anything else a `[run]` setting.
+fn apply_overrides(
+    path: &Path,
+    overrides: &[String],
+    base: &mut toml::Table,
+    grid: &mut toml::Table,
+) -> Result<()> {
+    for o in overrides {
+        let (key, value) = parse_override(o)?;
+        match (grid.contains_key(&key), value.is_array()) {
+            (true, true) => {
+                grid.insert(key, value);
+            }
+            (true, false) => bail!(
+                "--set {o}: `{key}` is a grid key of {}: give a list, e.g. --set '{key}=[...]'",
+                path.display()
+            ),
+            (false, _) => {
+                base.insert(key, value);
+            }
+        }
+    }
+    Ok(())
 }

@@ -79,7 +79,6 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     let mut env = make_env(&opts.env)?;
     let action_space = env.action_space().clone();
     let base = opts.device.device()?;
-    base.seed(seed);
     let fresh = make_agent(
         env.observation_space(),
         &action_space,
@@ -87,6 +86,7 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
         LambdaSetting::Fixed(1.0),
         opts.rac_config(),
         &base.clone().autodiff(),
+        seed,
     );
     // A fixed-lambda learner ignores the temperature files: acting needs only the networks.
     let learner = checkpoint::load(&run_dir, fresh)?.0;
@@ -178,6 +178,7 @@ mod tests {
                 ..RacConfig::default()
             },
             &dev.clone().autodiff(),
+            0,
         )
     }
 

@@ -1,4 +1,5 @@
-//! `--lambda`: a number or `auto`.
+//! `--lambda`: a number or `auto`, or a comma-separated list of them (a population, one member
+//! per value).
 
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
@@ -12,11 +13,21 @@ pub enum LambdaArg {
     Value(f64),
     /// A word: `auto` (anything else is refused by [`LambdaArg::fixed`]).
     Word(String),
+    /// Several values (`--lambda 0.01,0.1,auto`, `lambda = [0.01, 0.1]`): a population with one
+    /// member per value (`crate::train::population`).
+    List(Vec<LambdaArg>),
 }
 
 impl LambdaArg {
-    /// Parses `--lambda`: a number or `auto`.
+    /// Parses `--lambda`: a number or `auto`, or a comma-separated list of them.
     pub fn parse(text: &str) -> Result<Self, String> {
+        if text.contains(',') {
+            return text
+                .split(',')
+                .map(Self::parse)
+                .collect::<Result<Vec<_>, _>>()
+                .map(LambdaArg::List);
+        }
         match text.trim() {
             "auto" => Ok(LambdaArg::Word("auto".into())),
             t => t
@@ -34,6 +45,18 @@ impl LambdaArg {
             LambdaArg::Word(w) => {
                 anyhow::bail!("lambda = \"{w}\" is neither a number nor \"auto\"")
             }
+            LambdaArg::List(values) => anyhow::bail!(
+                "lambda = {values:?} is a list: a list trains a population (one run per value), \
+                 which only `rac-train` itself starts, not a single run"
+            ),
+        }
+    }
+
+    /// The values a population has one member for: the list's, or this one value.
+    pub fn values(&self) -> Vec<LambdaArg> {
+        match self {
+            LambdaArg::List(values) => values.iter().flat_map(LambdaArg::values).collect(),
+            one => vec![one.clone()],
         }
     }
 }

@@ -14,8 +14,13 @@ use rand::Rng;
 
 pub use rac_agent::agent::Mode;
 
-/// The learner for `action_space` (a `Box` in [-1, 1] after `RescaleAction`, or `Discrete`);
-/// a discrete agent on `[H, W, C]` grid observations gets MinAtar's CNN.
+/// The learner for `action_space` (a `Box` in [-1, 1] after `RescaleAction`, or `Discrete`),
+/// its networks initialized from `seed`; a discrete agent on `[H, W, C]` grid observations gets
+/// MinAtar's CNN.
+///
+/// Burn's device generator, which the initialization draws from, is one per process: seeding
+/// it and building the networks happen under one lock, so that learners built at the same time
+/// on several threads (a population's members) each get the networks of their own seed.
 pub fn make_agent(
     obs_space: &Space,
     action_space: &Space,
@@ -23,7 +28,11 @@ pub fn make_agent(
     lambda: LambdaSetting,
     config: RacConfig,
     dev: &Device,
+    seed: u64,
 ) -> Box<dyn Agent> {
+    static INIT: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _init = INIT.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    dev.seed(seed);
     let obs_shape = match obs_space {
         Space::Box(b) => b.shape.clone(),
         Space::Discrete { .. } => vec![1],

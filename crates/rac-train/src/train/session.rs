@@ -127,7 +127,6 @@ impl<'a> Session<'a> {
         let act_dim = stored_action_dim(&action_space);
         let identity = RunIdentity::of(env.id(), env.observation_space(), &action_space);
         let base = opts.device.device()?;
-        base.seed(opts.seed);
         let learner_dev = base.clone().autodiff();
         let lambda = lambda_setting(opts, &reg, fixed_lambda, &action_space);
         let mut learner = make_agent(
@@ -137,6 +136,7 @@ impl<'a> Session<'a> {
             lambda,
             opts.rac_config(),
             &learner_dev,
+            opts.seed,
         );
         let mut buffer = ReplayBuffer::for_space(
             opts.buffer_size.min(opts.total_steps).max(1),
