@@ -88,7 +88,10 @@ impl Separate {
                 continue;
             }
             if part == "backward" {
-                let _ = (net.forward(x.clone()) - y.clone()).square().mean().backward();
+                let _ = (net.forward(x.clone()) - y.clone())
+                    .square()
+                    .mean()
+                    .backward();
                 continue;
             }
             let loss = (net.forward(x.clone()) - y.clone()).square().mean();
