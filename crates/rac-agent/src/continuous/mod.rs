@@ -74,10 +74,12 @@ impl ContinuousRac {
         let (gamma, lambda) = (self.config.gamma, self.temperature.value());
         let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
         let phi = &phi;
+        // The critic half (Section 4, eq. (9)).
         let critic_half = |critic: &TwinQ, target: &TwinQ, actor: &TanhGaussianActor| {
-            // Critic target from the target critics and a fresh a' ~ pi(.|s') (no gradients).
+            // a' = tanh(mu(s') + sigma(s') eps_next) ~ pi(.|s'), without gradients.
             let next_obs = batch.next_obs.clone().inner();
             let next = actor.valid().sample_with(next_obs.clone(), eps_next);
+            // y = r + gamma (1 - d) (min_i Qbar_i(s', a') + lambda phi(pi(a'|s'))).
             let y = critic_target(
                 batch.reward.clone().inner(),
                 discount(batch.terminated.clone().inner(), gamma),
@@ -86,22 +88,29 @@ impl ContinuousRac {
                 phi,
                 lambda,
             );
+            // L_Q = sum_i E[(Q_i(s, a) - y)^2] and its gradients.
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
             CriticHalf::new(q1, q2, y, critic)
         };
+        // The actor half (Section 4, eq. (10); Appendix H.3).
         let actor_half = |actor: &TanhGaussianActor, critic: &TwinQ| {
-            // Actor loss through the current critics as constants.
+            // a = tanh(mu(s) + sigma(s) eps_pi), reparameterized: gradients reach the actor.
             let sample = actor.sample_with(batch.obs.clone(), eps_pi.autodiff());
+            // min_i Q_i(s, a) through the critics as constants.
             let q_min = critic
                 .valid()
                 .min_q(batch.obs.clone().inner(), sample.action.clone());
+            // H_phi = E[phi(pi(a|s))], the learned lambda's signal (crate::temperature).
             let h_phi = scalar(
                 phi.phi_from_log_prob_t(sample.log_prob.clone().inner())
                     .mean(),
             );
+            // J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)] and its gradients.
             let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda);
             ActorHalf::new(loss_pi, actor, h_phi, None)
         };
+        // Both halves in the configured order, then (both finite) the Adam steps, Polyak
+        // theta_bar <- tau theta + (1 - tau) theta_bar and the lambda step (crate::rac).
         self.update_with(critic_half, actor_half)
     }
 }

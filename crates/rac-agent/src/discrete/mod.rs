@@ -71,9 +71,11 @@ impl DiscreteRac {
         let (gamma, lambda) = (self.config.gamma, self.temperature.value());
         let reg = self.reg.clone();
         let reg = reg.as_ref();
+        // The critic half (Appendix H.2: the target's expectation over a' is exact).
         let critic_half =
             |critic: &DiscreteTwinQ, target: &DiscreteTwinQ, actor: &DiscreteActor| {
                 let next_obs = batch.next_obs.clone().inner();
+                // y = r + gamma (1 - d) sum_a' pi(a'|s') (min_i Qbar_i(s', a') + lambda phi(pi)).
                 let y = discrete_critic_target(
                     batch.reward.clone().inner(),
                     discount(batch.terminated.clone().inner(), gamma),
@@ -82,6 +84,7 @@ impl DiscreteRac {
                     reg,
                     lambda,
                 );
+                // L_Q = sum_i E[(Q_i(s, a) - y)^2] at the stored actions, and its gradients.
                 let (q1_all, q2_all) = critic.forward(batch.obs.clone());
                 let [b] = batch.action.dims();
                 let idx = batch.action.clone().reshape([b as i32, 1]);
@@ -89,19 +92,24 @@ impl DiscreteRac {
                 let q2 = q2_all.gather(1, idx).squeeze_dim(1);
                 CriticHalf::new(q1, q2, y, critic)
             };
+        // The actor half (Appendix H.2: exact over actions, with f(x) = x phi(x)).
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
             let probs = actor.probs(batch.obs.clone());
+            // The fraction of actions switched off (pi = 0) on the batch.
             let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
             let q_min = critic.valid().min_q(batch.obs.clone().inner());
+            // H_phi = E_s[sum_a f(pi(a|s))], the learned lambda's signal.
             let h_phi = scalar(
                 reg.f_t(probs.clone().inner())
                     .sum_dim(1)
                     .squeeze_dim::<1>(1)
                     .mean(),
             );
+            // J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i] and its gradients.
             let loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
             ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity))
         };
+        // Both halves in the configured order, then the steps (crate::rac).
         self.update_with(critic_half, actor_half)
     }
 }
