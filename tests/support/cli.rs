@@ -23,3 +23,19 @@ pub fn assert_one_line_error(args: &[&str], needle: &str) {
         "{args:?}: {err}"
     );
 }
+
+/// A path `name` under the test's scratch folder, removed if an earlier run left it.
+pub fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Asserts that a `rac-train` process succeeded, showing its stderr if not.
+pub fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

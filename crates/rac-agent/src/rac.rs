@@ -102,6 +102,36 @@ impl ActorHalf {
     }
 }
 
+/// The [`crate::agent::Agent`] methods both learners answer from the state they share (save,
+/// load, the update count, the finiteness check), for their `impl Agent` blocks.
+macro_rules! agent_state_methods {
+    () => {
+        fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
+            crate::rac::Rac::save(self, dir)
+        }
+
+        fn load(
+            self: Box<Self>,
+            dir: &std::path::Path,
+        ) -> Result<Box<dyn crate::agent::Agent>, crate::checkpoint::CheckpointError> {
+            Ok(self.load_boxed(dir)?)
+        }
+
+        fn updates(&self) -> u64 {
+            self.updates.done
+        }
+
+        fn set_updates(&mut self, done: u64) {
+            self.updates.done = done;
+        }
+
+        fn params_finite(&self) -> bool {
+            crate::rac::Rac::params_finite(self)
+        }
+    };
+}
+pub(crate) use agent_state_methods;
+
 /// One Adam step of the critics on `L_Q`'s gradients, then, when `tau` is given, the Polyak
 /// update of the target critics.
 fn critic_step<C: Module>(

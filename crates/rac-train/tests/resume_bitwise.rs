@@ -10,27 +10,13 @@
 //! `--ignored` for its time (`cargo test -p rac-train --test resume_bitwise -- --ignored`).
 
 use rac_train::train::event_files::{event_files, scalars, ScalarEvent};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::rac;
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn ok(out: &std::process::Output) {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
+use cli::{ok, rac, scratch};
 
 /// The last step of `eval.csv`'s rows (0 if none).
 fn last_eval_step(dir: &Path) -> usize {

@@ -8,15 +8,13 @@ use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_target, discount};
 use crate::agent::{normal, obs_row, Act, Agent, HostBatch, Mode};
-use crate::checkpoint::CheckpointError;
-use crate::rac::{ActorHalf, CriticHalf, Rac};
+use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
 use crate::update::{scalar, values};
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_core::{DensityPhi, SharedRegularizer};
 use rand::RngCore;
-use std::path::Path;
 
 pub mod actor;
 pub mod critic;
@@ -154,23 +152,5 @@ impl Agent for ContinuousRac {
         self.update_with_noise(&tensors, eps_next, eps_pi)
     }
 
-    fn save(&self, dir: &Path) -> Result<(), CheckpointError> {
-        Rac::save(self, dir)
-    }
-
-    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError> {
-        Ok(self.load_boxed(dir)?)
-    }
-
-    fn updates(&self) -> u64 {
-        self.updates.done
-    }
-
-    fn set_updates(&mut self, done: u64) {
-        self.updates.done = done;
-    }
-
-    fn params_finite(&self) -> bool {
-        Rac::params_finite(self)
-    }
+    agent_state_methods!();
 }

@@ -3,18 +3,16 @@
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
 use crate::agent::{obs_row, Act, Agent, HostBatch, Mode};
-use crate::checkpoint::CheckpointError;
 use crate::config::RacConfig;
 use crate::losses::discount;
 use crate::rac::NonFinite;
-use crate::rac::{ActorHalf, CriticHalf, Rac};
+use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
 use crate::update::{scalar, values, UpdateMetrics};
 use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor};
 use rac_core::{RegularizerExt, SharedRegularizer};
 use rand::{Rng, RngCore};
-use std::path::Path;
 
 pub mod actor;
 pub mod critic;
@@ -171,23 +169,5 @@ impl Agent for DiscreteRac {
         DiscreteRac::update(self, &tensors)
     }
 
-    fn save(&self, dir: &Path) -> Result<(), CheckpointError> {
-        Rac::save(self, dir)
-    }
-
-    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError> {
-        Ok(self.load_boxed(dir)?)
-    }
-
-    fn updates(&self) -> u64 {
-        self.updates.done
-    }
-
-    fn set_updates(&mut self, done: u64) {
-        self.updates.done = done;
-    }
-
-    fn params_finite(&self) -> bool {
-        Rac::params_finite(self)
-    }
+    agent_state_methods!();
 }
