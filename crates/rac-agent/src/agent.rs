@@ -4,8 +4,7 @@
 //! builds its tensors, so that every random number of a run comes from the loop's generator.
 
 use crate::checkpoint::CheckpointError;
-use crate::rac::NonFinite;
-use crate::update::UpdateMetrics;
+use crate::update::{NonFinite, UpdateMetrics};
 use burn::tensor::{Device, Tensor};
 use rand::{Rng, RngCore};
 use rand_distr::StandardNormal;

@@ -19,7 +19,8 @@ use crate::losses::critic_loss;
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
 use crate::threads::side_by_side;
-use crate::update::{scalar, UpdateCounter, UpdateMetrics};
+pub use crate::update::NonFinite;
+use crate::update::{finite, scalar, UpdateCounter, UpdateMetrics};
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
@@ -151,25 +152,6 @@ fn critic_step<C: Module>(
 /// One Adam step of the actor on `J_pi`'s gradients.
 fn actor_step<A: Module>(actor: &mut A, opt: &mut FusedAdam, grads: GradientsParams, lr: f64) {
     *actor = opt.step(lr, actor.clone(), grads);
-}
-
-/// A loss or value that is not finite: training must stop.
-#[derive(Debug, thiserror::Error)]
-#[error("{what} is not finite ({value}); the last finite parameters are kept")]
-pub struct NonFinite {
-    /// Which loss or value.
-    pub what: &'static str,
-    /// Its value.
-    pub value: f64,
-}
-
-/// `value`, or the error naming `what` if it is not finite.
-pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(NonFinite { what, value })
-    }
 }
 
 impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {

@@ -1,5 +1,5 @@
 //! What both learners' updates share: the minibatch, the update counter that schedules the target
-//! critics, and the metrics an update reports.
+//! critics, the metrics an update reports and the error of a non-finite one.
 
 use burn::tensor::Tensor;
 use serde::Serialize;
@@ -67,4 +67,23 @@ pub(crate) fn scalar(t: Tensor<1>) -> f64 {
         .ok()
         .and_then(|v| v.first().copied())
         .unwrap_or(f64::NAN)
+}
+
+/// A loss or value that is not finite: training must stop.
+#[derive(Debug, thiserror::Error)]
+#[error("{what} is not finite ({value}); the last finite parameters are kept")]
+pub struct NonFinite {
+    /// Which loss or value.
+    pub what: &'static str,
+    /// Its value.
+    pub value: f64,
+}
+
+/// `value`, or the error naming `what` if it is not finite.
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(NonFinite { what, value })
+    }
 }
