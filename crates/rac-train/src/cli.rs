@@ -108,7 +108,9 @@ pub enum Command {
         set: Vec<String>,
         /// Train the runs in this process, K at a time on threads (a population), instead of
         /// one child process per run.
-        #[arg(long, value_name = "K", conflicts_with_all = ["emit", "index", "list"])]
+        /// With `--emit slurm`, each task trains K runs as a population (on 2K cores); with
+        /// `--index I`, the I-th group of K.
+        #[arg(long, value_name = "K", conflicts_with = "list")]
         population: Option<usize>,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
@@ -203,7 +205,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 }
                 Ok(())
             } else if let Some(Emit::Slurm) = emit {
-                let path = crate::sweep::emit_slurm(&sweep, jobs)?;
+                let path = crate::sweep::emit_slurm(&sweep, jobs, population)?;
                 println!(
                     "wrote {} ({} runs): sbatch {}",
                     path.display(),
@@ -211,6 +213,8 @@ pub fn run(cli: Cli) -> Result<()> {
                     path.display()
                 );
                 Ok(())
+            } else if let (Some(i), Some(k)) = (index, population) {
+                crate::sweep::run_population(&crate::sweep::population::group(&sweep, k, i)?, k)
             } else if let Some(i) = index {
                 crate::sweep::run_one(&sweep, i)
             } else if let Some(k) = population {

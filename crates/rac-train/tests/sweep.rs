@@ -335,3 +335,64 @@ fn a_run_that_diverges_is_a_result_of_the_sweep_not_a_failure() {
         .collect();
     assert_eq!(reasons, ["non_finite", "total_steps"], "{list}");
 }
+
+#[test]
+fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_group() {
+    let root = fresh_dir("sweep_slurm_population");
+    let file = sweep_file(&root, 200);
+    let file = file.to_str().unwrap();
+    let out = rac(&[
+        "sweep",
+        "--config",
+        file,
+        "--emit",
+        "slurm",
+        "--population",
+        "2",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
+    assert!(script.contains("#SBATCH --array=0-1%1"), "{script}");
+    assert!(script.contains("#SBATCH --cpus-per-task=4"), "{script}");
+    assert!(
+        script.contains("--population 2 --index \"$SLURM_ARRAY_TASK_ID\""),
+        "{script}"
+    );
+    // Task 1 trains the second pair of points, in one process.
+    let out = rac(&[
+        "sweep",
+        "--config",
+        file,
+        "--population",
+        "2",
+        "--index",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", file, "--list"]).stdout).to_string();
+    let status: Vec<&str> = list
+        .lines()
+        .map(|l| l.split('\t').nth(1).unwrap())
+        .collect();
+    assert_eq!(status, ["Fresh", "Fresh", "Done", "Done"], "{list}");
+    let out = rac(&[
+        "sweep",
+        "--config",
+        file,
+        "--population",
+        "2",
+        "--index",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("make 2 groups"));
+}

@@ -21,6 +21,26 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+/// The `index`-th group of `k` points of `sweep` (what one Slurm task of `--emit slurm
+/// --population K` trains), as a sweep of its own.
+pub fn group(sweep: &Sweep, k: usize, index: usize) -> Result<Sweep> {
+    let k = k.max(1);
+    let groups = sweep.points.len().div_ceil(k);
+    if index >= groups {
+        bail!(
+            "--index {index} is out of range: {} runs in groups of {k} make {groups} groups (0..{})",
+            sweep.points.len(),
+            groups.saturating_sub(1)
+        );
+    }
+    let end = (index * k + k).min(sweep.points.len());
+    Ok(Sweep {
+        file: sweep.file.clone(),
+        out: sweep.out.clone(),
+        points: sweep.points[index * k..end].to_vec(),
+    })
+}
+
 /// The members trained at once by default: one per two cores (each update uses two threads).
 pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| (n.get() / 2).max(1))

@@ -39,8 +39,16 @@ fn check_path(p: &Path, in_directive: bool) -> Result<()> {
 /// Returns the script's path. Slurm sends SIGUSR1 to the batch shell two minutes before a
 /// task's time limit (`--signal=B:USR1@120`), and SIGTERM on a preemption or `scancel`; the
 /// shell passes either on to the run, which stops with a checkpoint and exit status 3, and the
-/// task requeues itself, so the next start resumes it.
-pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
+/// task requeues itself, so the next start resumes it. With `population = Some(K)` each task
+/// trains K points as one population (`--population K --index I`: the I-th group of K), on
+/// 2K cores.
+pub fn emit_slurm(sweep: &Sweep, jobs: usize, population: Option<usize>) -> Result<PathBuf> {
+    let k = population.unwrap_or(1).max(1);
+    let tasks = sweep.points.len().div_ceil(k);
+    let pack = match population {
+        Some(k) => format!(" --population {k}"),
+        None => String::new(),
+    };
     let exe = super::exec::rac_binary()?;
     let cwd = std::env::current_dir()?;
     let out = absolute(&sweep.out)?;
@@ -54,7 +62,7 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
     sweep.write_run_files()?;
     let mut listing = String::new();
     for (i, p) in sweep.points.iter().enumerate() {
-        listing.push_str(&format!("#   {i}: {}\n", p.dir.display()));
+        listing.push_str(&format!("#   {}: {}\n", i / k, p.dir.display()));
     }
     let script = format!(
         "#!/bin/bash\n\
@@ -64,14 +72,14 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
          {listing}\
          #SBATCH --job-name=rac-sweep\n\
          #SBATCH --array=0-{last}%{jobs}\n\
-         #SBATCH --cpus-per-task=2\n\
+         #SBATCH --cpus-per-task={cpus}\n\
          #SBATCH --output={out}/slurm-%A_%a.log\n\
          #SBATCH --signal=B:USR1@120\n\
          #SBATCH --requeue\n\
          set -uo pipefail\n\
          cd {cwd} || exit 2\n\
          # The run stops with a checkpoint on SIGUSR1 or SIGTERM (exit status 3); then the task requeues.\n\
-         {exe} sweep --config {file} --index \"$SLURM_ARRAY_TASK_ID\" &\n\
+         {exe} sweep --config {file}{pack} --index \"$SLURM_ARRAY_TASK_ID\" &\n\
          pid=$!\n\
          trap 'kill -USR1 \"$pid\" 2>/dev/null' USR1\n\
          trap 'kill -TERM \"$pid\" 2>/dev/null' TERM\n\
@@ -84,7 +92,8 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize) -> Result<PathBuf> {
         file = quote(&absolute(&sweep.file)?),
         n = sweep.points.len(),
         script = quote(&out.join("sweep.slurm")),
-        last = sweep.points.len().saturating_sub(1),
+        last = tasks.saturating_sub(1),
+        cpus = 2 * k,
         jobs = jobs.max(1),
         out = out.display(),
         cwd = quote(&cwd),
