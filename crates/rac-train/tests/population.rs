@@ -197,3 +197,32 @@ fn bad_population_input_is_a_one_line_error() {
     args.extend(["--lambda", "0.1,-1", "--seeds", "0..1", "--run-dir", d]);
     assert_one_line_error(&args, "lambda");
 }
+
+#[test]
+fn members_trained_at_once_are_checked_against_the_memory_before_any_allocates() {
+    let info = std::fs::read_to_string("/proc/meminfo").unwrap();
+    let kb: usize = info
+        .lines()
+        .find(|l| l.starts_with("MemAvailable:"))
+        .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        .unwrap();
+    // Each member's buffer is half the available memory (Pendulum: 36 bytes a transition), so
+    // one fits and two at once do not.
+    let per_member = (kb * 1024 / 2 / 36).to_string();
+    let dir = scratch("population_memory");
+    let mut args: Vec<&str> = RUN.to_vec();
+    args.extend([
+        "--buffer-size",
+        &per_member,
+        "--total-steps",
+        &per_member,
+        "--seeds",
+        "0..2",
+        "--jobs",
+        "2",
+        "--run-dir",
+        dir.to_str().unwrap(),
+    ]);
+    assert_one_line_error(&args, "the 2 members trained at once need");
+    assert!(!dir.exists(), "nothing is written");
+}

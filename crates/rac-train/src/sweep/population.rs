@@ -51,6 +51,8 @@ pub fn default_jobs() -> usize {
 /// same command resumes every member); a failed one an error naming it, after all have run.
 pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
     let n = sweep.points.len();
+    let configs: Vec<&RunConfig> = sweep.points.iter().map(|p| &p.config).collect();
+    crate::train::check_population_memory(&configs, jobs)?;
     eprintln!(
         "population {}: {n} members, {} at a time in this process",
         sweep.file.display(),

@@ -10,6 +10,7 @@
 use rand::Rng;
 
 mod budget;
+pub use budget::check_population_memory;
 mod io;
 mod rows;
 

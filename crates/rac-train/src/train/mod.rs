@@ -16,6 +16,7 @@
 //! run is over.
 
 mod buffer;
+pub use buffer::check_population_memory;
 mod checkpoint;
 mod config;
 mod csv;

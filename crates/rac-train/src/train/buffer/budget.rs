@@ -49,6 +49,44 @@ impl ReplayBuffer {
     }
 }
 
+/// The bytes of the replay buffer a run of `config` allocates (it makes the env to learn the
+/// spaces).
+pub fn run_buffer_bytes(config: &crate::train::RunConfig) -> Result<usize> {
+    let env = crate::train::env::make_env(&config.env)?;
+    let capacity = config.buffer_size.min(config.total_steps).max(1);
+    let obs = env.observation_space();
+    Ok(ReplayBuffer::bytes_for(
+        capacity,
+        obs.flat_dim(),
+        env.action_space().flat_dim(),
+        byte_observations(obs),
+    ))
+}
+
+/// Refuses a population whose members trained at once (the `jobs` largest buffers of
+/// `configs`) need more than 90% of the available memory, naming the total and the fixes,
+/// before any member allocates.
+pub fn check_population_memory(configs: &[&crate::train::RunConfig], jobs: usize) -> Result<()> {
+    let mut sizes = configs
+        .iter()
+        .map(|c| run_buffer_bytes(c))
+        .collect::<Result<Vec<_>>>()?;
+    sizes.sort_unstable_by(|a, b| b.cmp(a));
+    let at_once = jobs.clamp(1, sizes.len().max(1));
+    let need: usize = sizes.iter().take(at_once).sum();
+    if let Some(free) = available_memory() {
+        if need as f64 > 0.9 * free as f64 {
+            bail!(
+                "the {at_once} members trained at once need {:.1} GB of replay buffers and this \
+                 machine has {:.1} GB available: pass a smaller --jobs or --buffer-size",
+                need as f64 / 1e9,
+                free as f64 / 1e9
+            );
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
