@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::{assert_one_line_error, rac};
+use cli::{assert_one_line_error, ok, rac};
 
 fn fresh_dir(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -384,6 +384,23 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
         .map(|l| l.split('\t').nth(1).unwrap())
         .collect();
     assert_eq!(status, ["Fresh", "Fresh", "Done", "Done"], "{list}");
+    // A finished run's directory is its record: writing the sweep's run files leaves it alone.
+    let done_dir = list.lines().nth(2).unwrap().split('\t').nth(2).unwrap();
+    let done_toml = Path::new(done_dir).join("run.toml");
+    std::fs::write(&done_toml, "# the run as it was made\n").unwrap();
+    ok(&rac(&[
+        "sweep",
+        "--config",
+        file,
+        "--emit",
+        "slurm",
+        "--population",
+        "2",
+    ]));
+    assert_eq!(
+        std::fs::read_to_string(&done_toml).unwrap(),
+        "# the run as it was made\n"
+    );
     let out = rac(&[
         "sweep",
         "--config",

@@ -94,8 +94,13 @@ impl Point {
             .map(|f| f.step)
     }
 
-    /// Writes `DIR/run.toml`, the merged settings (creating the directory).
+    /// Writes `DIR/run.toml`, the merged settings (creating the directory); a finished run's
+    /// directory is left as it is (its record is the run that was made, perhaps linked in from
+    /// another study).
     pub fn write_run_file(&self) -> Result<()> {
+        if self.status() == Status::Done {
+            return Ok(());
+        }
         std::fs::create_dir_all(&self.dir)
             .with_context(|| format!("cannot create {}", self.dir.display()))?;
         std::fs::write(self.dir.join("run.toml"), toml::to_string(&self.table)?)?;

@@ -119,12 +119,18 @@ fn cuda(n: usize) -> Result<Device> {
 /// starting (no GPU, no driver: the GPU runtimes load their libraries at first use) is an error
 /// naming `what` is needed, with the panic message, and no panic output.
 #[cfg(any(feature = "wgpu", feature = "cuda"))]
-fn started(name: &str, what: &str, make: impl Fn() -> Device + std::panic::RefUnwindSafe) -> Result<Device> {
+fn started(
+    name: &str,
+    what: &str,
+    make: impl Fn() -> Device + std::panic::RefUnwindSafe,
+) -> Result<Device> {
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
     let probe = std::panic::catch_unwind(|| {
         let dev = make();
-        let sum = burn::tensor::Tensor::<1>::ones([4], &dev).sum().into_scalar::<f32>();
+        let sum = burn::tensor::Tensor::<1>::ones([4], &dev)
+            .sum()
+            .into_scalar::<f32>();
         (dev, sum)
     });
     std::panic::set_hook(hook);
@@ -160,7 +166,10 @@ mod tests {
             assert_eq!(json, format!("\"{text}\""));
             assert_eq!(serde_json::from_str::<DeviceArg>(&json).unwrap(), d);
         }
-        assert!("cuda:x".parse::<DeviceArg>().unwrap_err().contains("cuda:N"));
+        assert!("cuda:x"
+            .parse::<DeviceArg>()
+            .unwrap_err()
+            .contains("cuda:N"));
         assert!("tpu".parse::<DeviceArg>().is_err());
     }
 
