@@ -106,7 +106,7 @@ fn save_buffer_puts_the_replay_buffer_in_the_checkpoint_and_resume_restores_it()
 
 #[test]
 fn bad_options_and_missing_backends_are_one_line_errors() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
         (
             &["--env", "CartPole", "--train-freq", "0"],
             "train_freq must be at least 1",
@@ -125,7 +125,11 @@ fn bad_options_and_missing_backends_are_one_line_errors() {
         ),
         (
             &["--env", "CartPole", "--device", "tpu"],
-            "possible values: flex, ndarray, wgpu",
+            "is not one of flex, ndarray, wgpu, cuda, cuda:N",
+        ),
+        (
+            &["--env", "CartPole", "--device", "cuda:1"],
+            "built without the CUDA backend",
         ),
     ];
     for (args, needle) in cases {
