@@ -171,12 +171,9 @@ fn emit_slurm_writes_a_job_array_that_runs_one_point_per_task() {
     let root = fresh_dir("sweep_slurm");
     let file = sweep_file(&root, 200);
     let file = file.to_str().unwrap();
-    let out = rac(&["sweep", "--config", file, "--emit", "slurm", "--jobs", "3"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&rac(&[
+        "sweep", "--config", file, "--emit", "slurm", "--jobs", "3",
+    ]));
     let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
     assert!(script.starts_with("#!/bin/bash\n"), "{script}");
     assert!(script.contains("#SBATCH --array=0-3%3"), "{script}");
@@ -341,7 +338,7 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
     let root = fresh_dir("sweep_slurm_population");
     let file = sweep_file(&root, 200);
     let file = file.to_str().unwrap();
-    let out = rac(&[
+    ok(&rac(&[
         "sweep",
         "--config",
         file,
@@ -349,12 +346,7 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
         "slurm",
         "--population",
         "2",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ]));
     let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
     assert!(script.contains("#SBATCH --array=0-1%1"), "{script}");
     assert!(script.contains("#SBATCH --cpus-per-task=4"), "{script}");
@@ -363,7 +355,7 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
         "{script}"
     );
     // Task 1 trains the second pair of points, in one process.
-    let out = rac(&[
+    ok(&rac(&[
         "sweep",
         "--config",
         file,
@@ -371,12 +363,7 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
         "2",
         "--index",
         "1",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ]));
     let list =
         String::from_utf8_lossy(&rac(&["sweep", "--config", file, "--list"]).stdout).to_string();
     let status: Vec<&str> = list
