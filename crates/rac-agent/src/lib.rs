@@ -14,9 +14,9 @@
 //! - [`rac`]: what both learners share (state, the order of an update), [`threads`]: its two
 //!   halves side by side.
 //! - [`agent`]: the [`agent::Agent`] trait a training loop drives (act, update, save, load).
-//! - [`temperature`]: lambda,
-//!   fixed or learned, [`checkpoint`]: saving and loading their state; [`config`] and [`update`]:
-//!   the hyperparameters, the minibatch and the metrics both share.
+//! - [`temperature`]: lambda, fixed or learned; [`checkpoint`]: saving and loading the learners'
+//!   state; [`config`] and [`update`]: the hyperparameters, the minibatch, the metrics and the
+//!   error both share.
 
 #![warn(missing_docs)]
 

@@ -1,7 +1,7 @@
 //! Reading a run's TensorBoard event files back (the files [`super::events`] writes): their
 //! records (TFRecord framing, both CRCs checked; a record cut off by a kill, or one whose CRC
 //! does not match, ends the file there), their scalars, and cutting them back to a
-//! checkpoint's step as the CSVs are cut ([`super::csv::cut_after`]), so that a resumed run's
+//! checkpoint's step as the CSVs are cut (`csv::cut_after`), so that a resumed run's
 //! curves do not hold the stretch between the checkpoint and the stop twice: each file is
 //! written again (a temporary file renamed over it) without the events of later steps.
 

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 pub const AUTO_LIMIT_BYTES: usize = 2_000_000_000;
 
 /// Whether a checkpoint holds the replay buffer: `auto` (when the buffer's storage is at most
-/// [`AUTO_LIMIT_BYTES`], 2 GB: every MuJoCo and classic-control run, not a 1e6 Atari buffer),
+/// `AUTO_LIMIT_BYTES`, 2 GB: every MuJoCo and classic-control run, not a 1e6 Atari buffer),
 /// `always` or `never`. Without it a resumed run refills the buffer, so it goes on but not as
 /// the uninterrupted run would have. `true` and `false` are read as `always` and `never`
 /// (config files written before `auto` existed).

@@ -197,8 +197,8 @@ settings! {
     /// or never (--resume then refills it).
     #[arg(num_args = 0..=1, default_missing_value = "always")]
     save_buffer: SaveBuffer = SaveBuffer::Auto, "auto", may_change;
-    /// Burn backend: flex (CPU), ndarray, wgpu or cuda[:N] (each of the last three needs the
-    /// cargo feature of its name).
+    /// Burn backend: flex (CPU), ndarray, wgpu or cuda (cuda:N for GPU N); each of the last
+    /// three needs the cargo feature of its name.
     device: DeviceArg = DeviceArg::Flex, "flex", may_change;
     /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
     #[arg(allow_negative_numbers = true)]
