@@ -50,14 +50,16 @@ struct Separate {
 }
 
 /// What one timed step does: `step` (forward, loss, backward, Adam), `forward` (the forward
-/// pass alone, on the plain device) or `backward` (forward, loss and backward, no Adam).
-fn part() -> String {
-    std::env::var("RAC_BENCH_PART").unwrap_or_else(|_| "step".into())
+/// pass alone, on the plain device) or `backward` (forward, loss and backward, no Adam); read
+/// once, outside the timed steps.
+fn part() -> &'static str {
+    static PART: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    PART.get_or_init(|| std::env::var("RAC_BENCH_PART").unwrap_or_else(|_| "step".into()))
 }
 
 impl Stacked {
     fn step(&mut self) {
-        match part().as_str() {
+        match part() {
             "forward" => {
                 let _ = self.net.valid().forward(self.x.clone().inner());
                 return;

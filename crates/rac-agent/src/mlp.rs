@@ -55,14 +55,24 @@ impl Mlp {
 
     /// `[batch, input] -> [batch, output]`.
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let last = self.layers.len() - 1;
-        self.layers.iter().enumerate().fold(x, |h, (i, layer)| {
-            let h = layer.forward(h);
-            if i < last {
-                relu(h)
-            } else {
-                h
-            }
-        })
+        relu_between(&self.layers, x, |layer, h| layer.forward(h))
     }
+}
+
+/// `layers` applied in order by `forward`, with ReLU after every layer but the last (the shape
+/// of [`Mlp`] and of `crate::stacked::StackedMlp`).
+pub(crate) fn relu_between<L, const D: usize>(
+    layers: &[L],
+    x: Tensor<D>,
+    forward: impl Fn(&L, Tensor<D>) -> Tensor<D>,
+) -> Tensor<D> {
+    let last = layers.len().saturating_sub(1);
+    layers.iter().enumerate().fold(x, |h, (i, layer)| {
+        let h = forward(layer, h);
+        if i < last {
+            relu(h)
+        } else {
+            h
+        }
+    })
 }

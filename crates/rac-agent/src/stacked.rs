@@ -10,7 +10,6 @@
 
 use crate::mlp::Mlp;
 use burn::module::{Module, Param};
-use burn::tensor::activation::relu;
 use burn::tensor::Tensor;
 
 /// One stacked linear layer: `y_k = x_k W_k + b_k` for every member `k`.
@@ -79,15 +78,7 @@ impl StackedMlp {
 
     /// `[K, batch, input] -> [K, batch, output]`.
     pub fn forward(&self, x: Tensor<3>) -> Tensor<3> {
-        let last = self.layers.len() - 1;
-        self.layers.iter().enumerate().fold(x, |h, (i, layer)| {
-            let h = layer.forward(h);
-            if i < last {
-                relu(h)
-            } else {
-                h
-            }
-        })
+        crate::mlp::relu_between(&self.layers, x, |layer, h| layer.forward(h))
     }
 }
 
