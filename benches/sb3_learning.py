@@ -37,7 +37,6 @@ SB3's value times 2, rac's definition).
 """
 
 import argparse
-import decimal
 import json
 import math
 import os
@@ -50,6 +49,15 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import gymnasium as gym  # noqa: E402
+from rac_rundir import (  # noqa: E402
+    EVAL_MAX_STEPS,
+    EVAL_SEED_OFFSET,
+    mean_std,
+    prepare_run_dir,
+    rust_float,
+    toml_float,
+    write_finished,
+)
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from stable_baselines3 import SAC  # noqa: E402
@@ -64,33 +72,9 @@ RAC_ENVS = {
     "pendulum": "Pendulum-v1",
     "mountaincarcontinuous": "MountainCarContinuous-v0",
 }
-# rac's evaluation (crates/rac-train/src/train/run.rs, eval.rs).
-EVAL_SEED_OFFSET = 1_000_000
-EVAL_MAX_STEPS = 27_000
 # Files this script writes into a run directory (and removes first with --overwrite).
 RUN_FILES = ("config.json", "eval.csv", "metrics.csv", "finished.json", "train.log", "sb3.json")
 REG = "sb3-sac"
-
-
-def rust_float(x):
-    """`format!("{x}")` of an f64: shortest round-trip digits, never an exponent, no `.0`."""
-    x = float(x)
-    if math.isnan(x):
-        return "NaN"
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    text = format(decimal.Decimal(repr(x)), "f")
-    if "." in text:
-        text = text.rstrip("0").rstrip(".")
-    return text
-
-
-def toml_float(x):
-    """A float as the toml crate writes it, which is how a sweep names a run (`l0.1`, `l1.0`)."""
-    text = rust_float(x)
-    if math.isfinite(x) and float(x).is_integer():
-        text += ".0"
-    return text
 
 
 def gym_id(name):
@@ -223,20 +207,6 @@ class RacProtocol(BaseCallback):
         self.eval_csv.close()
 
 
-def mean_std(xs):
-    """crates/rac-train/src/stats.rs's mean_std, in its order of operations (left-to-right sums,
-    population std), so that the same returns give the same bits."""
-    n = float(len(xs))
-    total = 0.0
-    for x in xs:
-        total += x
-    mean = total / n
-    squares = 0.0
-    for x in xs:
-        squares += (x - mean) * (x - mean)
-    return mean, math.sqrt(squares / n)
-
-
 def evaluate(model, env, episodes, seed):
     """rac's `evaluate`: episode k resets with seed + k; greedy actions; raw return."""
     returns = []
@@ -251,12 +221,6 @@ def evaluate(model, env, episodes, seed):
                 break
         returns.append(ret)
     return returns
-
-
-def write_finished(run_dir, step, reason):
-    """crates/rac-train/src/train/finished.rs: serde_json's compact form and a newline."""
-    with open(os.path.join(run_dir, "finished.json"), "w") as f:
-        f.write(json.dumps({"step": step, "reason": reason}, separators=(",", ":")) + "\n")
 
 
 def run_config(a, env_name, run_dir):
@@ -295,34 +259,6 @@ def mujoco_version():
         return None
 
 
-def prepare_run_dir(run_dir, overwrite):
-    config = os.path.join(run_dir, "config.json")
-    if os.path.exists(config):
-        try:
-            reg = json.load(open(config)).get("reg")
-        except (OSError, ValueError):
-            reg = None
-        if not overwrite:
-            print(
-                f"sb3_learning: {config} exists (a run is there); refusing to overwrite it. "
-                "Pass --overwrite to replace an sb3-sac run, or another --out/--seed.",
-                file=sys.stderr,
-            )
-            sys.exit(2)
-        if reg != REG:
-            print(
-                f"sb3_learning: {config} is not an {REG} run (reg = {reg!r}); "
-                "--overwrite replaces only sb3-sac runs.",
-                file=sys.stderr,
-            )
-            sys.exit(2)
-        for name in RUN_FILES:
-            path = os.path.join(run_dir, name)
-            if os.path.exists(path):
-                os.remove(path)
-    os.makedirs(run_dir, exist_ok=True)
-
-
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--env", default="Hopper", help="rac short name (Hopper) or a Gymnasium id")
@@ -346,7 +282,7 @@ def main():
 
     env_id = gym_id(a.env)
     run_dir = os.path.join(a.out, a.env, f"{REG}-l{toml_float(a.lam)}-s{a.seed}")
-    prepare_run_dir(run_dir, a.overwrite)
+    prepare_run_dir(run_dir, a.overwrite, REG, RUN_FILES, "sb3_learning")
     log_file = open(os.path.join(run_dir, "train.log"), "w")
 
     def log(line):

@@ -119,4 +119,14 @@ pub trait Agent: Send {
 
     /// True if every network parameter is finite.
     fn params_finite(&self) -> bool;
+
+    /// Asks the next [`Agent::update`] to measure its diagnostics
+    /// ([`crate::diagnostics::Diagnostics`], in [`UpdateMetrics::diagnostics`]); the update
+    /// itself is unchanged.
+    fn request_diagnostics(&mut self);
+
+    /// `min_i Q_i(s, a)` for each row of `obs` (`[rows * obs_dim]`, row-major) and `actions`
+    /// (`[rows * act_dim]`; the index as a float for discrete actions), through the critics on
+    /// the plain device `dev`. The evaluation compares it with Monte Carlo returns.
+    fn q_values(&self, obs: &[f32], actions: &[f32], dev: &Device) -> Vec<f64>;
 }

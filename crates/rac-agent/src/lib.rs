@@ -16,7 +16,8 @@
 //! - [`agent`]: the [`agent::Agent`] trait a training loop drives (act, update, save, load).
 //! - [`temperature`]: lambda, fixed or learned; [`checkpoint`]: saving and loading the learners'
 //!   state; [`config`] and [`update`]: the hyperparameters, the minibatch, the metrics and the
-//!   error both share.
+//!   error both share; [`diagnostics`]: what an update can measure to diagnose a learner
+//!   (entropy, the critics' spread and disagreement, the TD error, gradient norms).
 
 #![warn(missing_docs)]
 
@@ -25,6 +26,7 @@ pub mod agent;
 pub mod checkpoint;
 pub mod config;
 pub mod continuous;
+pub mod diagnostics;
 pub mod discrete;
 pub mod encoder;
 pub mod finite_params;

@@ -15,6 +15,7 @@
 
 use crate::adam::{AdamConstants, FusedAdam};
 use crate::config::{RacConfig, UpdateOrder};
+use crate::diagnostics::{grad_norm, Diagnostics};
 use crate::losses::critic_loss;
 use crate::polyak::polyak_update;
 use crate::temperature::{LambdaSetting, Temperature};
@@ -44,13 +45,17 @@ pub struct Rac<A, C> {
     pub config: RacConfig,
     /// Updates done (restored from the loop state on resume).
     pub updates: UpdateCounter,
+    /// Whether the next update measures its [`Diagnostics`] (cleared by that update).
+    pub(crate) diagnose: bool,
 }
 
-/// The critic half of an update: the gradients of `L_Q`, its value and the batch's mean Q.
+/// The critic half of an update: the gradients of `L_Q`, its value, the batch's mean Q and,
+/// when asked, the critics' diagnostics.
 pub(crate) struct CriticHalf {
     pub grads: GradientsParams,
     pub loss: f64,
     pub q_mean: f64,
+    pub diag: Diagnostics,
 }
 
 /// The actor half: the gradients of `J_pi`, its value, `H_phi` on the batch (for a learned
@@ -60,45 +65,69 @@ pub(crate) struct ActorHalf {
     pub loss: f64,
     pub h_phi: f64,
     pub sparsity: Option<f64>,
+    pub diag: Diagnostics,
 }
 
 impl CriticHalf {
     /// From the twin heads `q1`, `q2` (`[batch]`, autodiff) and the target `y` (a constant):
-    /// `L_Q` ([`crate::losses::critic_loss`]), its value, the mean Q and the critics' gradients.
+    /// `L_Q` ([`crate::losses::critic_loss`]), its value, the mean Q and the critics' gradients;
+    /// with `diagnose`, also the twin gap, the mean target, the TD error and the gradient norm.
     pub(crate) fn new<C: Module>(
         q1: Tensor<1>,
         q2: Tensor<1>,
         y: Tensor<1>,
         critic: &C,
+        diagnose: bool,
     ) -> Result<Self, NonFinite> {
         let q_mean = scalar((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
+        let mut diag = Diagnostics::default();
+        if diagnose {
+            let (a, b) = (q1.clone().inner(), q2.clone().inner());
+            let mean_abs = |d: Tensor<1>| scalar(d.abs().mean());
+            diag.twin_gap = Some(mean_abs(a.clone() - b.clone()));
+            diag.target_mean = Some(scalar(y.clone().mean()));
+            diag.td_error = Some(0.5 * (mean_abs(a - y.clone()) + mean_abs(b - y.clone())));
+        }
         let loss_q = critic_loss(q1, q2, y.autodiff());
         let loss = finite("critic loss", scalar(loss_q.clone().inner()))?;
         let grads = GradientsParams::from_grads(loss_q.backward(), critic);
+        if diagnose {
+            diag.critic_grad_norm = Some(grad_norm(critic, &grads));
+        }
         Ok(CriticHalf {
             grads,
             loss,
             q_mean,
+            diag,
         })
     }
 }
 
 impl ActorHalf {
     /// From the policy loss `loss_pi` (autodiff, through constant critics): its value and the
-    /// actor's gradients, with `H_phi` and the sparsity measured by the caller.
+    /// actor's gradients, with `H_phi` and the sparsity measured by the caller. `diag` is
+    /// `Some` (the policy's diagnostics, measured by the caller) when diagnostics are asked
+    /// for; `H_phi` and the gradient norm are added to it.
     pub(crate) fn new<A: Module>(
         loss_pi: Tensor<1>,
         actor: &A,
         h_phi: f64,
         sparsity: Option<f64>,
+        diag: Option<Diagnostics>,
     ) -> Result<Self, NonFinite> {
         let loss = finite("actor loss", scalar(loss_pi.clone().inner()))?;
         let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
+        let diag = diag.map_or_else(Diagnostics::default, |d| Diagnostics {
+            h_phi: Some(h_phi),
+            actor_grad_norm: Some(grad_norm(actor, &grads)),
+            ..d
+        });
         Ok(ActorHalf {
             grads,
             loss,
             h_phi,
             sparsity,
+            diag,
         })
     }
 }
@@ -128,6 +157,10 @@ macro_rules! agent_state_methods {
 
         fn params_finite(&self) -> bool {
             crate::rac::Rac::params_finite(self)
+        }
+
+        fn request_diagnostics(&mut self) {
+            self.diagnose = true;
         }
     };
 }
@@ -175,6 +208,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
             temperature: Temperature::new(lambda, device),
             config,
             updates: UpdateCounter::default(),
+            diagnose: false,
         }
     }
 
@@ -192,9 +226,10 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     {
         let lambda = self.temperature.value();
         let lr = self.config.lr;
+        self.diagnose = false;
         // Polyak theta_bar <- tau theta + (1 - tau) theta_bar, every target_update_interval.
         let polyak = |due: bool| due.then_some(self.config.tau);
-        let (c, a) = match self.config.update_order {
+        let (c, a, d) = match self.config.update_order {
             UpdateOrder::SideBySide => {
                 let (critic, critic_target, actor) =
                     (&self.critic, &self.critic_target, &self.actor);
@@ -217,7 +252,8 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
                     || critic_step(critic, critic_target, critic_opt, critic_grads, lr, tau),
                     || actor_step(actor, actor_opt, actor_grads, lr),
                 );
-                ((c.loss, c.q_mean), (a.loss, a.h_phi, a.sparsity))
+                let diag = c.diag.merge(a.diag);
+                ((c.loss, c.q_mean), (a.loss, a.h_phi, a.sparsity), diag)
             }
             UpdateOrder::CriticFirst => {
                 let c = critic_half(&self.critic, &self.critic_target, &self.actor)?;
@@ -231,10 +267,11 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
                 critic_step(critic, critic_target, critic_opt, c.grads, lr, tau);
                 let a = actor_half(&self.actor, &self.critic)?;
                 actor_step(&mut self.actor, &mut self.actor_opt, a.grads, lr);
-                ((c.loss, c.q_mean), (a.loss, a.h_phi, a.sparsity))
+                let diag = c.diag.merge(a.diag);
+                ((c.loss, c.q_mean), (a.loss, a.h_phi, a.sparsity), diag)
             }
         };
-        let ((critic_loss, q_mean), (actor_loss, h_phi, sparsity)) = (c, a);
+        let ((critic_loss, q_mean), (actor_loss, h_phi, sparsity), diagnostics) = (c, a, d);
         // The lambda step on J(lambda) = lambda (H_phi - target) (crate::temperature).
         self.temperature.update(h_phi, lr);
         Ok(UpdateMetrics {
@@ -243,6 +280,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
             q_mean,
             lambda,
             sparsity,
+            diagnostics,
         })
     }
 

@@ -49,6 +49,9 @@ pub struct UpdateMetrics {
     /// Discrete actions: the fraction of zero-probability actions on the batch (the sparsity
     /// of the policy); `None` for continuous actions.
     pub sparsity: Option<f64>,
+    /// The diagnostics of this update: measured only when they were asked for
+    /// ([`crate::agent::Agent::request_diagnostics`]), otherwise all `None`.
+    pub diagnostics: crate::diagnostics::Diagnostics,
 }
 
 /// A tensor's values as `f64` (empty if they cannot be read).

@@ -56,12 +56,22 @@ fn a_short_pendulum_run_writes_config_eval_and_metrics() {
         "train/q_mean",
         "train/lambda",
         "eval/return",
+        "diag/entropy",
+        "diag/h_phi",
+        "diag/twin_gap",
+        "diag/td_error",
+        "diag/target_mean",
+        "diag/critic_grad_norm",
+        "diag/actor_grad_norm",
     ] {
         assert!(
             metrics.contains(&format!(",{tag},")),
             "{tag} missing from metrics.csv"
         );
     }
+    // Pendulum's episodes are cut at 200 steps, fewer than the 459 of margin that gamma 0.99
+    // asks of a cut episode: no state has a usable Monte Carlo return.
+    assert!(!metrics.contains(",eval/q_bias,"), "{metrics}");
     // The wall-clock rows go to perf.csv.
     let perf = std::fs::read_to_string(dir.join("perf.csv")).unwrap();
     assert!(perf.contains(",perf/sps,"), "{perf}");
@@ -125,6 +135,34 @@ fn a_short_cartpole_run_uses_the_discrete_agent_and_logs_sparsity() {
         !sparsity.is_empty() && sparsity.iter().all(|s| (0.0..=1.0).contains(s)),
         "{sparsity:?}"
     );
+    let scalar = |tag: &str| -> f64 {
+        let row = metrics
+            .lines()
+            .find(|l| l.contains(&format!(",{tag},")))
+            .unwrap_or_else(|| panic!("{tag} missing from metrics.csv"));
+        row.rsplit(',').next().unwrap().parse().unwrap()
+    };
+    // The discrete diagnostics, in their ranges for 2 actions.
+    let entropy = scalar("diag/entropy");
+    assert!(
+        (0.0..=2f64.ln() + 1e-6).contains(&entropy),
+        "entropy {entropy}"
+    );
+    let max_prob = scalar("diag/max_prob");
+    assert!(
+        (0.5 - 1e-6..=1.0 + 1e-6).contains(&max_prob),
+        "max_prob {max_prob}"
+    );
+    assert!(scalar("diag/q_spread") >= 0.0);
+    // The critics against Monte Carlo returns: early CartPole episodes end at a terminal state,
+    // so their states count; the returns of 1 per step lie in [1, 100) for gamma 0.99.
+    let (q, g, bias) = (
+        scalar("eval/q_estimate"),
+        scalar("eval/mc_return"),
+        scalar("eval/q_bias"),
+    );
+    assert!((1.0..100.0).contains(&g), "mc_return {g}");
+    assert!((bias - (q - g)).abs() < 1e-9, "{q} - {g} != {bias}");
     let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
     let ret: f64 = eval
         .lines()

@@ -8,6 +8,7 @@ use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_target, discount};
 use crate::agent::{normal, obs_row, Act, Agent, HostBatch, Mode};
+use crate::diagnostics::Diagnostics;
 use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
 use crate::update::{scalar, values};
@@ -70,6 +71,7 @@ impl ContinuousRac {
         eps_pi: Tensor<2>,
     ) -> Result<UpdateMetrics, NonFinite> {
         let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let diagnose = self.diagnose;
         let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
         let phi = &phi;
         // The critic half (Section 4, eq. (9)).
@@ -88,7 +90,7 @@ impl ContinuousRac {
             );
             // L_Q = sum_i E[(Q_i(s, a) - y)^2] and its gradients.
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
-            CriticHalf::new(q1, q2, y, critic)
+            CriticHalf::new(q1, q2, y, critic, diagnose)
         };
         // The actor half (Section 4, eq. (10); Appendix H.3).
         let actor_half = |actor: &TanhGaussianActor, critic: &TwinQ| {
@@ -103,9 +105,14 @@ impl ContinuousRac {
                 phi.phi_from_log_prob_t(sample.log_prob.clone().inner())
                     .mean(),
             );
+            // The entropy estimate E[-ln pi(a|s)] at the samples, when diagnosing.
+            let diag = diagnose.then(|| Diagnostics {
+                entropy: Some(-scalar(sample.log_prob.clone().inner().mean())),
+                ..Diagnostics::default()
+            });
             // J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)] and its gradients.
             let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda);
-            ActorHalf::new(loss_pi, actor, h_phi, None)
+            ActorHalf::new(loss_pi, actor, h_phi, None, diag)
         };
         // Both halves in the configured order, then (both finite) the Adam steps, Polyak
         // theta_bar <- tau theta + (1 - tau) theta_bar and the lambda step (crate::rac).
@@ -150,6 +157,16 @@ impl Agent for ContinuousRac {
         let eps_next = normal(rng, b, act_dim, &plain);
         let eps_pi = normal(rng, b, act_dim, &plain);
         self.update_with_noise(&tensors, eps_next, eps_pi)
+    }
+
+    fn q_values(&self, obs: &[f32], actions: &[f32], dev: &Device) -> Vec<f64> {
+        let (act_dim, rows) = (self.actor.act_dim(), actions.len() / self.actor.act_dim());
+        if rows == 0 {
+            return Vec::new();
+        }
+        let x = Tensor::<1>::from_floats(obs, dev).reshape([rows as i32, -1]);
+        let a = Tensor::<1>::from_floats(actions, dev).reshape([rows as i32, act_dim as i32]);
+        values(self.critic.valid().min_q(x, a))
     }
 
     agent_state_methods!();

@@ -4,6 +4,7 @@
 
 use crate::agent::{obs_row, Act, Agent, HostBatch, Mode};
 use crate::config::RacConfig;
+use crate::diagnostics::Diagnostics;
 use crate::losses::discount;
 use crate::rac::NonFinite;
 use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
@@ -67,6 +68,7 @@ impl DiscreteRac {
     /// hold the policy's sparsity on the batch.
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
         let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let diagnose = self.diagnose;
         let reg = self.reg.clone();
         let reg = reg.as_ref();
         // The critic half (Appendix H.2: the target's expectation over a' is exact).
@@ -88,7 +90,7 @@ impl DiscreteRac {
                 let idx = batch.action.clone().reshape([b as i32, 1]);
                 let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
                 let q2 = q2_all.gather(1, idx).squeeze_dim(1);
-                CriticHalf::new(q1, q2, y, critic)
+                CriticHalf::new(q1, q2, y, critic, diagnose)
             };
         // The actor half (Appendix H.2: exact over actions, with f(x) = x phi(x)).
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
@@ -103,12 +105,27 @@ impl DiscreteRac {
                     .squeeze_dim::<1>(1)
                     .mean(),
             );
+            let diag = diagnose.then(|| policy_diagnostics(probs.clone().inner(), q_min.clone()));
             // J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i] and its gradients.
             let loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
-            ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity))
+            ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity), diag)
         };
         // Both halves in the configured order, then the steps (crate::rac).
         self.update_with(critic_half, actor_half)
+    }
+}
+
+/// The policy's and the critics' diagnostics on a batch ([`Diagnostics`]): the Shannon entropy
+/// `E_s[-sum_a pi ln pi]` (`0 ln 0 = 0`), `E_s[max_a pi]` and the spread of the actions'
+/// values `E_s[max_a Q - min_a Q]`, from `probs` and `q_min = min_i Q_i`, both `[batch, |A|]`.
+fn policy_diagnostics(probs: Tensor<2>, q_min: Tensor<2>) -> Diagnostics {
+    let p_ln_p = probs.clone() * probs.clone().clamp_min(1e-30).log();
+    let spread = q_min.clone().max_dim(1) - q_min.min_dim(1);
+    Diagnostics {
+        entropy: Some(-scalar(p_ln_p.sum_dim(1).mean())),
+        max_prob: Some(scalar(probs.max_dim(1).mean())),
+        q_spread: Some(scalar(spread.mean())),
+        ..Diagnostics::default()
     }
 }
 
@@ -167,6 +184,23 @@ impl Agent for DiscreteRac {
             terminated: batch.column(batch.terminated, dev),
         };
         DiscreteRac::update(self, &tensors)
+    }
+
+    fn q_values(&self, obs: &[f32], actions: &[f32], dev: &Device) -> Vec<f64> {
+        let rows = actions.len();
+        if rows == 0 {
+            return Vec::new();
+        }
+        let x = Tensor::<1>::from_floats(obs, dev).reshape([rows as i32, -1]);
+        let idx: Vec<i64> = actions.iter().map(|&a| a as i64).collect();
+        let idx = Tensor::<1, Int>::from_ints(idx.as_slice(), dev).reshape([rows as i32, 1]);
+        values(
+            self.critic
+                .valid()
+                .min_q(x)
+                .gather(1, idx)
+                .reshape([rows as i32]),
+        )
     }
 
     agent_state_methods!();

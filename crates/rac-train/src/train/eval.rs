@@ -4,6 +4,7 @@ use super::checkpoint;
 use super::config::RunConfig;
 use super::env::make_env;
 use super::learner::{env_action, make_agent, Mode};
+use super::q_bias::{QBias, QBiasSums, Segment};
 use crate::spec::parse_regularizer;
 use crate::stats::mean_std;
 use anyhow::{bail, Result};
@@ -20,48 +21,75 @@ use rand_chacha::ChaCha8Rng;
 /// evaluation cap (108k frames at frame skip 4); time-limited envs end before it.
 pub const EVAL_MAX_STEPS: usize = 27_000;
 
+/// What an evaluation measured: each episode's return and the critics against the Monte Carlo
+/// returns of its states ([`QBias`]; `None` where no state counted).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The return of each episode.
+    pub returns: Vec<f64>,
+    /// The critics' `Q(s_t, a_t)` against `G_t` (discount `gamma`) over the episodes' states.
+    pub q_bias: Option<QBias>,
+}
+
 /// Runs `episodes` episodes with the greedy policy (`tanh(mean)` or the argmax), each at most
 /// [`EVAL_MAX_STEPS`] steps; episode k resets with `seed + k`. An env that reports its own
 /// episodes ([`Env::reports_episodes`]: the Atari stacks, whose learner episodes are single
 /// lives with clipped rewards) is played until a whole game ends, and its raw return is the
-/// episode's return.
+/// episode's return. Along the way the critics' values of the states are compared with their
+/// discounted returns (`gamma`, on the rewards and episodes the learner sees; see
+/// [`super::q_bias`]).
 pub fn evaluate(
     learner: &dyn Agent,
     env: &mut dyn Env,
     episodes: usize,
     seed: u64,
+    gamma: f64,
     dev: &Device,
     rng: &mut ChaCha8Rng,
-) -> Result<Vec<f64>> {
+) -> Result<Evaluation> {
     let mut returns = Vec::with_capacity(episodes);
     let whole_games = env.reports_episodes();
+    let (mut segment, mut sums) = (Segment::default(), QBiasSums::default());
     for k in 0..episodes {
         let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
         let mut ret = 0.0;
+        let mut ended = false;
         for _ in 0..EVAL_MAX_STEPS {
-            let action = env_action(learner.act(&obs, Mode::Greedy, dev, rng)?);
-            let step = env.step(&action)?;
+            let act = learner.act(&obs, Mode::Greedy, dev, rng)?;
+            let step = env.step(&env_action(act.clone()))?;
+            segment.push(&obs, &act, step.reward);
             ret += step.reward;
             if super::stop::stop_requested() {
                 break;
             }
             if step.done() {
+                sums.add(&mut segment, step.terminated, gamma, learner, dev);
                 match (whole_games, step.info.episode) {
-                    (false, _) => break,
+                    (false, _) => ended = true,
                     (true, Some(game)) => {
                         ret = game.ret;
-                        break;
+                        ended = true;
                     }
                     // A lost life: the game goes on.
                     (true, None) => obs = env.reset(None).0,
+                }
+                if ended {
+                    break;
                 }
             } else {
                 obs = step.obs;
             }
         }
+        if !ended {
+            // Cut by the step cap (or a signal): the rewards past the cut are missing.
+            sums.add(&mut segment, false, gamma, learner, dev);
+        }
         returns.push(ret);
     }
-    Ok(returns)
+    Ok(Evaluation {
+        returns,
+        q_bias: sums.finish(),
+    })
 }
 
 /// `rac-train eval --checkpoint DIR`: the saved policy's greedy returns, one JSON line.
@@ -96,9 +124,11 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
         env.as_mut(),
         episodes,
         seed,
+        opts.gamma,
         &base,
         &mut rng,
-    )?;
+    )?
+    .returns;
     let (mean, std) = mean_std(&returns);
     println!(
         "{}",
@@ -191,7 +221,9 @@ mod tests {
         assert!(env.reports_episodes());
         let dev = burn::tensor::Device::flex();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, &dev, &mut rng).unwrap();
+        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, 0.99, &dev, &mut rng)
+            .unwrap()
+            .returns;
         // 30 steps of reward 5 over 3 lives (not 10 clipped rewards of one life).
         assert_eq!(returns, vec![150.0; 2]);
     }
@@ -201,7 +233,9 @@ mod tests {
         let mut env = endless(None);
         let dev = burn::tensor::Device::flex();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, &dev, &mut rng).unwrap();
+        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, 0.99, &dev, &mut rng)
+            .unwrap()
+            .returns;
         assert_eq!(returns, vec![EVAL_MAX_STEPS as f64; 2]);
     }
 }

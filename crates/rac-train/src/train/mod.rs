@@ -33,6 +33,7 @@ mod learner;
 mod logger;
 use logger::Logger;
 mod progress;
+mod q_bias;
 mod run;
 pub mod run_dir;
 mod save_buffer;

@@ -326,8 +326,12 @@ impl<'a> Session<'a> {
         if !(t > o.learning_starts && self.buffer.len() >= self.min_fill && t % o.train_freq == 0) {
             return Ok(());
         }
+        let logged = t % 1000 < o.train_freq;
         for _ in 0..o.gradient_steps {
             let sample = self.buffer.sample(o.batch_size, &mut self.rng);
+            if logged {
+                self.learner.request_diagnostics();
+            }
             let m = self
                 .learner
                 .update(&host_batch(&sample), &self.learner_dev, &mut self.rng)
@@ -336,7 +340,10 @@ impl<'a> Session<'a> {
                     weights_finite: self.learner.params_finite(),
                     cause: cause.into(),
                 })?;
-            if t % 1000 < o.train_freq {
+            if logged {
+                for (tag, value) in m.diagnostics.named() {
+                    self.log.scalar(tag, t, value)?;
+                }
                 if let Some(sparsity) = m.sparsity {
                     self.log.scalar("train/policy_sparsity", t, sparsity)?;
                 }
@@ -361,11 +368,12 @@ impl<'a> Session<'a> {
         if !(t % self.opts.eval_every == 0 || t == self.opts.total_steps) {
             return Ok(false);
         }
-        let returns = evaluate(
+        let evaluation = evaluate(
             self.learner.as_ref(),
             self.eval_env.as_mut(),
             self.opts.eval_episodes,
             self.opts.seed.wrapping_add(1_000_000),
+            self.opts.gamma,
             &self.base,
             &mut self.rng,
         )
@@ -385,9 +393,14 @@ impl<'a> Session<'a> {
             // A signal cut the evaluation short: discard it (the run stops after this step).
             return Ok(false);
         }
-        let (mean, std) = mean_std(&returns);
+        let (mean, std) = mean_std(&evaluation.returns);
         self.eval_csv.row(format_args!("{t},{mean},{std}"))?;
         self.log.scalar("eval/return", t, mean)?;
+        if let Some(q) = evaluation.q_bias {
+            self.log.scalar("eval/q_estimate", t, q.q_estimate)?;
+            self.log.scalar("eval/mc_return", t, q.mc_return)?;
+            self.log.scalar("eval/q_bias", t, q.bias())?;
+        }
         self.log.flush()?;
         self.progress.eval(
             mean,

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The reference discrete SAC (benches/ref_sac_discrete.py, PyTorch, CleanRL's sac_atari.py
+# style) on rac's settings, one rac run directory per seed, so that
+#   rac-train plot OUT --baseline ref-sac-discrete
+# puts rac's discrete runs beside it (docs/results.md, "The discrete agent").
+# Settings default to configs/cartpole.toml's (64-64, Adam 1e-4, batch 256, 1000 random steps,
+# Polyak 0.005 every update, one update per step, evaluation every 2500 steps); every one can be
+# overridden, and EXTRA passes more flags (e.g. EXTRA="--target-update-interval 8000 --tau 1").
+# Runs JOBS at a time, one torch thread each (~150-200 steps/s on CartPole here). An existing
+# run is refused (OVERWRITE=1 replaces it). SB3's venv holds torch (benches/sb3_venv.sh).
+#   bash benches/ref_discrete.sh                                  # CartPole, seeds 0-4
+#   ENV=MinAtar/Breakout-v1 STEPS=500000 HIDDEN=128 LR=3e-4 EVAL_EVERY=25000 LEARNING_STARTS=5000 \
+#     OUT=results/discrete-minatar bash benches/ref_discrete.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source benches/sb3_venv.sh
+"$VENV/bin/python" -c "import minatar" 2>/dev/null ||
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps minatar==1.0.15
+SEEDS=${SEEDS:-0 1 2 3 4}
+ENV=${ENV:-CartPole}
+LAMBDA=${LAMBDA:-0.05}
+STEPS=${STEPS:-50000}
+EVAL_EVERY=${EVAL_EVERY:-2500}
+EVAL_EPISODES=${EVAL_EPISODES:-10}
+LEARNING_STARTS=${LEARNING_STARTS:-1000}
+HIDDEN=${HIDDEN:-64,64}
+LR=${LR:-1e-4}
+BATCH=${BATCH:-256}
+JOBS=${JOBS:-2}
+OUT=${OUT:-results/discrete-cartpole}
+EXTRA=${EXTRA:-}
+flags=()
+[ "${OVERWRITE:-0}" = 1 ] && flags+=(--overwrite)
+for seed in $SEEDS; do
+  echo "$seed"
+done | xargs -P "$JOBS" -I{} "$VENV/bin/python" benches/ref_sac_discrete.py --env "$ENV" \
+  --lambda "$LAMBDA" --seed {} --total-steps "$STEPS" --eval-every "$EVAL_EVERY" \
+  --eval-episodes "$EVAL_EPISODES" --learning-starts "$LEARNING_STARTS" --hidden "$HIDDEN" \
+  --lr "$LR" --batch-size "$BATCH" --out "$OUT" "${flags[@]}" $EXTRA
