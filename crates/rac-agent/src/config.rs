@@ -28,6 +28,11 @@ pub struct RacConfig {
     /// The order of the two halves of an update (see [`UpdateOrder`]).
     #[serde(default)]
     pub update_order: UpdateOrder,
+    /// The discrete sparse head's logit decay `c` (see `crate::discrete::actor`): the policy
+    /// loss gets `c E_s[mean_a z_1(s, a)^2]`; 0 turns it off (the default, 0.01, was measured
+    /// on CartPole). Ignored by the softmax head and by continuous actions.
+    #[serde(default)]
+    pub logit_decay: f64,
 }
 
 /// The order of an update's two halves.
@@ -83,6 +88,7 @@ impl Default for RacConfig {
             target_update_interval: 1,
             density_extension: DensityExtension::Tangent,
             update_order: UpdateOrder::SideBySide,
+            logit_decay: 0.01,
         }
     }
 }

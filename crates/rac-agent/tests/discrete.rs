@@ -210,3 +210,80 @@ fn the_discrete_learner_on_minatar_sized_grids_uses_the_cnn_and_fits_a_target() 
         last.q_mean
     );
 }
+
+/// The sparse head's logit decay: the policy loss is the paper's plus `c E_s[mean_a z_1^2]`
+/// (checked on the first update's reported loss, to f32 rounding), it pulls the softmax logits
+/// in (their mean square after 100 updates is smaller than without it), and the softmax head
+/// of shannon ignores it (bit for bit the same update).
+#[test]
+fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
+    let dev = Device::flex().autodiff();
+    let b = 32;
+    let batch = DiscreteBatch {
+        obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-2.0, 2.0), &dev),
+        action: Tensor::from_ints(
+            (0..b as i64).map(|i| i % 3).collect::<Vec<_>>().as_slice(),
+            &dev,
+        ),
+        reward: Tensor::from_floats(
+            (0..b)
+                .map(|i| (i % 5) as f32)
+                .collect::<Vec<_>>()
+                .as_slice(),
+            &dev,
+        ),
+        next_obs: Tensor::random([b, 4], burn::tensor::Distribution::Uniform(-2.0, 2.0), &dev),
+        terminated: Tensor::zeros([b], &dev),
+    };
+    let build = |spec: &str, c: f64| {
+        dev.seed(5);
+        let config = RacConfig {
+            hidden: vec![16],
+            lr: 1e-2,
+            logit_decay: c,
+            ..RacConfig::default()
+        };
+        DiscreteRac::new(&[4], 3, parse_spec(spec).unwrap(), 0.1, config, &dev)
+    };
+    let square = |rac: &DiscreteRac| {
+        let (_, sq) = rac.actor.probs_and_logit_square(batch.obs.clone());
+        values(sq.expect("the sparse head reports its logits").inner())[0]
+    };
+    let c = 0.5;
+    let (mut plain, mut decayed) = (build("tsallis", 0.0), build("tsallis", c));
+    let before = square(&decayed);
+    let (l0, l1) = (
+        plain.update(&batch).unwrap().actor_loss,
+        decayed.update(&batch).unwrap().actor_loss,
+    );
+    assert!(
+        (l1 - l0 - c * before).abs() < 1e-5 * (1.0 + l0.abs()),
+        "loss {l1} - {l0} != c * {before} (tol 1e-5 relative)"
+    );
+    for _ in 0..100 {
+        plain.update(&batch).unwrap();
+        decayed.update(&batch).unwrap();
+    }
+    let (free, pulled) = (square(&plain), square(&decayed));
+    assert!(
+        pulled < free,
+        "mean z_1^2 {pulled} with the decay, {free} without"
+    );
+
+    let probe = |rac: &DiscreteRac| values(rac.actor.probs(batch.obs.clone()).inner());
+    let (mut a, mut b) = (build("shannon", 0.0), build("shannon", c));
+    assert!(a
+        .actor
+        .probs_and_logit_square(batch.obs.clone())
+        .1
+        .is_none());
+    for _ in 0..5 {
+        a.update(&batch).unwrap();
+        b.update(&batch).unwrap();
+    }
+    assert_eq!(
+        probe(&a),
+        probe(&b),
+        "shannon's softmax head has no logit decay"
+    );
+}

@@ -1,5 +1,15 @@
 //! The discrete policy head (Appendix H.2): a softmax for regularizers that cannot be sparse,
 //! the paper's `softmax(z_1) * relu(z_2)` otherwise, which can put exact zeros on actions.
+//!
+//! The logit decay (`RacConfig::logit_decay`, `c`): the sparse head is redundant, since the gate
+//! alone can express every policy (with `z_1 = 0` the softmax is uniform and `pi ~ relu(z_2)`),
+//! so the policy loss can get `c E_s[mean_a z_1(s, a)^2]` without changing which policies are
+//! reachable: it only picks, among the parameterizations of a policy, one whose zeros come from
+//! the gate (exact, with a leaky backward) rather than from a saturated softmax. Without it, a
+//! regularizer whose gradient vanishes at a deterministic policy (tsallis, cos; shannon's
+//! `-ln pi` does not) lets Adam push the softmax logits apart without bound, the policy becomes
+//! deterministic with `pi(a) ~ 1e-9` on the other actions, its gradient falls below Adam's eps
+//! and it cannot come back (measured on CartPole: docs/results.md, "The discrete agent").
 
 use crate::encoder::Network;
 use burn::module::Module;
@@ -61,13 +71,27 @@ impl DiscreteActor {
 
     /// `pi(.|s)`, `[batch, |A|]`, rows summing to 1.
     pub fn probs(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.probs_and_logit_square(obs).0
+    }
+
+    /// `pi(.|s)` and, for the sparse head, the mean square of the softmax branch's logits
+    /// `E_s[mean_a z_1(s, a)^2]` (`[1]`), which the logit decay penalizes (see the module doc).
+    pub fn probs_and_logit_square(&self, obs: Tensor<2>) -> (Tensor<2>, Option<Tensor<1>>) {
         let out = self.net.forward(obs);
         if !self.sparse {
-            return softmax(out, 1);
+            return (softmax(out, 1), None);
         }
         let n = self.n_actions;
-        let soft = softmax(out.clone().narrow(1, 0, n), 1);
-        let gate = relu_leaky_backward(out.narrow(1, n, n).add_scalar(RELU_BRANCH_BIAS));
+        let logits = out.clone().narrow(1, 0, n);
+        let square = logits.clone().square().mean();
+        (self.gated(logits, out.narrow(1, n, n)), Some(square))
+    }
+
+    /// `softmax(z_1) * relu(z_2 + 1)`, rescaled to sum 1; the softmax where every gate is 0.
+    fn gated(&self, logits: Tensor<2>, gate: Tensor<2>) -> Tensor<2> {
+        let n = self.n_actions;
+        let soft = softmax(logits, 1);
+        let gate = relu_leaky_backward(gate.add_scalar(RELU_BRANCH_BIAS));
         let gated = soft.clone() * gate; // [batch, n]
         let mass = gated.clone().sum_dim(1); // [batch, 1]
         let empty = mass.clone().lower_elem(ALL_ZERO); // [batch, 1]

@@ -68,7 +68,7 @@ impl DiscreteRac {
     /// hold the policy's sparsity on the batch.
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
         let (gamma, lambda) = (self.config.gamma, self.temperature.value());
-        let diagnose = self.diagnose;
+        let (diagnose, logit_decay) = (self.diagnose, self.config.logit_decay);
         let reg = self.reg.clone();
         let reg = reg.as_ref();
         // The critic half (Appendix H.2: the target's expectation over a' is exact).
@@ -94,7 +94,7 @@ impl DiscreteRac {
             };
         // The actor half (Appendix H.2: exact over actions, with f(x) = x phi(x)).
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
-            let probs = actor.probs(batch.obs.clone());
+            let (probs, logit_square) = actor.probs_and_logit_square(batch.obs.clone());
             // The fraction of actions switched off (pi = 0) on the batch.
             let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
             let q_min = critic.valid().min_q(batch.obs.clone().inner());
@@ -107,7 +107,11 @@ impl DiscreteRac {
             );
             let diag = diagnose.then(|| policy_diagnostics(probs.clone().inner(), q_min.clone()));
             // J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i] and its gradients.
-            let loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
+            let mut loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
+            // + c E_s[mean_a z_1^2], the sparse head's logit decay (crate::discrete::actor).
+            if let Some(square) = logit_square.filter(|_| logit_decay > 0.0) {
+                loss_pi = loss_pi + square.mul_scalar(logit_decay);
+            }
             ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity), diag)
         };
         // Both halves in the configured order, then the steps (crate::rac).

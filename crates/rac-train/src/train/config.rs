@@ -19,6 +19,7 @@ impl RunConfig {
             target_update_interval: self.target_update_interval,
             density_extension: self.density_extension,
             update_order: self.update_order,
+            logit_decay: self.logit_decay,
         }
     }
 
@@ -48,6 +49,10 @@ impl RunConfig {
         if !text.contains("\"density_extension\"") {
             // Written before the continuous face was extended: the run used the raw face.
             c.density_extension = rac_core::DensityExtension::Raw;
+        }
+        if !text.contains("\"logit_decay\"") {
+            // Written before the sparse head's logit decay existed: the run had none.
+            c.logit_decay = 0.0;
         }
         c.run_dir = Some(run_dir.to_path_buf());
         Ok(c)
@@ -122,5 +127,19 @@ mod tests {
         std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
         let old = RunConfig::from_run_dir(&dir).unwrap();
         assert_eq!(old.density_extension, rac_core::DensityExtension::Raw);
+    }
+
+    #[test]
+    fn a_saved_config_without_logit_decay_reads_as_none() {
+        let dir = crate::scratch::Scratch::new("config_logit_decay");
+        let mut saved = serde_json::to_value(RunConfig {
+            env: "CartPole".into(),
+            ..RunConfig::default()
+        })
+        .unwrap();
+        assert_eq!(saved["logit_decay"], 0.01, "new runs record it");
+        saved.as_object_mut().unwrap().remove("logit_decay");
+        std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
+        assert_eq!(RunConfig::from_run_dir(&dir).unwrap().logit_decay, 0.0);
     }
 }

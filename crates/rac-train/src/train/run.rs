@@ -65,6 +65,12 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
             opts.lambda_target
         );
     }
+    if !(opts.logit_decay >= 0.0 && opts.logit_decay.is_finite()) {
+        bail!(
+            "logit_decay must be a finite number >= 0 (got {}; the default is 0.01, 0 turns it off)",
+            opts.logit_decay
+        );
+    }
     if !(opts.target_kappa > 0.0 && opts.target_kappa.is_finite()) {
         bail!(
             "target_kappa must be a finite number > 0 (got {})",

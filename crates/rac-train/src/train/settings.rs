@@ -184,6 +184,11 @@ settings! {
     /// Update the target critics (with tau) every N gradient steps (the paper's Atari runs:
     /// tau = 1 every 10000).
     target_update_interval: u64 = 1, "1", fixed;
+    /// Discrete sparse head only: the weight c of `c E_s[mean_a z_1(s, a)^2]`, a decay of the
+    /// softmax branch's logits added to the policy loss, so that a saturated softmax cannot
+    /// freeze the policy (0 turns it off; see `rac_agent::discrete::actor`). A saved
+    /// config.json without this key was written before it existed and reads as 0.
+    logit_decay: f64 = 0.01, "0.01", fixed;
     /// Env steps between rounds of updates (SB3's train_freq; the paper's Atari runs: 4).
     train_freq: usize = 1, "1", fixed;
     /// Gradient steps per round.
