@@ -81,7 +81,8 @@ struct SquaredGradients<'a> {
 impl ModuleVisitor for SquaredGradients<'_> {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         if let Some(g) = self.grads.get::<D>(param.id) {
-            self.sum += crate::update::scalar(g.inner().square().sum().reshape([1]));
+            let square = g.inner().square().sum().into_data().convert::<f64>();
+            self.sum += square.as_slice::<f64>().map_or(f64::NAN, |v| v[0]);
         }
     }
 }

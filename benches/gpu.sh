@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# One script for a GPU machine (one NVIDIA GPU, ~16 cores), sized to finish in ~8 minutes:
+# builds rac-train, measures, prints one Markdown table and writes it to $TABLE (default
+# $OUT/gpu.md where $OUT is set, else target/gpu.md). Rows, each the wall time of whole
+# rac-train processes (so they include what a user waits for: start, env steps, evaluation):
+#  1. the update at Hopper sizes (256-256, twin critics), batch 256, 1024 and 4096, on flex,
+#     cuda and wgpu: ms per update = (wall of 200 random + U learning steps - wall of the same
+#     steps all random) / U;
+#  2. a population of K = 1, 8, 64 (and 256 with POP256=1) Hopper members on cuda, envs on the
+#     host's cores: member-steps per second;
+#  3. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second;
+#  4. Breakout-dqn (`--features atari`, configs/atari-breakout.toml: the Nature CNN, batch 32
+#     every 4 steps) for 5000 learning steps on cuda and on flex: steps per second.
+# Without an NVIDIA GPU (no working `nvidia-smi -L`) the cuda and wgpu rows are skipped with a
+# message and the build leaves those features out (the cuda build alone takes ~17 min on 2
+# cores); the flex rows still run, so the script is tested end to end on a CPU machine.
+# QUICK=1 shrinks every row (for that test); every row has its own time limit (ROW_LIMIT s).
+#   bash benches/gpu.sh                 # on the GPU machine
+#   QUICK=1 bash benches/gpu.sh         # the CPU path, here
+set -uo pipefail
+cd "$(dirname "$0")/.."
+QUICK=${QUICK:-0}
+ROW_LIMIT=${ROW_LIMIT:-120}
+if [ -n "${OUT:-}" ]; then TABLE=${TABLE:-$OUT/gpu.md}; else TABLE=${TABLE:-target/gpu.md}; fi
+mkdir -p "$(dirname "$TABLE")"
+
+gpu=""
+if command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi -L >/dev/null 2>&1; then
+  gpu=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)
+fi
+features=atari
+[ -n "$gpu" ] && features=atari,cuda,wgpu
+echo "gpu.sh: building rac-train --features $features ($(nproc) cores)" >&2
+[ -x .mujoco/lib/libmujoco.so ] || [ -e .mujoco/lib/libmujoco.so ] || bash scripts/setup.sh >&2
+cargo build -p rac-train --features "$features" --quiet || { echo "gpu.sh: the build failed" >&2; exit 1; }
+BIN=target/debug/rac-train
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+
+if [ "$QUICK" = 1 ]; then U=60; POP_STEPS=300; HOP_STEPS=600; HOP_WARM=200; DQN_STEPS=100
+else U=300; POP_STEPS=1500; HOP_STEPS=20000; HOP_WARM=5000; DQN_STEPS=5000; fi
+WARM=200
+QUIET=(--eval-every 100000000 --eval-episodes 1 --checkpoint-every 100000000 --save-buffer never)
+rows=()
+row() { rows+=("$1"); echo "$1" >&2; }
+now() { date +%s.%N; }
+
+# The wall time of `rac-train ARGS...` (within ROW_LIMIT), or "" if it failed.
+wall() {
+  local t0 t1 log="$dir/run$RANDOM.log"
+  t0=$(now)
+  if ! timeout "$ROW_LIMIT" "$BIN" "$@" --run-dir "$dir/r$RANDOM" > "$log" 2>&1; then
+    echo "gpu.sh: failed or over ${ROW_LIMIT}s: rac-train $* ($(tail -1 "$log"))" >&2
+    return 0
+  fi
+  t1=$(now)
+  python3 -c "print($t1 - $t0)"
+}
+
+# True if device $1 can be measured here.
+usable() {
+  case $1 in
+    flex) return 0 ;;
+    *) [ -n "$gpu" ] || { echo "gpu.sh: no NVIDIA GPU: skipping the $1 rows" >&2; return 1; } ;;
+  esac
+}
+
+# 1. ms per update at Hopper sizes.
+for device in flex cuda wgpu; do
+  usable "$device" || { row "| update, Hopper, $device | skipped: no GPU | |"; continue; }
+  for batch in 256 1024 4096; do
+    common=(--env Hopper --reg shannon --lambda 0.1 --device "$device" --batch-size "$batch"
+      --total-steps $((WARM + U)) "${QUIET[@]}")
+    learn=$(wall "${common[@]}" --learning-starts "$WARM")
+    random=$(wall "${common[@]}" --learning-starts $((WARM + U)))
+    if [ -n "$learn" ] && [ -n "$random" ]; then
+      ms=$(python3 -c "print(f'{1000 * ($learn - $random) / $U:.2f}')")
+      row "| update, Hopper, $device, batch $batch | $ms ms per update | $U updates |"
+    else
+      row "| update, Hopper, $device, batch $batch | failed | see the log above |"
+    fi
+  done
+done
+
+# 2. Populations on cuda.
+ks="1 8 64"
+[ "${POP256:-0}" = 1 ] && ks="$ks 256"
+if usable cuda; then
+  for k in $ks; do
+    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device cuda --seeds "0..$k" --jobs "$k" \
+      --total-steps "$POP_STEPS" --learning-starts "$WARM" "${QUIET[@]}")
+    if [ -n "$t" ]; then
+      row "| population, Hopper, cuda, K = $k | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
+    else
+      row "| population, Hopper, cuda, K = $k | failed | |"
+    fi
+  done
+else
+  row "| population, Hopper, cuda | skipped: no GPU | |"
+fi
+
+# 3. A Hopper run on cuda (on flex without a GPU, so that the row is tested).
+hop_device=flex
+usable cuda && hop_device=cuda
+t=$(wall --env Hopper --reg shannon --lambda 0.1 --device "$hop_device" \
+  --total-steps $((HOP_WARM + HOP_STEPS)) --learning-starts "$HOP_WARM" "${QUIET[@]}")
+if [ -n "$t" ]; then
+  row "| Hopper-v5 training, $hop_device | $(python3 -c "print(f'{($HOP_WARM + $HOP_STEPS) / $t:.0f}')") steps/s | $HOP_STEPS learning steps after $HOP_WARM random |"
+else
+  row "| Hopper-v5 training, $hop_device | failed | |"
+fi
+
+# 4. Breakout-dqn on cuda and on flex.
+for device in cuda flex; do
+  usable "$device" || { row "| Breakout-dqn, $device | skipped: no GPU | |"; continue; }
+  t=$(wall --config configs/atari-breakout.toml --device "$device" --learning-starts 1000 \
+    --total-steps $((1000 + DQN_STEPS)) "${QUIET[@]}")
+  if [ -n "$t" ]; then
+    row "| Breakout-dqn training, $device | $(python3 -c "print(f'{(1000 + $DQN_STEPS) / $t:.0f}')") steps/s | $DQN_STEPS learning steps after 1000 random |"
+  else
+    row "| Breakout-dqn training, $device | failed | |"
+  fi
+done
+
+{
+  echo "GPU: ${gpu:-none}; $(nproc) cores; $(date -u +%Y-%m-%d); QUICK=$QUICK"
+  echo
+  echo "| what | measured | how |"
+  echo "|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+} | tee "$TABLE"
