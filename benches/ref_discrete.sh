@@ -3,14 +3,16 @@
 # style) on rac's settings, one rac run directory per seed, so that
 #   rac-train plot OUT --baseline ref-sac-discrete
 # puts rac's discrete runs beside it (docs/results.md, "The discrete agent").
-# Settings default to configs/cartpole.toml's (64-64, Adam 1e-4, batch 256, 1000 random steps,
+# Settings default to configs/cartpole.toml's (64-64, Adam 1e-3, batch 256, 1000 random steps,
 # Polyak 0.005 every update, one update per step, evaluation every 2500 steps); every one can be
 # overridden, and EXTRA passes more flags (e.g. EXTRA="--target-update-interval 8000 --tau 1").
 # Runs JOBS at a time, one torch thread each (~150-200 steps/s on CartPole here). An existing
 # run is refused (OVERWRITE=1 replaces it). SB3's venv holds torch (benches/sb3_venv.sh).
 #   bash benches/ref_discrete.sh                                  # CartPole, seeds 0-4
-#   ENV=MinAtar/Breakout-v1 STEPS=500000 HIDDEN=128 LR=3e-4 EVAL_EVERY=25000 LEARNING_STARTS=5000 \
-#     OUT=results/discrete-minatar bash benches/ref_discrete.sh
+#   ENV=MinAtar/Breakout LAMBDA=0.01 STEPS=500000 HIDDEN=128 LR=1e-4 BATCH=32 LEARNING_STARTS=5000 \
+#     EVAL_EVERY=10000 EXTRA="--train-freq 4 --tau 1 --target-update-interval 2500 --adam-eps 1.5e-3 \
+#     --buffer-size 100000" OUT=results/discrete-minatar bash benches/ref_discrete.sh
+#     (configs/minatar-breakout.toml's settings: the paper's Atari ones at MinAtar's sizes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source benches/sb3_venv.sh
@@ -24,7 +26,7 @@ EVAL_EVERY=${EVAL_EVERY:-2500}
 EVAL_EPISODES=${EVAL_EPISODES:-10}
 LEARNING_STARTS=${LEARNING_STARTS:-1000}
 HIDDEN=${HIDDEN:-64,64}
-LR=${LR:-1e-4}
+LR=${LR:-1e-3}
 BATCH=${BATCH:-256}
 JOBS=${JOBS:-2}
 OUT=${OUT:-results/discrete-cartpole}

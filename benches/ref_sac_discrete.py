@@ -25,7 +25,8 @@ the seeds). Every setting is a flag named as rac's (crates/rac-train/src/train/c
   step, eval_episodes greedy (argmax) episodes on a separate env, episode k reset with seed
   seed + 1000000 + k, at most 27000 steps; eval.csv gets mean and population std.
 
-Envs: `CartPole` (Gymnasium's CartPole-v1) and `MinAtar/<Game>-v1` (the `minatar` package's
+Envs: `CartPole` (Gymnasium's CartPole-v1) and `MinAtar/<Game>` or `MinAtar/<Game>-v1` (rac's
+names, recorded as given so that `plot` groups them with rac's runs; the `minatar` package's
 Environment with its defaults: sticky actions 0.1, difficulty ramping, the minimal action set;
 no time limit, so a transition is terminal only where the game ends). The random streams are
 PyTorch's and NumPy's, so seeds pair with rac's by number only.
@@ -109,11 +110,12 @@ class MinAtarEnv:
 def make_env(name):
     """`CartPole` or `MinAtar/<Game>-v1` (rac's names), or a Gymnasium id."""
     if name.startswith("MinAtar/"):
-        game = name.split("/", 1)[1].rsplit("-v", 1)[0]
+        game, _, version = name.split("/", 1)[1].partition("-v")
         key = "".join("_" + c.lower() if c.isupper() else c for c in game).lstrip("_")
-        if key not in MINATAR_GAMES or not name.endswith("-v1"):
-            sys.exit(f"ref_sac_discrete: unknown MinAtar env '{name}': use MinAtar/<Game>-v1 with "
-                     f"Game one of Breakout, Seaquest, Asterix, SpaceInvaders, Freeway")
+        if key not in MINATAR_GAMES or version not in ("", "1"):
+            sys.exit(f"ref_sac_discrete: unknown MinAtar env '{name}': use MinAtar/<Game> (rac's "
+                     f"name, the minimal action set) or MinAtar/<Game>-v1, Game one of Breakout, "
+                     f"Seaquest, Asterix, SpaceInvaders, Freeway")
         return MinAtarEnv(key)
     return GymEnv({"cartpole": "CartPole-v1"}.get(name.lower(), name))
 
@@ -306,7 +308,8 @@ def main():
     rng = np.random.default_rng(a.seed)
     env, eval_env = make_env(a.env), make_env(a.env)
     lam_name = "auto" if a.lam == "auto" else toml_float(a.lam)
-    run_dir = os.path.join(a.out, a.env.replace("/", "-"), f"{REG}-l{lam_name}-s{a.seed}")
+    # rac's sweeps name the env folder with '/' replaced by '_' (MinAtar_Breakout).
+    run_dir = os.path.join(a.out, a.env.replace("/", "_"), f"{REG}-l{lam_name}-s{a.seed}")
     prepare_run_dir(run_dir, a.overwrite, REG, RUN_FILES, "ref_sac_discrete")
     log_file = open(os.path.join(run_dir, "train.log"), "w")
 
