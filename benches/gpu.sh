@@ -8,9 +8,10 @@
 #     steps all random) / U;
 #  2. a population of K = 1, 8, 64 (and 256 with POP256=1) Hopper members on cuda, envs on the
 #     host's cores: member-steps per second;
-#  3. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second;
+#  3. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second of the
+#     learning phase (the wall of the random steps alone subtracted);
 #  4. Breakout-dqn (`--features atari`, configs/atari-breakout.toml: the Nature CNN, batch 32
-#     every 4 steps) for 5000 learning steps on cuda and on flex: steps per second.
+#     every 4 steps) for 5000 learning steps on cuda and on flex: likewise.
 # Without an NVIDIA GPU (no working `nvidia-smi -L`) the cuda and wgpu rows are skipped with a
 # message and the build leaves those features out (the cuda build alone takes ~17 min on 2
 # cores); the flex rows still run, so the script is tested end to end on a CPU machine.
@@ -55,6 +56,18 @@ wall() {
   fi
   t1=$(now)
   python3 -c "print($t1 - $t0)"
+}
+
+# Steps per second of the learning phase of `rac-train ARGS... --total-steps W+N
+# --learning-starts W`: N / (its wall - the wall of the same run's W random steps alone), so
+# that start-up and the random steps do not count; "" if a run failed.
+learning_sps() {
+  local w=$1 n=$2 full random
+  shift 2
+  full=$(wall "$@" --total-steps $((w + n)) --learning-starts "$w")
+  random=$(wall "$@" --total-steps "$w" --learning-starts "$w")
+  [ -n "$full" ] && [ -n "$random" ] && python3 -c "print(f'{$n / ($full - $random):.0f}')"
+  return 0
 }
 
 # True if device $1 can be measured here.
@@ -102,24 +115,16 @@ fi
 # 3. A Hopper run on cuda (on flex without a GPU, so that the row is tested).
 hop_device=flex
 usable cuda && hop_device=cuda
-t=$(wall --env Hopper --reg shannon --lambda 0.1 --device "$hop_device" \
-  --total-steps $((HOP_WARM + HOP_STEPS)) --learning-starts "$HOP_WARM" "${QUIET[@]}")
-if [ -n "$t" ]; then
-  row "| Hopper-v5 training, $hop_device | $(python3 -c "print(f'{($HOP_WARM + $HOP_STEPS) / $t:.0f}')") steps/s | $HOP_STEPS learning steps after $HOP_WARM random |"
-else
-  row "| Hopper-v5 training, $hop_device | failed | |"
-fi
+sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 0.1 \
+  --device "$hop_device" "${QUIET[@]}")
+row "| Hopper-v5 training, $hop_device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
 
 # 4. Breakout-dqn on cuda and on flex.
 for device in cuda flex; do
   usable "$device" || { row "| Breakout-dqn, $device | skipped: no GPU | |"; continue; }
-  t=$(wall --config configs/atari-breakout.toml --device "$device" --learning-starts 1000 \
-    --total-steps $((1000 + DQN_STEPS)) "${QUIET[@]}")
-  if [ -n "$t" ]; then
-    row "| Breakout-dqn training, $device | $(python3 -c "print(f'{(1000 + $DQN_STEPS) / $t:.0f}')") steps/s | $DQN_STEPS learning steps after 1000 random |"
-  else
-    row "| Breakout-dqn training, $device | failed | |"
-  fi
+  sps=$(learning_sps 1000 "$DQN_STEPS" --config configs/atari-breakout.toml --device "$device" \
+    "${QUIET[@]}")
+  row "| Breakout-dqn training, $device | ${sps:-failed} steps/s | the $DQN_STEPS learning steps after 1000 random |"
 done
 
 {
