@@ -246,6 +246,18 @@ class Learner:
         return int(rng.choice(self.n, p=p / p.sum()))
 
 
+def collect(env, learner, buffer, obs, t, a, rng):
+    """Env step t of the loop: a uniform-random action for the first `a.learning_starts` steps,
+    then a sample of the policy; the transition stored. Returns what the env returned."""
+    if t <= a.learning_starts:
+        action = int(rng.integers(env.n_actions))
+    else:
+        action = learner.act(obs, rng, greedy=False)
+    next_obs, reward, terminated, truncated = env.step(action)
+    buffer.push(obs, action, reward, next_obs, terminated)
+    return next_obs, reward, terminated, truncated
+
+
 def evaluate(learner, env, episodes, seed, rng):
     returns = []
     for k in range(episodes):
@@ -352,12 +364,7 @@ def main():
     obs = env.reset(seed=a.seed)
     ep_ret, ep_len = 0.0, 0
     for t in range(1, a.total_steps + 1):
-        if t <= a.learning_starts:
-            action = int(rng.integers(env.n_actions))
-        else:
-            action = learner.act(obs, rng, greedy=False)
-        next_obs, reward, terminated, truncated = env.step(action)
-        buffer.push(obs, action, reward, next_obs, terminated)
+        next_obs, reward, terminated, truncated = collect(env, learner, buffer, obs, t, a, rng)
         ep_ret, ep_len = ep_ret + reward, ep_len + 1
         if terminated or truncated:
             scalar("rollout/ep_return", t, ep_ret)

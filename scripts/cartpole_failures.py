@@ -33,12 +33,7 @@ def main():
     buffer = R.Replay(a.total_steps, env.obs_shape, rng)
     obs = env.reset(seed=own.seed)
     for t in range(1, a.total_steps + 1):
-        if t <= a.learning_starts:
-            action = int(rng.integers(env.n_actions))
-        else:
-            action = learner.act(obs, rng, greedy=False)
-        next_obs, reward, terminated, truncated = env.step(action)
-        buffer.push(obs, action, reward, next_obs, terminated)
+        next_obs, _, terminated, truncated = R.collect(env, learner, buffer, obs, t, a, rng)
         obs = env.reset() if (terminated or truncated) else next_obs
         if t > a.learning_starts:
             learner.update(buffer.sample(a.batch_size))
