@@ -246,8 +246,9 @@ fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
         DiscreteRac::new(&[4], 3, parse_spec(spec).unwrap(), 0.1, config, &dev)
     };
     let square = |rac: &DiscreteRac| {
-        let (_, sq) = rac.actor.probs_and_logit_square(batch.obs.clone());
-        values(sq.expect("the sparse head reports its logits").inner())[0]
+        let (_, z_1) = rac.actor.probs_and_logits(batch.obs.clone());
+        let z_1 = values(z_1.expect("the sparse head reports its logits").inner());
+        z_1.iter().map(|z| z * z).sum::<f64>() / z_1.len() as f64
     };
     let c = 0.5;
     let (mut plain, mut decayed) = (build("tsallis", 0.0), build("tsallis", c));
@@ -272,11 +273,7 @@ fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
 
     let probe = |rac: &DiscreteRac| values(rac.actor.probs(batch.obs.clone()).inner());
     let (mut a, mut b) = (build("shannon", 0.0), build("shannon", c));
-    assert!(a
-        .actor
-        .probs_and_logit_square(batch.obs.clone())
-        .1
-        .is_none());
+    assert!(a.actor.probs_and_logits(batch.obs.clone()).1.is_none());
     for _ in 0..5 {
         a.update(&batch).unwrap();
         b.update(&batch).unwrap();

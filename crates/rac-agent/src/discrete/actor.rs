@@ -71,20 +71,22 @@ impl DiscreteActor {
 
     /// `pi(.|s)`, `[batch, |A|]`, rows summing to 1.
     pub fn probs(&self, obs: Tensor<2>) -> Tensor<2> {
-        self.probs_and_logit_square(obs).0
+        self.probs_and_logits(obs).0
     }
 
-    /// `pi(.|s)` and, for the sparse head, the mean square of the softmax branch's logits
-    /// `E_s[mean_a z_1(s, a)^2]` (`[1]`), which the logit decay penalizes (see the module doc).
-    pub fn probs_and_logit_square(&self, obs: Tensor<2>) -> (Tensor<2>, Option<Tensor<1>>) {
+    /// `pi(.|s)` and, for the sparse head, the softmax branch's logits `z_1` (`[batch, |A|]`),
+    /// which the logit decay penalizes (see the module doc).
+    pub fn probs_and_logits(&self, obs: Tensor<2>) -> (Tensor<2>, Option<Tensor<2>>) {
         let out = self.net.forward(obs);
         if !self.sparse {
             return (softmax(out, 1), None);
         }
         let n = self.n_actions;
         let logits = out.clone().narrow(1, 0, n);
-        let square = logits.clone().square().mean();
-        (self.gated(logits, out.narrow(1, n, n)), Some(square))
+        (
+            self.gated(logits.clone(), out.narrow(1, n, n)),
+            Some(logits),
+        )
     }
 
     /// `softmax(z_1) * relu(z_2 + 1)`, rescaled to sum 1; the softmax where every gate is 0.

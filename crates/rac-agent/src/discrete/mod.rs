@@ -94,7 +94,7 @@ impl DiscreteRac {
             };
         // The actor half (Appendix H.2: exact over actions, with f(x) = x phi(x)).
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
-            let (probs, logit_square) = actor.probs_and_logit_square(batch.obs.clone());
+            let (probs, logits) = actor.probs_and_logits(batch.obs.clone());
             // The fraction of actions switched off (pi = 0) on the batch.
             let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
             let q_min = critic.valid().min_q(batch.obs.clone().inner());
@@ -109,8 +109,8 @@ impl DiscreteRac {
             // J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i] and its gradients.
             let mut loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
             // + c E_s[mean_a z_1^2], the sparse head's logit decay (crate::discrete::actor).
-            if let Some(square) = logit_square.filter(|_| logit_decay > 0.0) {
-                loss_pi = loss_pi + square.mul_scalar(logit_decay);
+            if let Some(z_1) = logits.filter(|_| logit_decay > 0.0) {
+                loss_pi = loss_pi + z_1.square().mean().mul_scalar(logit_decay);
             }
             ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity), diag)
         };

@@ -57,7 +57,7 @@ pub fn evaluate(
         for _ in 0..EVAL_MAX_STEPS {
             let act = learner.act(&obs, Mode::Greedy, dev, rng)?;
             let step = env.step(&env_action(act.clone()))?;
-            segment.push(&obs, &act, step.reward);
+            segment.push(&obs, &act, step.reward, learner, dev);
             ret += step.reward;
             if super::stop::stop_requested() {
                 break;

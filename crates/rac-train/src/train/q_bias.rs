@@ -19,8 +19,9 @@
 use burn::tensor::Device;
 use rac_agent::agent::{Act, Agent};
 
-/// Rows per forward pass of the critics.
-const CHUNK: usize = 4096;
+/// Rows per forward pass of the critics: a segment holds at most this many observations at a
+/// time (256 Atari frames stacks are ~29 MB; a whole 27000-step episode would be ~3 GB).
+const CHUNK: usize = 256;
 
 /// The weight of the missing tail past a cut below which a state's `G_t` counts.
 const TAIL: f64 = 0.01;
@@ -68,23 +69,39 @@ pub fn counted_states(len: usize, terminated: bool, gamma: f64) -> usize {
     len.saturating_sub(horizon)
 }
 
-/// One segment as the evaluation plays it: observations and actions as the critics take them.
+/// One segment as the evaluation plays it: the critics' `Q(s_t, a_t)` of its steps so far and
+/// their rewards. Observations wait in a buffer of at most [`CHUNK`] rows, which goes through
+/// the critics when full, so memory stays bounded however long the episode.
 #[derive(Debug, Default)]
 pub struct Segment {
     obs: Vec<f32>,
     actions: Vec<f32>,
+    q: Vec<f64>,
     rewards: Vec<f64>,
 }
 
 impl Segment {
     /// Records one step: the observation it acted on, the action and the reward.
-    pub fn push(&mut self, obs: &[f64], act: &Act, reward: f64) {
+    pub fn push(&mut self, obs: &[f64], act: &Act, reward: f64, learner: &dyn Agent, dev: &Device) {
         self.obs.extend(obs.iter().map(|&x| x as f32));
         match act {
             Act::Continuous(a) => self.actions.extend(a.iter().map(|&x| x as f32)),
             Act::Discrete(i) => self.actions.push(*i as f32),
         }
         self.rewards.push(reward);
+        if self.rewards.len() - self.q.len() == CHUNK {
+            self.flush(learner, dev);
+        }
+    }
+
+    /// The waiting rows through the critics.
+    fn flush(&mut self, learner: &dyn Agent, dev: &Device) {
+        if self.rewards.len() > self.q.len() {
+            self.q
+                .extend(learner.q_values(&self.obs, &self.actions, dev));
+            self.obs.clear();
+            self.actions.clear();
+        }
     }
 }
 
@@ -106,20 +123,11 @@ impl QBiasSums {
         learner: &dyn Agent,
         dev: &Device,
     ) {
-        let len = seg.rewards.len();
-        let counted = counted_states(len, terminated, gamma);
+        seg.flush(learner, dev);
+        let counted = counted_states(seg.rewards.len(), terminated, gamma);
         if counted > 0 {
             let g = discounted_returns(&seg.rewards, gamma);
-            let (obs_dim, act_dim) = (seg.obs.len() / len, seg.actions.len() / len);
-            for start in (0..counted).step_by(CHUNK) {
-                let end = (start + CHUNK).min(counted);
-                let q = learner.q_values(
-                    &seg.obs[start * obs_dim..end * obs_dim],
-                    &seg.actions[start * act_dim..end * act_dim],
-                    dev,
-                );
-                self.q += q.iter().sum::<f64>();
-            }
+            self.q += seg.q[..counted].iter().sum::<f64>();
             self.g += g[..counted].iter().sum::<f64>();
             self.states += counted;
         }
@@ -164,7 +172,13 @@ mod tests {
         let segment = |len: usize| {
             let mut seg = Segment::default();
             for t in 0..len {
-                seg.push(&obs(t), &Act::Discrete(t % 3), 1.0 + t as f64);
+                seg.push(
+                    &obs(t),
+                    &Act::Discrete(t % 3),
+                    1.0 + t as f64,
+                    learner.as_ref(),
+                    &dev,
+                );
             }
             seg
         };
@@ -194,6 +208,21 @@ mod tests {
         );
         assert!((bias.bias() - (want_q - want_g)).abs() < 1e-9);
         assert_eq!(QBiasSums::default().finish(), None);
+
+        // A terminated segment longer than a chunk (3 flushes of 256 rows and a rest): the
+        // same means as every state through the critics one by one.
+        let n = 3 * CHUNK + 17;
+        let mut long = QBiasSums::default();
+        long.add(&mut segment(n), true, 0.99, learner.as_ref(), &dev);
+        let g = discounted_returns(&(0..n).map(|t| 1.0 + t as f64).collect::<Vec<_>>(), 0.99);
+        let bias = long.finish().unwrap();
+        let want_q = (0..n).map(q).sum::<f64>() / n as f64;
+        assert_eq!(bias.states, n);
+        assert!(
+            (bias.q_estimate - want_q).abs() < 1e-9,
+            "{bias:?} vs Q {want_q}"
+        );
+        assert!((bias.mc_return - g.iter().sum::<f64>() / n as f64).abs() < 1e-9);
     }
 
     #[test]
