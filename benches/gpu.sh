@@ -4,8 +4,8 @@
 # $OUT/gpu.md where $OUT is set, else target/gpu.md). Rows, each the wall time of whole
 # rac-train processes (so they include what a user waits for: start, env steps, evaluation):
 #  1. the update at Hopper sizes (256-256, twin critics), batch 256, 1024 and 4096, on flex,
-#     cuda and wgpu: ms per update = (wall of 200 random + U learning steps - wall of the same
-#     steps all random) / U;
+#     cuda and wgpu, with --optimizer host and device: ms per update = (wall of 200 random + U
+#     learning steps - wall of the same steps all random) / U;
 #  2. a population of K = 1, 8, 64 (and 256 with POP256=1) Hopper members on cuda, envs on the
 #     host's cores: member-steps per second;
 #  3. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second of the
@@ -78,20 +78,26 @@ usable() {
   esac
 }
 
-# 1. ms per update at Hopper sizes.
+# 1. ms per update at Hopper sizes, with the optimizer on the host (the fused host Adam, a read
+#    per update) and on the device (nothing read back inside an update); flex measures the
+#    device placement at batch 256 only. The all-random run is shared by both placements.
 for device in flex cuda wgpu; do
   usable "$device" || { row "| update, Hopper, $device | skipped: no GPU | |"; continue; }
   for batch in 256 1024 4096; do
     common=(--env Hopper --reg shannon --lambda 0.1 --device "$device" --batch-size "$batch"
       --total-steps $((WARM + U)) "${QUIET[@]}")
-    learn=$(wall "${common[@]}" --learning-starts "$WARM")
     random=$(wall "${common[@]}" --learning-starts $((WARM + U)))
-    if [ -n "$learn" ] && [ -n "$random" ]; then
-      ms=$(python3 -c "print(f'{1000 * ($learn - $random) / $U:.2f}')")
-      row "| update, Hopper, $device, batch $batch | $ms ms per update | $U updates |"
-    else
-      row "| update, Hopper, $device, batch $batch | failed | see the log above |"
-    fi
+    placements="host device"
+    [ "$device" = flex ] && [ "$batch" != 256 ] && placements=host
+    for place in $placements; do
+      learn=$(wall "${common[@]}" --learning-starts "$WARM" --optimizer "$place")
+      if [ -n "$learn" ] && [ -n "$random" ]; then
+        ms=$(python3 -c "print(f'{1000 * ($learn - $random) / $U:.2f}')")
+        row "| update, Hopper, $device, batch $batch, optimizer $place | $ms ms per update | $U updates |"
+      else
+        row "| update, Hopper, $device, batch $batch, optimizer $place | failed | see the log above |"
+      fi
+    done
   done
 done
 

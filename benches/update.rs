@@ -7,7 +7,9 @@
 //! critics and a fresh `a' ~ pi`, twin-critic loss, backward, Adam), the actor step alone
 //! (reparameterized sample, min-Q through constant critics, backward, Adam), and the Polyak
 //! update alone. They mirror the three parts of `update` (including its read-backs of the loss
-//! values), so they should add up to roughly the shannon row.
+//! values), so they should add up to roughly the shannon row. One more row runs the shannon
+//! update with the optimizer on the device (`--optimizer device`: Adam as tensor ops, nothing
+//! read back), the placement meant for GPUs, against the host Adam on this backend.
 //!
 //! Method: a plain `main` (no criterion), so that it prints one Markdown table. Each case gets
 //! `WARMUP` untimed updates, then `TIMED` timed updates, one `Instant` per update (with a device
@@ -25,6 +27,7 @@ use std::time::Instant;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Distribution, Tensor};
+use rac_agent::config::Placement;
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::polyak::polyak_update;
@@ -60,8 +63,12 @@ fn batch(dev: &Device) -> Batch {
 }
 
 fn learner(spec: &str, dev: &Device) -> ContinuousRac {
+    learner_with(spec, dev, RacConfig::default())
+}
+
+fn learner_with(spec: &str, dev: &Device, config: RacConfig) -> ContinuousRac {
     let reg: SharedRegularizer = parse_spec(spec).unwrap_or_else(|e| panic!("{e}"));
-    ContinuousRac::new(OBS, ACT, reg, LAMBDA, RacConfig::default(), dev)
+    ContinuousRac::new(OBS, ACT, reg, LAMBDA, config, dev)
 }
 
 type Step<'a> = Box<dyn FnMut() + 'a>;
@@ -69,6 +76,19 @@ type Step<'a> = Box<dyn FnMut() + 'a>;
 /// The full update for one regularizer.
 fn full_update<'a>(spec: &str, dev: &Device, data: &'a Batch) -> Step<'a> {
     let mut rac = learner(spec, dev);
+    Box::new(move || {
+        rac.update(data).expect("finite losses");
+    })
+}
+
+/// The full shannon update with the optimizer on the device (`Placement::Device`: Adam as
+/// tensor ops, nothing read back), to set against the host Adam's shannon row on this backend.
+fn device_update<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
+    let config = RacConfig {
+        optimizer: Placement::Device,
+        ..RacConfig::default()
+    };
+    let mut rac = learner_with("shannon", dev, config);
     Box::new(move || {
         rac.update(data).expect("finite losses");
     })
@@ -151,6 +171,11 @@ fn main() {
         .iter()
         .map(|s| (s.to_string(), full_update(s, &dev, &data)))
         .collect();
+    let n_full = cases.len();
+    cases.push((
+        "shannon, optimizer device".into(),
+        device_update(&dev, &data),
+    ));
     cases.push((
         "ref: critic step only (shannon)".into(),
         critic_step(&dev, &data),
@@ -211,7 +236,7 @@ fn main() {
         println!("| {name} | {median:.2} | {:.0} |", 1e3 / median);
     }
     let base = quantile(&stats[0].1, 0.5);
-    let parts: f64 = stats[SPECS.len()..]
+    let parts: f64 = stats[n_full + 1..]
         .iter()
         .map(|(_, t)| quantile(t, 0.5))
         .sum();

@@ -39,3 +39,42 @@ pub fn ok(out: &Output) {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// A short exp run on HalfCheetah whose first batches hold densities far above 1.
+pub const EXP_ON_HALFCHEETAH: &[&str] = &[
+    "--env",
+    "HalfCheetah",
+    "--reg",
+    "exp",
+    "--lambda",
+    "0.1",
+    "--learning-starts",
+    "100",
+    "--total-steps",
+    "400",
+    "--eval-every",
+    "200",
+    "--batch-size",
+    "256",
+    "--checkpoint-every",
+    "100",
+    "--seed",
+    "3",
+];
+
+/// Runs a training job expected to diverge; returns (stderr, finished.json, the checkpoint's step).
+pub fn diverging_run(name: &str, args: &[&str]) -> (String, serde_json::Value, u64) {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut all = args.to_vec();
+    all.extend(["--eval-episodes", "1", "--run-dir", dir.to_str().unwrap()]);
+    let out = rac(&all);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let read = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(f)).unwrap()).unwrap()
+    };
+    let step = read("checkpoint/state.json")["step"].as_u64().unwrap();
+    (err, read("finished.json"), step)
+}

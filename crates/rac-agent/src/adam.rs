@@ -15,7 +15,7 @@
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
 use burn::optim::GradientsParams;
-use burn::tensor::{Device, Int, Tensor, TensorData};
+use burn::tensor::{Device, Int, Tensor};
 use std::path::Path;
 
 /// Adam's constants (PyTorch's defaults; `eps` from the config).
@@ -37,6 +37,19 @@ impl AdamConstants {
             beta_2: 0.999,
             epsilon: epsilon as f32,
         }
+    }
+
+    /// The bias corrections of step `t` folded into two numbers:
+    /// `lr * m_hat / (sqrt(v_hat) + eps) = step * m / (sqrt(v) + eps')` with
+    /// `step = lr sqrt(1 - b2^t) / (1 - b1^t)` and `eps' = eps sqrt(1 - b2^t)`.
+    pub(crate) fn step_and_eps(&self, lr: f64, time: i64) -> (f32, f32) {
+        let t = time as i32;
+        let bc1 = 1.0 - (self.beta_1 as f64).powi(t);
+        let bc2_sqrt = (1.0 - (self.beta_2 as f64).powi(t)).sqrt();
+        (
+            (lr * bc2_sqrt / bc1) as f32,
+            (self.epsilon as f64 * bc2_sqrt) as f32,
+        )
     }
 }
 
@@ -65,6 +78,7 @@ impl ModuleVisitor for Sizes {
 }
 
 fn host(t: Tensor<1>) -> Vec<f32> {
+    crate::update::count_host_read();
     t.into_data()
         .convert::<f32>()
         .try_into_vec::<f32>()
@@ -75,12 +89,7 @@ impl Moments {
     /// One Adam step on `w` with gradient `g` (the formula of the module doc).
     fn step(&mut self, c: AdamConstants, lr: f64, w: &mut [f32], g: &[f32]) {
         self.time += 1;
-        let t = self.time as i32;
-        let bc1 = 1.0 - (c.beta_1 as f64).powi(t);
-        let bc2_sqrt = (1.0 - (c.beta_2 as f64).powi(t)).sqrt();
-        // lr * m_hat / (sqrt(v_hat) + eps) = step * m / (sqrt(v) + eps * sqrt(bc2))
-        let step = (lr * bc2_sqrt / bc1) as f32;
-        let eps = (c.epsilon as f64 * bc2_sqrt) as f32;
+        let (step, eps) = c.step_and_eps(lr, self.time);
         let (b1, b2) = (c.beta_1, c.beta_2);
         let (a1, a2) = (1.0 - b1, 1.0 - b2);
         for (((w, &g), m), v) in w
@@ -106,15 +115,17 @@ fn flush(x: f32) -> f32 {
     }
 }
 
-/// Applies one step to each parameter that has a gradient.
-struct StepMapper<'a> {
-    adam: &'a mut FusedAdam,
-    grads: GradientsParams,
-    lr: f64,
-    index: usize,
+/// Maps each float parameter that has a gradient through `step(index, w, g)` (its weights and
+/// gradient, flattened, on the plain device; `index` in visiting order), keeping its id, shape
+/// and autodiff state; a parameter without a gradient is left as it is. The host and the device
+/// Adam both step through it.
+pub(crate) struct StepMapper<F> {
+    pub grads: GradientsParams,
+    pub step: F,
+    pub index: usize,
 }
 
-impl ModuleMapper for StepMapper<'_> {
+impl<F: FnMut(usize, Tensor<1>, Tensor<1>) -> Tensor<1>> ModuleMapper for StepMapper<F> {
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         let (id, tensor, mapper) = param.consume();
         let index = self.index;
@@ -123,14 +134,10 @@ impl ModuleMapper for StepMapper<'_> {
             return Param::from_mapped_value(id, tensor, mapper);
         };
         let (autodiff, require_grad) = (tensor.is_autodiff(), tensor.is_require_grad());
-        let shape = tensor.shape();
-        let inner = tensor.inner();
-        let device = inner.device();
-        let mut w = host(inner.reshape([-1]));
-        let g = host(grad.inner().reshape([-1]));
-        let constants = self.adam.constants;
-        self.adam.moments[index].step(constants, self.lr, &mut w, &g);
-        let mut updated = Tensor::<D>::from_data(TensorData::new(w, shape), &device);
+        let dims = tensor.dims();
+        let w = tensor.inner().reshape([-1]);
+        let g = grad.inner().reshape([-1]);
+        let mut updated: Tensor<D> = (self.step)(index, w, g).reshape(dims);
         if autodiff {
             updated = Tensor::from_inner(updated);
         }
@@ -141,12 +148,40 @@ impl ModuleMapper for StepMapper<'_> {
     }
 }
 
-/// The moments as a module, to be written and read as a burnpack file.
+/// The moments as a module, to be written and read as a burnpack file (the same file for the
+/// host and the device Adam, so that a checkpoint moves between them).
 #[derive(Module, Debug)]
-struct MomentsRecord {
-    m: Vec<Param<Tensor<1>>>,
-    v: Vec<Param<Tensor<1>>>,
-    time: Param<Tensor<1, Int>>,
+pub(crate) struct MomentsRecord {
+    pub m: Vec<Param<Tensor<1>>>,
+    pub v: Vec<Param<Tensor<1>>>,
+    pub time: Param<Tensor<1, Int>>,
+}
+
+impl MomentsRecord {
+    /// A record of these moments (flattened) and step counts, on `device`.
+    pub fn new(m: Vec<Tensor<1>>, v: Vec<Tensor<1>>, times: &[i64], device: &Device) -> Self {
+        MomentsRecord {
+            m: m.into_iter().map(Param::from_tensor).collect(),
+            v: v.into_iter().map(Param::from_tensor).collect(),
+            time: Param::initialized(ParamId::new(), Tensor::<1, Int>::from_ints(times, device)),
+        }
+    }
+
+    /// Each parameter's `(m, v, time)`, in order (none if the step counts cannot be read).
+    pub fn into_parts(self) -> Vec<(Tensor<1>, Tensor<1>, i64)> {
+        let times: Vec<i64> = self
+            .time
+            .val()
+            .into_data()
+            .convert::<i64>()
+            .try_into_vec()
+            .unwrap_or_default();
+        let moments = self.m.into_iter().zip(self.v);
+        moments
+            .zip(times)
+            .map(|((m, v), time)| (m.val(), v.val(), time))
+            .collect()
+    }
 }
 
 impl FusedAdam {
@@ -174,25 +209,26 @@ impl FusedAdam {
     /// Returns `module` after one Adam step with learning rate `lr` along `grads`. `module` must
     /// be the one this optimizer was built for (same parameters in the same order).
     pub fn step<M: Module>(&mut self, lr: f64, module: M, grads: GradientsParams) -> M {
+        let (constants, moments) = (self.constants, &mut self.moments);
         module.map(&mut StepMapper {
-            adam: self,
             grads,
-            lr,
             index: 0,
+            step: |i: usize, w: Tensor<1>, g: Tensor<1>| {
+                let device = w.device();
+                let (mut w, g) = (host(w), host(g));
+                moments[i].step(constants, lr, &mut w, &g);
+                Tensor::<1>::from_floats(w.as_slice(), &device)
+            },
         })
     }
 
     fn record(&self, device: &Device) -> MomentsRecord {
-        let param = |v: &[f32]| Param::from_tensor(Tensor::<1>::from_floats(v, device));
+        let tensors = |f: fn(&Moments) -> &Vec<f32>| {
+            let t = |s: &Moments| Tensor::<1>::from_floats(f(s).as_slice(), device);
+            self.moments.iter().map(t).collect()
+        };
         let times: Vec<i64> = self.moments.iter().map(|m| m.time).collect();
-        MomentsRecord {
-            m: self.moments.iter().map(|s| param(&s.m)).collect(),
-            v: self.moments.iter().map(|s| param(&s.v)).collect(),
-            time: Param::initialized(
-                ParamId::new(),
-                Tensor::<1, Int>::from_ints(times.as_slice(), device),
-            ),
-        }
+        MomentsRecord::new(tensors(|s| &s.m), tensors(|s| &s.v), &times, device)
     }
 
     /// Writes the moments to `dir/name.bpk`.
@@ -207,19 +243,9 @@ impl FusedAdam {
         name: &str,
     ) -> Result<(), crate::checkpoint::CheckpointError> {
         let record = crate::checkpoint::load_module(self.record(&Device::flex()), dir, name)?;
-        let times: Vec<i64> = record
-            .time
-            .val()
-            .into_data()
-            .convert::<i64>()
-            .try_into_vec()
-            .unwrap_or_default();
-        for (i, ((m, v), time)) in record.m.into_iter().zip(record.v).zip(times).enumerate() {
-            self.moments[i] = Moments {
-                m: host(m.val()),
-                v: host(v.val()),
-                time,
-            };
+        for (i, (m, v, time)) in record.into_parts().into_iter().enumerate() {
+            let (m, v) = (host(m), host(v));
+            self.moments[i] = Moments { m, v, time };
         }
         Ok(())
     }

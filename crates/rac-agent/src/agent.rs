@@ -125,6 +125,12 @@ pub trait Agent: Send {
     /// itself is unchanged.
     fn request_diagnostics(&mut self);
 
+    /// The divergence check of the device-resident update now (`crate::guard`): an error if
+    /// an update since the last check had a non-finite loss, the learner then back at its last
+    /// good state ([`NonFinite::undone`] says how many updates that undid). Always `Ok` on the
+    /// host path, which checks every update. The loop calls it before each checkpoint.
+    fn sync(&mut self) -> Result<(), NonFinite>;
+
     /// `min_i Q_i(s, a)` for each row of `obs` (`[rows * obs_dim]`, row-major) and `actions`
     /// (`[rows * act_dim]`; the index as a float for discrete actions), through the critics on
     /// the plain device `dev`. The evaluation compares it with Monte Carlo returns.

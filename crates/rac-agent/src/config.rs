@@ -33,6 +33,61 @@ pub struct RacConfig {
     /// on CartPole). Ignored by the softmax head and by continuous actions.
     #[serde(default)]
     pub logit_decay: f64,
+    /// Where the optimizer, Polyak and the lambda step run (see [`Placement`]).
+    #[serde(default)]
+    pub optimizer: Placement,
+    /// With [`Placement::Device`]: the divergence guard reads its flag once every this many
+    /// updates (`crate::guard`); 0 is read as 1.
+    #[serde(default = "default_sync_every")]
+    pub sync_every: u64,
+}
+
+fn default_sync_every() -> u64 {
+    100
+}
+
+/// Where an update's optimizer step, Polyak average and lambda step run, and how often it
+/// reads anything back to the host.
+///
+/// - `host` (the default, the fastest on CPU backends): Adam fused into one pass over each
+///   parameter on the host (`crate::adam`); each update reads its losses back (one read) and
+///   refuses a non-finite one before it changes anything.
+/// - `device`: Adam as device tensor ops (`crate::adam_device`, the same arithmetic: bit for bit
+///   equal on flex), lambda kept as a device tensor; an update reads nothing back unless its
+///   metrics were asked for (`Agent::request_diagnostics`). A non-finite loss is found at the
+///   next periodic check (every `sync_every` updates), which puts the learner back to its state
+///   at the last good check (`crate::guard`). Meant for GPU backends, where every read is a
+///   synchronization.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Placement {
+    /// The fused host Adam, a read and a check per update.
+    #[default]
+    Host,
+    /// Everything on the device, a check every `sync_every` updates.
+    Device,
+}
+
+impl std::str::FromStr for Placement {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "host" => Ok(Placement::Host),
+            "device" => Ok(Placement::Device),
+            other => Err(format!(
+                "unknown optimizer placement '{other}': use 'host' or 'device' (or 'auto' in rac-train: host on CPU backends, device on GPUs)"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Placement {
+    fn fmt(&self, out: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        out.write_str(match self {
+            Placement::Host => "host",
+            Placement::Device => "device",
+        })
+    }
 }
 
 /// The order of an update's two halves.
@@ -89,6 +144,8 @@ impl Default for RacConfig {
             density_extension: DensityExtension::Tangent,
             update_order: UpdateOrder::SideBySide,
             logit_decay: 0.01,
+            optimizer: Placement::Host,
+            sync_every: default_sync_every(),
         }
     }
 }

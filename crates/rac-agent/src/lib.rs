@@ -9,7 +9,9 @@
 //!   [`losses`] holds what both share (the discount, the twin-critic loss).
 //! - [`stacked`]: K MLPs of one shape as `[K, in, out]` weights (a population's networks).
 //! - [`polyak`]: Polyak averaging of target networks.
-//! - [`adam`]: Adam fused into one host pass per parameter.
+//! - [`optimizer`]: the learners' Adam, placed by [`config::Placement`]: [`adam`] fused into
+//!   one host pass per parameter, or [`adam_device`] as device tensor ops; [`guard`]: the
+//!   device path's periodic divergence check.
 //!
 //! - [`rac`]: what both learners share (state, the order of an update), [`threads`]: its two
 //!   halves side by side.
@@ -22,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod adam;
+pub mod adam_device;
 pub mod agent;
 pub mod checkpoint;
 pub mod config;
@@ -30,8 +33,10 @@ pub mod diagnostics;
 pub mod discrete;
 pub mod encoder;
 pub mod finite_params;
+pub mod guard;
 pub mod losses;
 pub mod mlp;
+pub mod optimizer;
 pub mod polyak;
 pub mod rac;
 pub mod stacked;

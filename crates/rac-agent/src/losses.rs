@@ -1,8 +1,59 @@
-//! What both learners' losses share, as pure functions of tensors: the discount of a
-//! transition and the twin-critic loss. Each learner's own target and policy loss are in
+//! What both learners' losses share, as pure functions of tensors: lambda as they take it, the
+//! discount of a transition and the twin-critic loss. Each learner's own target and policy loss are in
 //! `continuous::losses` and `discrete::losses`.
 
 use burn::tensor::Tensor;
+
+/// lambda as the losses take it: a number, or a one-element tensor on the learner's plain
+/// device (a learned lambda that stays on the device, `crate::config::Placement::Device`).
+#[derive(Debug, Clone)]
+pub enum Lambda {
+    /// A number.
+    Value(f64),
+    /// A `[1]` tensor (a constant for the losses' gradients).
+    Tensor(Tensor<1>),
+}
+
+impl From<f64> for Lambda {
+    fn from(lambda: f64) -> Self {
+        Lambda::Value(lambda)
+    }
+}
+
+impl Lambda {
+    /// `lambda * x`, on `x`'s device (autodiff or not; lambda carries no gradient).
+    pub fn scale<const D: usize>(&self, x: Tensor<D>) -> Tensor<D> {
+        match self {
+            Lambda::Value(lambda) => x.mul_scalar(*lambda),
+            Lambda::Tensor(lambda) => {
+                let l = broadcast(lambda.clone(), x.is_autodiff());
+                x * l
+            }
+        }
+    }
+
+    /// `-lambda * x` (the policy loss's sign; one op, as `x.mul_scalar(-lambda)` is).
+    pub fn scale_neg<const D: usize>(&self, x: Tensor<D>) -> Tensor<D> {
+        match self {
+            Lambda::Value(lambda) => x.mul_scalar(-*lambda),
+            Lambda::Tensor(lambda) => {
+                let l = broadcast(lambda.clone().neg(), x.is_autodiff());
+                x * l
+            }
+        }
+    }
+}
+
+/// `lambda` (`[1]`) reshaped to `[1; D]` for broadcasting, moved to the autodiff device when
+/// the other operand is there.
+fn broadcast<const D: usize>(lambda: Tensor<1>, autodiff: bool) -> Tensor<D> {
+    let l: Tensor<D> = lambda.reshape([1; D]);
+    if autodiff {
+        l.autodiff()
+    } else {
+        l
+    }
+}
 
 /// The discount of each transition, `gamma (1 - terminated)` (`[batch]`): `gamma` where the
 /// episode goes on (a time-limit truncation included: it still bootstraps), 0 at a terminal

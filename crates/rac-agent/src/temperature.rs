@@ -13,7 +13,10 @@
 //! `kappa * phi(1/|A|)`, a fraction of the largest possible `H_phi` (uniform policy; the proof
 //! of Theorem 4), which is `kappa * log|A|` for shannon.
 
-use crate::adam::{AdamConstants, FusedAdam};
+use crate::adam::AdamConstants;
+use crate::config::Placement;
+use crate::losses::Lambda;
+use crate::optimizer::Optimizer;
 use crate::update::scalar;
 use burn::module::{Module, Param};
 use burn::optim::GradientsParams;
@@ -47,28 +50,39 @@ impl From<f64> for LambdaSetting {
     }
 }
 
-/// Lambda and, when learned, its parameter and optimizer.
+/// Lambda and, when learned, its parameter and optimizer. With [`Placement::Device`] a learned
+/// lambda stays a device tensor: the losses take it as one ([`Temperature::lambda`]) and its
+/// step reads nothing back ([`Temperature::update_tensor`]).
+#[derive(Clone)]
 pub struct Temperature {
-    learned: Option<(LogLambda, FusedAdam, f64)>,
+    learned: Option<(LogLambda, Optimizer, f64)>,
     value: f64,
+    placement: Placement,
 }
 
 impl Temperature {
-    /// A fixed lambda, or `log lambda` with its Adam (eps 1e-8) when learned.
+    /// A fixed lambda, or `log lambda` with its host Adam (eps 1e-8) when learned.
     pub fn new(setting: LambdaSetting, device: &Device) -> Self {
+        Self::with_placement(setting, device, Placement::Host)
+    }
+
+    /// [`Self::new`] with the learned lambda's Adam placed as `placement` says.
+    pub fn with_placement(setting: LambdaSetting, device: &Device, placement: Placement) -> Self {
         match setting {
             LambdaSetting::Fixed(lambda) => Temperature {
                 learned: None,
                 value: lambda,
+                placement,
             },
             LambdaSetting::Auto { init, target } => {
                 let value = Param::from_tensor(Tensor::from_floats([init.ln() as f32], device));
                 let log_lambda = LogLambda { value };
                 // SAC's temperature Adam: PyTorch's defaults (eps 1e-8).
-                let opt = FusedAdam::new(&log_lambda, AdamConstants::new(1e-8));
+                let opt = Optimizer::new(&log_lambda, AdamConstants::new(1e-8), placement, device);
                 Temperature {
                     learned: Some((log_lambda, opt, target)),
                     value: init,
+                    placement,
                 }
             }
         }
@@ -80,7 +94,7 @@ impl Temperature {
         let path = dir.join("temperature.json");
         let text = format!(
             "{{\"lambda\": {:?}, \"target\": {:?}}}\n",
-            self.value,
+            self.value(),
             self.target()
         );
         std::fs::write(&path, text).map_err(|e| crate::checkpoint::CheckpointError {
@@ -109,9 +123,26 @@ impl Temperature {
         Ok(self)
     }
 
-    /// The current lambda.
+    /// The current lambda (with [`Placement::Device`] and a learned lambda: read from the
+    /// device, one host read).
     pub fn value(&self) -> f64 {
-        self.value
+        match (&self.learned, self.placement) {
+            (Some((param, _, _)), Placement::Device) => {
+                finite_or(scalar(param.value.val().inner().exp()), self.value)
+            }
+            _ => self.value,
+        }
+    }
+
+    /// lambda as the losses take it: the number, or with [`Placement::Device`] and a learned
+    /// lambda the device tensor `exp(log lambda)` (nothing read back).
+    pub fn lambda(&self) -> Lambda {
+        match (&self.learned, self.placement) {
+            (Some((param, _, _)), Placement::Device) => {
+                Lambda::Tensor(param.value.val().inner().exp())
+            }
+            _ => Lambda::Value(self.value),
+        }
     }
 
     /// The target of `H_phi`, if lambda is learned.
@@ -120,16 +151,30 @@ impl Temperature {
     }
 
     /// One Adam step on `J(lambda) = lambda (h_phi - target)`; a no-op for a fixed lambda.
+    /// ([`Self::update_tensor`] with `h_phi` as an f32 tensor.)
     pub fn update(&mut self, h_phi: f64, lr: f64) {
+        if let Some((param, _, _)) = &self.learned {
+            let device = param.value.val().inner().device();
+            self.update_tensor(Tensor::from_floats([h_phi as f32], &device), lr);
+        }
+    }
+
+    /// One Adam step on `J(lambda) = lambda (h_phi - target)` with `h_phi` a `[1]` tensor on
+    /// the plain device, as an update measures it (`h_phi - target` in f32, on the device);
+    /// a no-op for a fixed lambda. With [`Placement::Host`] the new lambda is read back (one
+    /// read); with [`Placement::Device`] nothing is (lambda is read when asked for,
+    /// [`Self::value`]).
+    pub fn update_tensor(&mut self, h_phi: Tensor<1>, lr: f64) {
         let Some((param, opt, target)) = self.learned.as_mut() else {
             return;
         };
         let lambda = param.value.val().exp(); // [1]
-        let loss = lambda.mul_scalar(h_phi - *target).sum();
+        let loss = (lambda * h_phi.sub_scalar(*target).autodiff()).sum();
         let grads = GradientsParams::from_grads(loss.backward(), &*param);
-        let updated = opt.step(lr, param.clone(), grads);
-        self.value = finite_or(scalar(updated.value.val().exp()), self.value);
-        *param = updated;
+        *param = opt.step(lr, param.clone(), grads);
+        if self.placement == Placement::Host {
+            self.value = finite_or(scalar(param.value.val().exp()), self.value);
+        }
     }
 }
 

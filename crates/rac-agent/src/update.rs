@@ -52,10 +52,48 @@ pub struct UpdateMetrics {
     /// The diagnostics of this update: measured only when they were asked for
     /// ([`crate::agent::Agent::request_diagnostics`]), otherwise all `None`.
     pub diagnostics: crate::diagnostics::Diagnostics,
+    /// Whether the numbers above were measured. The host path measures every update; the
+    /// device path (`crate::config::Placement::Device`) only those asked to
+    /// ([`crate::agent::Agent::request_diagnostics`]), and leaves the others NaN, so that an
+    /// update reads nothing back.
+    pub measured: bool,
+}
+
+impl UpdateMetrics {
+    /// The metrics of an update that read nothing back: every number NaN, `measured` false.
+    pub fn unmeasured() -> Self {
+        UpdateMetrics {
+            critic_loss: f64::NAN,
+            actor_loss: f64::NAN,
+            q_mean: f64::NAN,
+            lambda: f64::NAN,
+            sparsity: None,
+            diagnostics: crate::diagnostics::Diagnostics::default(),
+            measured: false,
+        }
+    }
+}
+
+/// Reads from a device to the host made in this process (see [`host_reads`]).
+static HOST_READS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// How many times this process has read tensor values back to the host through this crate
+/// ([`values`], [`scalar`] and the host Adam's parameter copies), on any thread (an update's
+/// halves run on two): each read waits for the device to finish its queued work, which on a GPU
+/// is a synchronization. A test counts them around an update (alone in its process) to show
+/// that the device-resident update ([`crate::config::Placement::Device`]) makes none.
+pub fn host_reads() -> u64 {
+    HOST_READS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Counts one read to the host ([`host_reads`]).
+pub(crate) fn count_host_read() {
+    HOST_READS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }
 
 /// A tensor's values as `f64` (empty if they cannot be read).
 pub(crate) fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
+    count_host_read();
     t.into_data()
         .convert::<f64>()
         .try_to_vec::<f64>()
@@ -64,6 +102,7 @@ pub(crate) fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
 
 /// The first value of a tensor as `f64` (NaN if it cannot be read).
 pub(crate) fn scalar(t: Tensor<1>) -> f64 {
+    count_host_read();
     t.into_data()
         .convert::<f64>()
         .try_to_vec::<f64>()
@@ -74,12 +113,35 @@ pub(crate) fn scalar(t: Tensor<1>) -> f64 {
 
 /// A loss or value that is not finite: training must stop.
 #[derive(Debug, thiserror::Error)]
-#[error("{what} is not finite ({value}); the last finite parameters are kept")]
+#[error("{what} is not finite ({value}); {}", kept(*undone))]
 pub struct NonFinite {
     /// Which loss or value.
     pub what: &'static str,
     /// Its value.
     pub value: f64,
+    /// Updates undone to get back to finite parameters: 0 where the failing update was refused
+    /// and changed nothing (the host check of every update); the updates since the last check
+    /// where the device-resident update found the failure at its periodic check
+    /// ([`crate::guard`]) and went back to the state it had then.
+    pub undone: u64,
+}
+
+impl NonFinite {
+    /// The error of a refused update (nothing changed).
+    pub fn refused(what: &'static str, value: f64) -> Self {
+        NonFinite {
+            what,
+            value,
+            undone: 0,
+        }
+    }
+}
+
+fn kept(undone: u64) -> String {
+    match undone {
+        0 => "the last finite parameters are kept".to_string(),
+        n => format!("the learner went back {n} updates, to its state at the last finite check"),
+    }
 }
 
 /// `value`, or the error naming `what` if it is not finite.
@@ -87,6 +149,6 @@ pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64, NonFinite> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(NonFinite { what, value })
+        Err(NonFinite::refused(what, value))
     }
 }

@@ -2,7 +2,7 @@
 //! one-line error with exit code 2.
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::{assert_one_line_error, rac};
+use cli::{assert_one_line_error, diverging_run, rac, EXP_ON_HALFCHEETAH};
 
 #[test]
 fn a_short_pendulum_run_writes_config_eval_and_metrics() {
@@ -297,28 +297,6 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a rac run directory"));
 }
 
-/// A short exp run on HalfCheetah whose first batches hold densities far above 1.
-const EXP_ON_HALFCHEETAH: &[&str] = &[
-    "--env",
-    "HalfCheetah",
-    "--reg",
-    "exp",
-    "--lambda",
-    "0.1",
-    "--learning-starts",
-    "100",
-    "--total-steps",
-    "400",
-    "--eval-every",
-    "200",
-    "--batch-size",
-    "256",
-    "--checkpoint-every",
-    "100",
-    "--seed",
-    "3",
-];
-
 /// The same exp run with the default continuous face (the tangent extension of phi beyond
 /// density 1) trains to the end: every logged loss finite, and config.json records the
 /// extension.
@@ -361,23 +339,6 @@ fn a_bad_density_extension_is_a_one_line_error() {
         &["--env", "Pendulum", "--density-extension", "linear"],
         "unknown density extension 'linear': use 'tangent' (the default) or 'raw'",
     );
-}
-
-/// Runs a training job expected to diverge; returns (stderr, finished.json, the checkpoint's step).
-fn diverging_run(name: &str, args: &[&str]) -> (String, serde_json::Value, u64) {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    let mut all = args.to_vec();
-    all.extend(["--eval-episodes", "1", "--run-dir", dir.to_str().unwrap()]);
-    let out = rac(&all);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
-    let read = |f: &str| -> serde_json::Value {
-        serde_json::from_str(&std::fs::read_to_string(dir.join(f)).unwrap()).unwrap()
-    };
-    let step = read("checkpoint/state.json")["step"].as_u64().unwrap();
-    (err, read("finished.json"), step)
 }
 
 #[test]

@@ -7,7 +7,7 @@
 use burn::tensor::Tensor;
 use rac_core::DensityPhi;
 
-pub use crate::losses::{critic_loss, discount};
+pub use crate::losses::{critic_loss, discount, Lambda};
 
 /// The critic target (Section 4):
 /// `y = r + discount (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`, `a' ~ pi(.|s')`, with
@@ -21,9 +21,9 @@ pub fn critic_target(
     next_q_min: Tensor<1>,
     next_log_prob: Tensor<1>,
     phi: &DensityPhi,
-    lambda: f64,
+    lambda: impl Into<Lambda>,
 ) -> Tensor<1> {
-    let bonus = phi.phi_from_log_prob_t(next_log_prob).mul_scalar(lambda);
+    let bonus = lambda.into().scale(phi.phi_from_log_prob_t(next_log_prob));
     (reward + discount * (next_q_min + bonus)).detach()
 }
 
@@ -34,7 +34,7 @@ pub fn actor_loss(
     log_prob: Tensor<1>,
     q_min: Tensor<1>,
     phi: &DensityPhi,
-    lambda: f64,
+    lambda: impl Into<Lambda>,
 ) -> Tensor<1> {
-    (phi.phi_from_log_prob_t(log_prob).mul_scalar(-lambda) - q_min).mean()
+    (lambda.into().scale_neg(phi.phi_from_log_prob_t(log_prob)) - q_min).mean()
 }

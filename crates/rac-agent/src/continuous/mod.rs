@@ -70,8 +70,8 @@ impl ContinuousRac {
         eps_next: Tensor<2>,
         eps_pi: Tensor<2>,
     ) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
-        let diagnose = self.diagnose;
+        let (gamma, lambda) = (self.config.gamma, self.temperature.lambda());
+        let (diagnose, lambda_ref) = (self.diagnose, &lambda);
         let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
         let phi = &phi;
         // The critic half (Section 4, eq. (9)).
@@ -86,7 +86,7 @@ impl ContinuousRac {
                 target.min_q(next_obs, next.action),
                 next.log_prob,
                 phi,
-                lambda,
+                lambda_ref.clone(),
             );
             // L_Q = sum_i E[(Q_i(s, a) - y)^2] and its gradients.
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
@@ -101,22 +101,21 @@ impl ContinuousRac {
                 .valid()
                 .min_q(batch.obs.clone().inner(), sample.action.clone());
             // H_phi = E[phi(pi(a|s))], the learned lambda's signal (crate::temperature).
-            let h_phi = scalar(
-                phi.phi_from_log_prob_t(sample.log_prob.clone().inner())
-                    .mean(),
-            );
+            let h_phi = phi
+                .phi_from_log_prob_t(sample.log_prob.clone().inner())
+                .mean();
             // The entropy estimate E[-ln pi(a|s)] at the samples, when diagnosing.
             let diag = diagnose.then(|| Diagnostics {
                 entropy: Some(-scalar(sample.log_prob.clone().inner().mean())),
                 ..Diagnostics::default()
             });
             // J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)] and its gradients.
-            let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda);
+            let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda_ref.clone());
             ActorHalf::new(loss_pi, actor, h_phi, None, diag)
         };
         // Both halves in the configured order, then (both finite) the Adam steps, Polyak
         // theta_bar <- tau theta + (1 - tau) theta_bar and the lambda step (crate::rac).
-        self.update_with(critic_half, actor_half)
+        self.update_with(&lambda, critic_half, actor_half)
     }
 }
 

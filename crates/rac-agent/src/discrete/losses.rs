@@ -5,7 +5,7 @@
 use burn::tensor::Tensor;
 use rac_core::{Regularizer, RegularizerExt};
 
-pub use crate::losses::{critic_loss, discount};
+pub use crate::losses::{critic_loss, discount, Lambda};
 
 /// The discrete critic target with the exact expectation over `a'`:
 /// `y = r + discount sum_a' pi(a'|s') (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`
@@ -17,14 +17,12 @@ pub fn discrete_critic_target(
     next_probs: Tensor<2>,
     next_q_min: Tensor<2>,
     reg: &dyn Regularizer,
-    lambda: f64,
+    lambda: impl Into<Lambda>,
 ) -> Tensor<1> {
     let expected_q = (next_probs.clone() * next_q_min).sum_dim(1).squeeze_dim(1);
-    let bonus = reg
-        .f_t(next_probs)
-        .sum_dim(1)
-        .squeeze_dim(1)
-        .mul_scalar(lambda);
+    let bonus = lambda
+        .into()
+        .scale(reg.f_t(next_probs).sum_dim(1).squeeze_dim(1));
     (reward + discount * (expected_q + bonus)).detach()
 }
 
@@ -35,9 +33,9 @@ pub fn discrete_actor_loss(
     probs: Tensor<2>,
     q_min: Tensor<2>,
     reg: &dyn Regularizer,
-    lambda: f64,
+    lambda: impl Into<Lambda>,
 ) -> Tensor<1> {
     let expected_q = (probs.clone() * q_min).sum_dim(1);
-    let bonus = reg.f_t(probs).sum_dim(1).mul_scalar(lambda);
+    let bonus = lambda.into().scale(reg.f_t(probs).sum_dim(1));
     (bonus.neg() - expected_q).mean()
 }

@@ -67,7 +67,8 @@ impl DiscreteRac {
     /// One gradient step of the critics and the actor, then the target update; the metrics
     /// hold the policy's sparsity on the batch.
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda) = (self.config.gamma, self.temperature.value());
+        let (gamma, lambda) = (self.config.gamma, self.temperature.lambda());
+        let lambda_ref = &lambda;
         let (diagnose, logit_decay) = (self.diagnose, self.config.logit_decay);
         let reg = self.reg.clone();
         let reg = reg.as_ref();
@@ -82,7 +83,7 @@ impl DiscreteRac {
                     actor.valid().probs(next_obs.clone()),
                     target.min_q(next_obs),
                     reg,
-                    lambda,
+                    lambda_ref.clone(),
                 );
                 // L_Q = sum_i E[(Q_i(s, a) - y)^2] at the stored actions, and its gradients.
                 let (q1_all, q2_all) = critic.forward(batch.obs.clone());
@@ -96,18 +97,17 @@ impl DiscreteRac {
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
             let (probs, logits) = actor.probs_and_logits(batch.obs.clone());
             // The fraction of actions switched off (pi = 0) on the batch.
-            let sparsity = scalar(probs.clone().inner().equal_elem(0.0).float().mean());
+            let sparsity = probs.clone().inner().equal_elem(0.0).float().mean();
             let q_min = critic.valid().min_q(batch.obs.clone().inner());
             // H_phi = E_s[sum_a f(pi(a|s))], the learned lambda's signal.
-            let h_phi = scalar(
-                reg.f_t(probs.clone().inner())
-                    .sum_dim(1)
-                    .squeeze_dim::<1>(1)
-                    .mean(),
-            );
+            let h_phi = reg
+                .f_t(probs.clone().inner())
+                .sum_dim(1)
+                .squeeze_dim::<1>(1)
+                .mean();
             let diag = diagnose.then(|| policy_diagnostics(probs.clone().inner(), q_min.clone()));
             // J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i] and its gradients.
-            let mut loss_pi = discrete_actor_loss(probs, q_min, reg, lambda);
+            let mut loss_pi = discrete_actor_loss(probs, q_min, reg, lambda_ref.clone());
             // + c E_s[mean_a z_1^2], the sparse head's logit decay (crate::discrete::actor).
             if let Some(z_1) = logits.filter(|_| logit_decay > 0.0) {
                 loss_pi = loss_pi + z_1.square().mean().mul_scalar(logit_decay);
@@ -115,7 +115,7 @@ impl DiscreteRac {
             ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity), diag)
         };
         // Both halves in the configured order, then the steps (crate::rac).
-        self.update_with(critic_half, actor_half)
+        self.update_with(&lambda, critic_half, actor_half)
     }
 }
 
@@ -156,10 +156,10 @@ impl Agent for DiscreteRac {
     ) -> Result<Act, NonFinite> {
         let probs = values(self.actor.valid_probs(obs_row(obs, dev)));
         if let Some(&bad) = probs.iter().find(|p| !p.is_finite()) {
-            return Err(NonFinite {
-                what: "an action probability of the policy",
-                value: bad,
-            });
+            return Err(NonFinite::refused(
+                "an action probability of the policy",
+                bad,
+            ));
         }
         Ok(Act::Discrete(match mode {
             Mode::Explore => categorical(&probs, rng),

@@ -20,6 +20,8 @@ impl RunConfig {
             density_extension: self.density_extension,
             update_order: self.update_order,
             logit_decay: self.logit_decay,
+            optimizer: self.optimizer.placement(self.device),
+            sync_every: self.sync_every,
         }
     }
 

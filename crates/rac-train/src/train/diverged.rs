@@ -51,10 +51,10 @@ pub fn stop_diverged(
             )
         }
         (None, Some(step)) => format!(
-            "the networks are broken, so the checkpoint of step {step} in {} is kept as it was ({resume})",
+            "the networks of this step cannot be saved, so the checkpoint of step {step} in {} is kept as it was ({resume})",
             dir.display()
         ),
-        (None, None) => "the networks are broken and no checkpoint was saved before (a smaller --checkpoint-every keeps one)".to_string(),
+        (None, None) => "the networks of this step cannot be saved and no checkpoint was saved before (a smaller --checkpoint-every keeps one)".to_string(),
     };
     if let Err(e) = write_finished(run_dir, t - 1, Reason::NonFinite) {
         return e.context(format!("step {t}: training diverged ({cause:#})"));

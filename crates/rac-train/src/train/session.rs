@@ -337,7 +337,10 @@ impl<'a> Session<'a> {
                 .update(&host_batch(&sample), &self.learner_dev, &mut self.rng)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
-                    weights_finite: self.learner.params_finite(),
+                    // A refused update changed nothing: its state is the one before step t. A
+                    // device check that went back `undone` updates holds an older state than
+                    // the buffer's: the last checkpoint is kept instead.
+                    weights_finite: cause.undone == 0 && self.learner.params_finite(),
                     cause: cause.into(),
                 })?;
             if logged {
@@ -418,6 +421,12 @@ impl<'a> Session<'a> {
         if !(force || t % self.opts.checkpoint_every == 0 || t == self.opts.total_steps) {
             return Ok(());
         }
+        // The device path's divergence check runs now, so that only checked weights are saved.
+        self.learner.sync().map_err(|cause| Halt::Diverged {
+            step: t,
+            weights_finite: false,
+            cause: cause.into(),
+        })?;
         if !self.learner.params_finite() {
             return Err(Halt::Diverged {
                 step: t,
@@ -508,7 +517,7 @@ impl<'a> Session<'a> {
             }
             End::Interrupted(t) => {
                 // Never replace a good checkpoint with broken weights.
-                let step = if self.learner.params_finite() {
+                let step = if self.learner.sync().is_ok() && self.learner.params_finite() {
                     self.save(t)?;
                     t
                 } else {

@@ -8,6 +8,7 @@
 
 use super::device::DeviceArg;
 use super::lambda_arg::LambdaArg;
+use super::optimizer_arg::OptimizerArg;
 use super::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
 use rac_agent::config::UpdateOrder;
@@ -45,7 +46,8 @@ plain_settings!(
     DensityExtension,
     DeviceArg,
     SaveBuffer,
-    UpdateOrder
+    UpdateOrder,
+    OptimizerArg
 );
 
 impl<T> Setting for Option<T> {
@@ -205,6 +207,14 @@ settings! {
     /// Burn backend: flex (CPU), ndarray, wgpu or cuda (cuda:N for GPU N); each of the last
     /// three needs the cargo feature of its name.
     device: DeviceArg = DeviceArg::Flex, "flex", may_change;
+    /// Where the update's Adam, Polyak and lambda steps run: auto (host on the CPU backends,
+    /// device on wgpu and cuda), host (the fused host Adam; every update's losses read back and
+    /// checked) or device (tensor ops on the device; nothing read back inside an update, a
+    /// divergence check every sync_every updates). The same numbers either way on flex.
+    optimizer: OptimizerArg = OptimizerArg::Auto, "auto", may_change;
+    /// With the device optimizer: updates between divergence checks (one read each); a failed
+    /// check puts the learner back to its state at the last good one.
+    sync_every: u64 = 100, "100", may_change;
     /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
     #[arg(allow_negative_numbers = true)]
     stop_return: Option<f64> = None, "never", may_change;
