@@ -505,6 +505,8 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         self.actor_opt.load(dir, "actor_opt")?;
         self.critic_opt.load(dir, "critic_opt")?;
         self.temperature = self.temperature.load(dir)?;
+        // The loaded state is the device guard's last good one (it was checked before saving).
+        self.reset_guard();
         Ok(self)
     }
 }

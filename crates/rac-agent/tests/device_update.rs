@@ -244,6 +244,15 @@ fn a_checkpoint_moves_between_the_host_and_the_device_optimizer() {
             .update_with_noise(b, e1.clone(), e2.clone())
             .unwrap();
     }
+    // A loaded device learner's last good state is the loaded one, not its initial networks.
+    let mut again = continuous("shannon", auto, config(Placement::Device, 100), &dev)
+        .load(&dir)
+        .unwrap();
+    let loaded = flat(&again.actor);
+    let (b, e1, e2) = (batch(&dev, f32::NAN), noise(&dev), noise(&dev));
+    again.update_with_noise(&b, e1, e2).unwrap();
+    assert_eq!(again.sync().unwrap_err().undone, 1);
+    assert_eq!(flat(&again.actor), loaded);
     for other in [&host, &reloaded] {
         assert_eq!(flat(&other.actor), flat(&device.actor));
         assert_eq!(flat(&other.critic), flat(&device.critic));
