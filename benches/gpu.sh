@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # One script for a GPU machine (one NVIDIA GPU, ~16 cores), sized to finish in ~8 minutes:
 # builds rac-train, measures, prints one Markdown table and writes it to $TABLE (default
-# $OUT/gpu.md where $OUT is set, else target/gpu.md). Rows, each the wall time of whole
-# rac-train processes (so they include what a user waits for: start, env steps, evaluation):
-#  1. the update at Hopper sizes (256-256, twin critics), batch 256, 1024 and 4096, on flex,
-#     cuda and wgpu, with --optimizer host and device: ms per update = (wall of 200 random + U
-#     learning steps - wall of the same steps all random) / U;
+# $OUT/gpu.md where $OUT is set, else target/gpu.md; rewritten after every row, and rows past
+# the BUDGET seconds after the build are skipped). Rows, each the wall time of whole rac-train
+# processes (so they include what a user waits for: start, env steps, evaluation), the targets'
+# rows first:
+#  1. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second of the
+#     learning phase (the wall of the random steps alone subtracted);
 #  2. a population of K = 1, 8, 64 (and 256 with POP256=1) Hopper members on cuda, envs on the
 #     host's cores: member-steps per second;
-#  3. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second of the
-#     learning phase (the wall of the random steps alone subtracted);
-#  4. Breakout-dqn (`--features atari`, configs/atari-breakout.toml: the Nature CNN, batch 32
-#     every 4 steps) for 5000 learning steps on cuda and on flex: likewise.
+#  3. Breakout-dqn (`--features atari`, configs/atari-breakout.toml: the Nature CNN, batch 32
+#     every 4 steps) for 5000 learning steps on cuda and 500 on flex: likewise;
+#  4. the update at Hopper sizes (256-256, twin critics), batch 256, 1024 and 4096, on cuda,
+#     wgpu and flex, with --optimizer host and device: ms per update = (wall of 200 random + U
+#     learning steps - wall of the same steps all random) / U.
 # Without an NVIDIA GPU (no working `nvidia-smi -L`) the cuda and wgpu rows are skipped with a
 # message and the build leaves those features out (the cuda build alone takes ~17 min on 2
 # cores); the flex rows still run, so the script is tested end to end on a CPU machine.
@@ -39,16 +41,32 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 
 if [ "$QUICK" = 1 ]; then U=60; POP_STEPS=300; HOP_STEPS=600; HOP_WARM=200; DQN_STEPS=100
-else U=300; POP_STEPS=1500; HOP_STEPS=20000; HOP_WARM=5000; DQN_STEPS=5000; fi
+  DQN_FLEX_STEPS=100
+else U=300; POP_STEPS=1500; HOP_STEPS=20000; HOP_WARM=5000; DQN_STEPS=5000; DQN_FLEX_STEPS=500; fi
+# The whole script's budget after the build (s): a run that would start later is skipped with a
+# message, so that the table (rewritten after every row) is there when the window closes.
+BUDGET=${BUDGET:-420}
+started=$(date +%s)
 WARM=200
 QUIET=(--eval-every 100000000 --eval-episodes 1 --checkpoint-every 100000000 --save-buffer never)
 rows=()
-row() { rows+=("$1"); echo "$1" >&2; }
+table() {
+  echo "GPU: ${gpu:-none}; $(nproc) cores; $(date -u +%Y-%m-%d); QUICK=$QUICK"
+  echo
+  echo "| what | measured | how |"
+  echo "|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+}
+row() { rows+=("$1"); echo "$1" >&2; table > "$TABLE"; }
 now() { date +%s.%N; }
 
 # The wall time of `rac-train ARGS...` (within ROW_LIMIT), or "" if it failed.
 wall() {
   local t0 t1 log="$dir/run$RANDOM.log"
+  if [ $(( $(date +%s) - started )) -gt "$BUDGET" ]; then
+    echo "gpu.sh: over the ${BUDGET}s budget: not running rac-train $*" >&2
+    return 0
+  fi
   t0=$(now)
   if ! timeout "$ROW_LIMIT" "$BIN" "$@" --run-dir "$dir/r$RANDOM" > "$log" 2>&1; then
     echo "gpu.sh: failed or over ${ROW_LIMIT}s: rac-train $* ($(tail -1 "$log"))" >&2
@@ -78,10 +96,44 @@ usable() {
   esac
 }
 
-# 1. ms per update at Hopper sizes, with the optimizer on the host (the fused host Adam, a read
+# 1. A Hopper run on cuda (on flex without a GPU, so that the row is tested).
+hop_device=flex
+usable cuda && hop_device=cuda
+sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 0.1 \
+  --device "$hop_device" "${QUIET[@]}")
+row "| Hopper-v5 training, $hop_device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
+
+# 2. Populations on cuda.
+ks="1 8 64"
+[ "${POP256:-0}" = 1 ] && ks="$ks 256"
+if usable cuda; then
+  for k in $ks; do
+    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device cuda --seeds "0..$k" --jobs "$k" \
+      --total-steps "$POP_STEPS" --learning-starts "$WARM" "${QUIET[@]}")
+    if [ -n "$t" ]; then
+      row "| population, Hopper, cuda, K = $k | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
+    else
+      row "| population, Hopper, cuda, K = $k | failed | |"
+    fi
+  done
+else
+  row "| population, Hopper, cuda | skipped: no GPU | |"
+fi
+
+# 3. Breakout-dqn on cuda and on flex (flex: DQN_FLEX_STEPS, ~13 steps/s on 2 cores).
+for device in cuda flex; do
+  usable "$device" || { row "| Breakout-dqn, $device | skipped: no GPU | |"; continue; }
+  n=$DQN_STEPS
+  [ "$device" = flex ] && n=$DQN_FLEX_STEPS
+  sps=$(learning_sps 1000 "$n" --config configs/atari-breakout.toml --device "$device" \
+    "${QUIET[@]}")
+  row "| Breakout-dqn training, $device | ${sps:-failed} steps/s | the $n learning steps after 1000 random |"
+done
+
+# 4. ms per update at Hopper sizes, with the optimizer on the host (the fused host Adam, a read
 #    per update) and on the device (nothing read back inside an update); flex measures the
 #    device placement at batch 256 only. The all-random run is shared by both placements.
-for device in flex cuda wgpu; do
+for device in cuda wgpu flex; do
   usable "$device" || { row "| update, Hopper, $device | skipped: no GPU | |"; continue; }
   for batch in 256 1024 4096; do
     common=(--env Hopper --reg shannon --lambda 0.1 --device "$device" --batch-size "$batch"
@@ -101,42 +153,4 @@ for device in flex cuda wgpu; do
   done
 done
 
-# 2. Populations on cuda.
-ks="1 8 64"
-[ "${POP256:-0}" = 1 ] && ks="$ks 256"
-if usable cuda; then
-  for k in $ks; do
-    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device cuda --seeds "0..$k" --jobs "$k" \
-      --total-steps "$POP_STEPS" --learning-starts "$WARM" "${QUIET[@]}")
-    if [ -n "$t" ]; then
-      row "| population, Hopper, cuda, K = $k | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
-    else
-      row "| population, Hopper, cuda, K = $k | failed | |"
-    fi
-  done
-else
-  row "| population, Hopper, cuda | skipped: no GPU | |"
-fi
-
-# 3. A Hopper run on cuda (on flex without a GPU, so that the row is tested).
-hop_device=flex
-usable cuda && hop_device=cuda
-sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 0.1 \
-  --device "$hop_device" "${QUIET[@]}")
-row "| Hopper-v5 training, $hop_device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
-
-# 4. Breakout-dqn on cuda and on flex.
-for device in cuda flex; do
-  usable "$device" || { row "| Breakout-dqn, $device | skipped: no GPU | |"; continue; }
-  sps=$(learning_sps 1000 "$DQN_STEPS" --config configs/atari-breakout.toml --device "$device" \
-    "${QUIET[@]}")
-  row "| Breakout-dqn training, $device | ${sps:-failed} steps/s | the $DQN_STEPS learning steps after 1000 random |"
-done
-
-{
-  echo "GPU: ${gpu:-none}; $(nproc) cores; $(date -u +%Y-%m-%d); QUICK=$QUICK"
-  echo
-  echo "| what | measured | how |"
-  echo "|---|---|---|"
-  printf '%s\n' "${rows[@]}"
-} | tee "$TABLE"
+table | tee "$TABLE"
