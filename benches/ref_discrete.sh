@@ -6,6 +6,9 @@
 # Settings default to configs/cartpole.toml's (64-64, Adam 1e-3, batch 256, 1000 random steps,
 # Polyak 0.005 every update, one update per step, evaluation every 2500 steps); every one can be
 # overridden, and EXTRA passes more flags (e.g. EXTRA="--target-update-interval 8000 --tau 1").
+# ALGO=dqn runs the script's CleanRL-style DQN instead (reg ref-dqn; its CartPole settings are
+# CleanRL's dqn.py: HIDDEN=120,84 LR=2.5e-4 BATCH=128 LEARNING_STARTS=10000 EXTRA="--train-freq 10
+# --tau 1 --target-update-interval 50"; the interval counts updates, CleanRL's 500 env steps).
 # Runs JOBS at a time, one torch thread each (~150-200 steps/s on CartPole here). An existing
 # run is refused (OVERWRITE=1 replaces it). SB3's venv holds torch (benches/sb3_venv.sh).
 #   bash benches/ref_discrete.sh                                  # CartPole, seeds 0-4
@@ -31,11 +34,12 @@ BATCH=${BATCH:-256}
 JOBS=${JOBS:-2}
 OUT=${OUT:-results/discrete-cartpole}
 EXTRA=${EXTRA:-}
+ALGO=${ALGO:-sac}
 flags=()
 [ "${OVERWRITE:-0}" = 1 ] && flags+=(--overwrite)
 for seed in $SEEDS; do
   echo "$seed"
-done | xargs -P "$JOBS" -I{} "$VENV/bin/python" benches/ref_sac_discrete.py --env "$ENV" \
+done | xargs -P "$JOBS" -I{} "$VENV/bin/python" benches/ref_sac_discrete.py --algo "$ALGO" --env "$ENV" \
   --lambda "$LAMBDA" --seed {} --total-steps "$STEPS" --eval-every "$EVAL_EVERY" \
   --eval-episodes "$EVAL_EPISODES" --learning-starts "$LEARNING_STARTS" --hidden "$HIDDEN" \
   --lr "$LR" --batch-size "$BATCH" --out "$OUT" "${flags[@]}" $EXTRA

@@ -25,6 +25,17 @@ the seeds). Every setting is a flag named as rac's (crates/rac-train/src/train/c
   step, eval_episodes greedy (argmax) episodes on a separate env, episode k reset with seed
   seed + 1000000 + k, at most 27000 steps; eval.csv gets mean and population std.
 
+With `--algo dqn` it is CleanRL's DQN (`dqn.py`, `dqn_atari.py`: Mnih et al. 2015) on the same
+envs, buffer, network and evaluation, recorded as reg `ref-dqn`: one Q network (`Network`, |A|
+outputs) and its target copy (Polyak `--tau` every `--target-update-interval` updates; CleanRL
+copies, tau 1, every 500 updates on CartPole and 1000 on Atari), the loss
+MSE(Q(s, a), r + gamma (1 - terminated) max_a' Qbar(s', a')), Adam, and epsilon-greedy acting
+after the `--learning-starts` uniform-random steps, epsilon falling linearly from `--start-e` to
+`--end-e` over `--exploration-fraction` of the total steps (CleanRL: 1 to 0.05 over 0.5 on
+CartPole, to 0.01 over 0.1 on Atari), greedy (argmax Q) in evaluation. `--lambda` does nothing
+for DQN; it is recorded so that `plot --baseline ref-dqn` pairs the runs with rac's at that
+lambda.
+
 Envs: `CartPole` (Gymnasium's CartPole-v1) and `MinAtar/<Game>` or `MinAtar/<Game>-v1` (rac's
 names, recorded as given so that `plot` groups them with rac's runs; the `minatar` package's
 Environment with its defaults: sticky actions 0.1, difficulty ramping, the minimal action set;
@@ -61,7 +72,7 @@ from rac_rundir import (  # noqa: E402
     write_finished,
 )
 
-REG = "ref-sac-discrete"
+REGS = {"sac": "ref-sac-discrete", "dqn": "ref-dqn"}
 RUN_FILES = ("config.json", "eval.csv", "metrics.csv", "finished.json", "train.log", "ref.json")
 MINATAR_GAMES = {"breakout", "seaquest", "asterix", "space_invaders", "freeway"}
 
@@ -246,6 +257,48 @@ class Learner:
         return int(rng.choice(self.n, p=p / p.sum()))
 
 
+class DqnLearner:
+    """CleanRL's DQN update, top to bottom (see the module doc)."""
+
+    def __init__(self, a, obs_shape, n):
+        self.a, self.n = a, n
+        self.q = Network(obs_shape, a.hidden, n)
+        self.q_t = Network(obs_shape, a.hidden, n)
+        self.q_t.load_state_dict(self.q.state_dict())
+        self.opt = torch.optim.Adam(self.q.parameters(), lr=a.lr, eps=a.adam_eps)
+        self.alpha = float("nan") if a.lam == "auto" else float(a.lam)
+        self.updates, self.epsilon = 0, a.start_e
+
+    def set_step(self, t):
+        """epsilon at env step t: linear from start_e to end_e over exploration_fraction."""
+        a = self.a
+        span = max(1.0, a.exploration_fraction * a.total_steps)
+        self.epsilon = max(a.end_e, a.start_e + (a.end_e - a.start_e) * t / span)
+
+    def update(self, batch):
+        a = self.a
+        s, act, r, s2, term = batch
+        with torch.no_grad():
+            y = r + a.gamma * (1.0 - term) * self.q_t(s2).max(1).values
+        q = self.q(s).gather(1, act[:, None]).squeeze(1)
+        loss = F.mse_loss(q, y)
+        self.opt.zero_grad()
+        loss.backward()
+        self.opt.step()
+        self.updates += 1
+        if self.updates % a.target_update_interval == 0:
+            with torch.no_grad():
+                for w, wt in zip(self.q.parameters(), self.q_t.parameters()):
+                    wt.mul_(1.0 - a.tau).add_(a.tau * w)
+        return loss.item(), 0.0, q.mean().item()
+
+    def act(self, obs, rng, greedy):
+        if not greedy and rng.random() < self.epsilon:
+            return int(rng.integers(self.n))
+        with torch.no_grad():
+            return int(self.q(torch.from_numpy(obs[None]))[0].argmax())
+
+
 def collect(env, learner, buffer, obs, t, a, rng):
     """Env step t of the loop: a uniform-random action for the first `a.learning_starts` steps,
     then a sample of the policy; the transition stored. Returns what the env returned."""
@@ -274,6 +327,8 @@ def evaluate(learner, env, episodes, seed, rng):
 
 def parse_args():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--algo", choices=sorted(REGS), default="sac",
+                   help="sac: discrete SAC (reg ref-sac-discrete); dqn: CleanRL's DQN (ref-dqn)")
     p.add_argument("--env", default="CartPole", help="CartPole, MinAtar/<Game>-v1 or a Gymnasium id")
     p.add_argument("--lambda", dest="lam", default="0.05", help="alpha: a number or 'auto'")
     p.add_argument("--lambda-init", type=float, default=1.0)
@@ -292,6 +347,10 @@ def parse_args():
     p.add_argument("--tau", type=float, default=0.005)
     p.add_argument("--target-update-interval", type=int, default=1)
     p.add_argument("--train-freq", type=int, default=1)
+    p.add_argument("--start-e", type=float, default=1.0, help="DQN: epsilon at step 0")
+    p.add_argument("--end-e", type=float, default=0.05, help="DQN: the final epsilon")
+    p.add_argument("--exploration-fraction", type=float, default=0.5,
+                   help="DQN: the fraction of the steps over which epsilon falls")
     p.add_argument("--out", default="results/discrete-cartpole", help="runs go to OUT/<env>/...")
     p.add_argument("--threads", type=int, default=1, help="torch threads")
     p.add_argument("--overwrite", action="store_true", help="replace an existing run of this script")
@@ -310,6 +369,8 @@ def parse_args():
             p.error("--lambda must be > 0")
     if not (0 < a.tau <= 1):
         p.error("--tau must be in (0, 1]")
+    if not (0 <= a.end_e <= a.start_e <= 1 and 0 < a.exploration_fraction <= 1):
+        p.error("want 0 <= --end-e <= --start-e <= 1 and 0 < --exploration-fraction <= 1")
     return a
 
 
@@ -319,10 +380,11 @@ def main():
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(a.seed)
     env, eval_env = make_env(a.env), make_env(a.env)
+    reg = REGS[a.algo]
     lam_name = "auto" if a.lam == "auto" else toml_float(a.lam)
     # rac's sweeps name the env folder with '/' replaced by '_' (MinAtar_Breakout).
-    run_dir = os.path.join(a.out, a.env.replace("/", "_"), f"{REG}-l{lam_name}-s{a.seed}")
-    prepare_run_dir(run_dir, a.overwrite, REG, RUN_FILES, "ref_sac_discrete")
+    run_dir = os.path.join(a.out, a.env.replace("/", "_"), f"{reg}-l{lam_name}-s{a.seed}")
+    prepare_run_dir(run_dir, a.overwrite, reg, RUN_FILES, "ref_sac_discrete")
     log_file = open(os.path.join(run_dir, "train.log"), "w")
 
     def log(line):
@@ -331,7 +393,7 @@ def main():
         log_file.flush()
 
     config = {
-        "env": a.env, "reg": REG, "lambda": a.lam, "total_steps": a.total_steps, "seed": a.seed,
+        "env": a.env, "reg": reg, "lambda": a.lam, "total_steps": a.total_steps, "seed": a.seed,
         "run_dir": run_dir, "eval_every": a.eval_every, "eval_episodes": a.eval_episodes,
         "learning_starts": a.learning_starts, "batch_size": a.batch_size,
         "buffer_size": a.buffer_size, "gamma": a.gamma, "tau": a.tau, "lr": a.lr,
@@ -339,16 +401,20 @@ def main():
         "target_update_interval": a.target_update_interval, "train_freq": a.train_freq,
         "gradient_steps": 1, "lambda_init": a.lambda_init, "target_kappa": a.target_kappa,
     }
+    if a.algo == "dqn":
+        config.update({"start_e": a.start_e, "end_e": a.end_e,
+                       "exploration_fraction": a.exploration_fraction})
     with open(os.path.join(run_dir, "config.json"), "w") as f:
         f.write(json.dumps(config, indent=2))
     with open(os.path.join(run_dir, "ref.json"), "w") as f:
         f.write(json.dumps({
-            "impl": "benches/ref_sac_discrete.py (CleanRL sac_atari.py style)",
+            "impl": {"sac": "benches/ref_sac_discrete.py (CleanRL sac_atari.py style)",
+                     "dqn": "benches/ref_sac_discrete.py --algo dqn (CleanRL dqn.py style)"}[a.algo],
             "versions": {"python": platform.python_version(), "torch": torch.__version__,
                          "numpy": np.__version__},
             "torch_threads": torch.get_num_threads(),
         }, indent=2) + "\n")
-    learner = Learner(a, env.obs_shape, env.n_actions)
+    learner = (DqnLearner if a.algo == "dqn" else Learner)(a, env.obs_shape, env.n_actions)
     buffer = Replay(min(a.buffer_size, a.total_steps), env.obs_shape, rng)
     metrics = open(os.path.join(run_dir, "metrics.csv"), "w")
     metrics.write("step,tag,value\n")
@@ -358,12 +424,15 @@ def main():
     def scalar(tag, t, v):
         metrics.write(f"{t},{tag},{rust_float(v)}\n")
 
-    log(f"training {a.env} with the reference discrete SAC (alpha {a.lam}) for {a.total_steps} "
+    what = {"sac": f"the reference discrete SAC (alpha {a.lam})", "dqn": "the reference DQN"}
+    log(f"training {a.env} with {what[a.algo]} for {a.total_steps} "
         f"steps -> {run_dir} (torch {torch.__version__})")
     start = time.perf_counter()
     obs = env.reset(seed=a.seed)
     ep_ret, ep_len = 0.0, 0
     for t in range(1, a.total_steps + 1):
+        if a.algo == "dqn":
+            learner.set_step(t)
         next_obs, reward, terminated, truncated = collect(env, learner, buffer, obs, t, a, rng)
         ep_ret, ep_len = ep_ret + reward, ep_len + 1
         if terminated or truncated:
@@ -381,9 +450,10 @@ def main():
                 sys.exit(1)
             if t % 1000 < a.train_freq:
                 scalar("train/critic_loss", t, q_loss)
-                scalar("train/actor_loss", t, pi_loss)
                 scalar("train/q_mean", t, q_mean)
-                scalar("train/lambda", t, learner.alpha)
+                if a.algo == "sac":
+                    scalar("train/actor_loss", t, pi_loss)
+                    scalar("train/lambda", t, learner.alpha)
         if t % a.eval_every == 0 or t == a.total_steps:
             returns = evaluate(learner, eval_env, a.eval_episodes, a.seed + EVAL_SEED_OFFSET, rng)
             mean, std = mean_std(returns)
@@ -396,7 +466,7 @@ def main():
     metrics.close()
     eval_csv.close()
     write_finished(run_dir, a.total_steps, "total_steps")
-    log(json.dumps({"impl": "ref-sac-discrete", "run_dir": run_dir, "steps": a.total_steps,
+    log(json.dumps({"impl": reg, "run_dir": run_dir, "steps": a.total_steps,
                     "seconds": time.perf_counter() - start}))
 
 
