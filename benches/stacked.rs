@@ -14,6 +14,8 @@
 //! `RAC_BENCH_ROUNDS` (default 5), `RAC_BENCH_K` (default `1,4,8,16`), `RAC_BENCH_PART`
 //! (`step`, the default; `forward`: the forward pass alone; `backward`: forward and backward).
 
+#[path = "support.rs"]
+mod support;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Distribution, Tensor};
@@ -21,18 +23,11 @@ use rac_agent::adam::{AdamConstants, FusedAdam};
 use rac_agent::mlp::{Mlp, MlpConfig};
 use rac_agent::stacked::StackedMlp;
 use std::time::Instant;
+use support::env_usize;
 
 const INPUT: usize = 14;
 const HIDDEN: [usize; 2] = [256, 256];
 const BATCH: usize = 256;
-
-fn env_usize(name: &str, default: usize) -> usize {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or(default)
-}
 
 /// K networks trained as a stack.
 struct Stacked {

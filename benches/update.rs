@@ -22,44 +22,31 @@
 //! Overrides: `RAC_BENCH_WARMUP` (default 10), `RAC_BENCH_TIMED` (default 50), `RAC_BENCH_ROUNDS`
 //! (default 5; `TIMED` is rounded up to a multiple of it).
 
+#[path = "support.rs"]
+mod support;
 use std::time::Instant;
+use support::{env_usize, hopper_batch, ACT, OBS};
 
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Distribution, Tensor};
+use burn::tensor::{Device, Tensor};
 use rac_agent::config::Placement;
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi, SharedRegularizer};
 
-const OBS: usize = 11;
-const ACT: usize = 3;
 const BATCH: usize = 256;
 /// `lambda` (SAC's usual `alpha = 0.2`); the cost of an update does not depend on it.
 const LAMBDA: f64 = 0.2;
 const SPECS: [&str; 6] = ["shannon", "tsallis", "cos", "exp", "min", "mix"];
-
-fn env_usize(name: &str, default: usize) -> usize {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or(default)
-}
 
 fn first(t: Tensor<1>) -> f64 {
     t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap()[0]
 }
 
 fn batch(dev: &Device) -> Batch {
-    Batch {
-        obs: Tensor::random([BATCH, OBS], Distribution::Normal(0.0, 1.0), dev),
-        action: Tensor::random([BATCH, ACT], Distribution::Uniform(-1.0, 1.0), dev),
-        reward: Tensor::random([BATCH], Distribution::Normal(1.0, 1.0), dev),
-        next_obs: Tensor::random([BATCH, OBS], Distribution::Normal(0.0, 1.0), dev),
-        terminated: Tensor::random([BATCH], Distribution::Bernoulli(0.01), dev),
-    }
+    hopper_batch(BATCH, dev)
 }
 
 fn learner(spec: &str, dev: &Device) -> ContinuousRac {

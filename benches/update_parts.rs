@@ -23,6 +23,8 @@
 //! Run: `cargo bench -p rac-agent --bench update_parts --profile dev`; `RAC_BENCH_KS` (default
 //! `1,2,4,8`), `RAC_BENCH_WARMUP` (5), `RAC_BENCH_TIMED` (30).
 
+#[path = "support.rs"]
+mod support;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Distribution, Tensor};
@@ -32,9 +34,8 @@ use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi};
 use std::time::Instant;
+use support::{env_usize, hopper_batch, ACT, OBS};
 
-const OBS: usize = 11;
-const ACT: usize = 3;
 const BATCH: usize = 256;
 const LAMBDA: f64 = 0.2;
 const PARTS: [&str; 8] = [
@@ -48,22 +49,8 @@ const PARTS: [&str; 8] = [
     "host read",
 ];
 
-fn env_usize(name: &str, default: usize) -> usize {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or(default)
-}
-
 fn batch(dev: &Device) -> Batch {
-    Batch {
-        obs: Tensor::random([BATCH, OBS], Distribution::Normal(0.0, 1.0), dev),
-        action: Tensor::random([BATCH, ACT], Distribution::Uniform(-1.0, 1.0), dev),
-        reward: Tensor::random([BATCH], Distribution::Normal(1.0, 1.0), dev),
-        next_obs: Tensor::random([BATCH, OBS], Distribution::Normal(0.0, 1.0), dev),
-        terminated: Tensor::random([BATCH], Distribution::Bernoulli(0.01), dev),
-    }
+    hopper_batch(BATCH, dev)
 }
 
 /// One member's learner, batch and the parts' own optimizers.

@@ -1,0 +1,31 @@
+//! What rac-agent's benches share (included with `#[path]`): the `RAC_BENCH_*` overrides and a
+//! random minibatch at Hopper sizes.
+#![allow(dead_code)]
+
+use burn::tensor::{Device, Distribution, Tensor};
+use rac_agent::continuous::Batch;
+
+/// Hopper-v5's observation size.
+pub const OBS: usize = 11;
+/// Hopper-v5's action size.
+pub const ACT: usize = 3;
+
+/// The positive integer in the environment variable `name`, else `default`.
+pub fn env_usize(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(default)
+}
+
+/// A random minibatch of `batch` Hopper-sized transitions (1% terminal).
+pub fn hopper_batch(batch: usize, dev: &Device) -> Batch {
+    Batch {
+        obs: Tensor::random([batch, OBS], Distribution::Normal(0.0, 1.0), dev),
+        action: Tensor::random([batch, ACT], Distribution::Uniform(-1.0, 1.0), dev),
+        reward: Tensor::random([batch], Distribution::Normal(1.0, 1.0), dev),
+        next_obs: Tensor::random([batch, OBS], Distribution::Normal(0.0, 1.0), dev),
+        terminated: Tensor::random([batch], Distribution::Bernoulli(0.01), dev),
+    }
+}
