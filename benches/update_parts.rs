@@ -119,21 +119,11 @@ impl Member {
             2 => clock(&mut || drop(self.actor_grads())),
             3 => {
                 let grads = self.critic_grads();
-                let (opt, critic) = (&mut self.critic_opt, &mut self.rac.critic);
-                let mut grads = Some(grads);
-                clock(&mut || {
-                    let g = grads.take().expect("one step");
-                    *critic = opt.step(3e-4, critic.clone(), g);
-                })
+                adam_step(&mut self.critic_opt, &mut self.rac.critic, grads, &clock)
             }
             4 => {
                 let grads = self.actor_grads();
-                let (opt, actor) = (&mut self.actor_opt, &mut self.rac.actor);
-                let mut grads = Some(grads);
-                clock(&mut || {
-                    let g = grads.take().expect("one step");
-                    *actor = opt.step(3e-4, actor.clone(), g);
-                })
+                adam_step(&mut self.actor_opt, &mut self.rac.actor, grads, &clock)
             }
             5 => {
                 let rac = &mut self.rac;
@@ -160,6 +150,20 @@ impl Member {
             }
         }
     }
+}
+
+/// One timed step of `opt` on `module` along `grads` (computed before the clock starts).
+fn adam_step<M: Module>(
+    opt: &mut FusedAdam,
+    module: &mut M,
+    grads: GradientsParams,
+    clock: &dyn Fn(&mut dyn FnMut()) -> f64,
+) -> f64 {
+    let mut grads = Some(grads);
+    clock(&mut || {
+        let g = grads.take().expect("one step");
+        *module = opt.step(3e-4, module.clone(), g);
+    })
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
