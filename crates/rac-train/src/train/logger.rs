@@ -37,7 +37,9 @@ pub struct Logger {
     tb_path: PathBuf,
 }
 
-/// Tags under this prefix are wall-clock measurements (`perf/sps`, `perf/checkpoint_seconds`):
+/// Tags under this prefix are wall-clock measurements (`perf/sps`: env steps per second since the
+/// process started or resumed, random steps included, as SB3's `time/fps`;
+/// `perf/checkpoint_seconds`):
 /// they go to `perf.csv`, so that `metrics.csv` holds only what the seed decides and two runs of
 /// one seed (or a run and its resumed copy) give equal files.
 const PERF_PREFIX: &str = "perf/";
