@@ -196,6 +196,16 @@ fn bad_population_input_is_a_one_line_error() {
     let mut args: Vec<&str> = RUN.to_vec();
     args.extend(["--lambda", "0.1,-1", "--seeds", "0..1", "--run-dir", d]);
     assert_one_line_error(&args, "lambda");
+    let mut args: Vec<&str> = RUN.to_vec();
+    args.extend(["--lambda", "0.1,0.1", "--seeds", "0..2", "--run-dir", d]);
+    assert_one_line_error(&args, "would both write");
+    let mut args: Vec<&str> = RUN.to_vec();
+    args.extend(["--lambda", "0.01,,0.1", "--seeds", "0..2", "--run-dir", d]);
+    assert_one_line_error(&args, "lambda");
+    let mut args: Vec<&str> = RUN.to_vec();
+    args.extend(["--seeds", "0..2", "--jobs", "0", "--run-dir", d]);
+    assert_one_line_error(&args, "at least 1");
+    assert!(!dir.exists(), "a refused population creates nothing");
 }
 
 #[test]

@@ -267,6 +267,16 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
             "jobz",
         ),
         (
+            "twice.toml",
+            "[grid]\nenv = [\"Pendulum\"]\nlambda = [0.1, 0.3, 0.10]\n",
+            "would both write",
+        ),
+        (
+            "seedtwice.toml",
+            "[grid]\nenv = [\"Pendulum\"]\nseed = [2, 2]\n",
+            "would both write",
+        ),
+        (
             "rundir.toml",
             "[run]\nrun_dir = \"x\"\n[grid]\nenv = [\"Pendulum\"]\n",
             "run_dir",
@@ -288,6 +298,9 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
         "grid key",
     );
     assert_one_line_error(&["sweep", "--config", &ok, "--set", "lamda=0.1"], "lamda");
+    for flag in ["--population", "--jobs"] {
+        assert_one_line_error(&["sweep", "--config", &ok, flag, "0"], "at least 1");
+    }
 }
 
 #[test]

@@ -249,6 +249,15 @@ impl Sweep {
                 let what: Vec<String> = combo.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 format!("sweep file {}: the run {}", path.display(), what.join(" "))
             })?;
+            if let Some(earlier) = points.iter().position(|p: &Point| p.dir == dir) {
+                bail!(
+                    "{}: the runs {} and {} would both write {}: list each grid value once",
+                    path.display(),
+                    earlier + 1,
+                    points.len() + 1,
+                    dir.display()
+                );
+            }
             points.push(Point { dir, table, config });
         }
         Ok(Sweep {
