@@ -217,7 +217,7 @@ impl FusedAdam {
                 let device = w.device();
                 let (mut w, g) = (host(w), host(g));
                 moments[i].step(constants, lr, &mut w, &g);
-                Tensor::<1>::from_floats(w.as_slice(), &device)
+                crate::update::upload(&w, &device)
             },
         })
     }

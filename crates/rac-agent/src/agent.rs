@@ -56,31 +56,83 @@ impl HostBatch<'_> {
         self.reward.is_empty()
     }
 
-    /// `[batch, values / batch]` of `values` on `dev`.
-    pub fn rows(&self, values: &[f32], dev: &Device) -> Tensor<2> {
+    /// The batch and `extra` (the update's noise, row-major `[batch, cols]` each) on `dev` in
+    /// one transfer: their values concatenated on the host, uploaded once, and cut on the device
+    /// into contiguous views, so that on a GPU an update's inputs cost one copy and not one per
+    /// field. `action` keeps `dim(A)` columns (the index, as a float, for discrete actions).
+    pub fn upload(&self, extra: &[&[f32]], dev: &Device) -> Uploaded {
+        let fields = [
+            self.obs,
+            self.action,
+            self.reward,
+            self.next_obs,
+            self.terminated,
+        ];
+        let parts: Vec<&[f32]> = fields.iter().chain(extra).copied().collect();
+        let all: Vec<f32> = parts.concat();
+        let whole = crate::update::upload(&all, dev);
         let b = self.len();
-        Tensor::<1>::from_floats(values, dev).reshape([b as i32, (values.len() / b.max(1)) as i32])
+        let mut start = 0;
+        let mut cut = |values: &[f32]| {
+            let cols = values.len() / b.max(1);
+            let t = whole.clone().narrow(0, start, values.len());
+            start += values.len();
+            t.reshape([b as i32, cols as i32])
+        };
+        let mut tensors: Vec<Tensor<2>> = parts.iter().map(|v| cut(v)).collect();
+        let extra = tensors.split_off(fields.len());
+        let mut it = tensors.into_iter();
+        let mut next = || it.next().expect("five fields");
+        let (obs, action) = (next(), next());
+        let reward = next().reshape([b as i32]);
+        let (next_obs, terminated) = (next(), next().reshape([b as i32]));
+        Uploaded {
+            obs,
+            action,
+            reward,
+            next_obs,
+            terminated,
+            extra,
+        }
     }
+}
 
-    /// `[batch]` of `values` on `dev`.
-    pub fn column(&self, values: &[f32], dev: &Device) -> Tensor<1> {
-        Tensor::from_floats(values, dev)
-    }
+/// A [`HostBatch`] on a device ([`HostBatch::upload`]): views of one uploaded tensor.
+#[derive(Debug, Clone)]
+pub struct Uploaded {
+    /// Observations `s`, `[batch, obs_dim]`.
+    pub obs: Tensor<2>,
+    /// Actions `a`, `[batch, act_dim]` (indices as floats for discrete actions).
+    pub action: Tensor<2>,
+    /// Rewards `r`, `[batch]`.
+    pub reward: Tensor<1>,
+    /// Next observations `s'`, `[batch, obs_dim]`.
+    pub next_obs: Tensor<2>,
+    /// 1 for a terminal transition, else 0, `[batch]`.
+    pub terminated: Tensor<1>,
+    /// The `extra` values, `[batch, cols]` each, in the order given.
+    pub extra: Vec<Tensor<2>>,
+}
+
+/// `n` standard-normal `f32` draws from `rng`, in order (so the same generator state gives
+/// the same noise on every backend).
+pub fn normal_values(rng: &mut dyn RngCore, n: usize) -> Vec<f32> {
+    (0..n)
+        .map(|_| rng.sample::<f32, _>(StandardNormal))
+        .collect()
 }
 
 /// A `[rows, cols]` tensor of standard-normal `f32` noise drawn from `rng` on `dev` (row-major,
 /// so the same generator state gives the same noise on every backend).
 pub fn normal(rng: &mut dyn RngCore, rows: usize, cols: usize, dev: &Device) -> Tensor<2> {
-    let v: Vec<f32> = (0..rows * cols)
-        .map(|_| rng.sample::<f32, _>(StandardNormal))
-        .collect();
-    Tensor::<1>::from_floats(v.as_slice(), dev).reshape([rows as i32, cols as i32])
+    let v = normal_values(rng, rows * cols);
+    crate::update::upload(&v, dev).reshape([rows as i32, cols as i32])
 }
 
 /// One observation as a `[1, len]` tensor on `dev`.
 pub fn obs_row(obs: &[f64], dev: &Device) -> Tensor<2> {
     let v: Vec<f32> = obs.iter().map(|&x| x as f32).collect();
-    Tensor::<1>::from_floats(v.as_slice(), dev).reshape([1, obs.len() as i32])
+    crate::update::upload(&v, dev).reshape([1, obs.len() as i32])
 }
 
 /// A RAC learner as the training loop sees it.

@@ -155,7 +155,7 @@ impl Temperature {
     pub fn update(&mut self, h_phi: f64, lr: f64) {
         if let Some((param, _, _)) = &self.learned {
             let device = param.value.val().inner().device();
-            self.update_tensor(Tensor::from_floats([h_phi as f32], &device), lr);
+            self.update_tensor(crate::update::upload(&[h_phi as f32], &device), lr);
         }
     }
 

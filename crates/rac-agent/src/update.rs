@@ -91,6 +91,23 @@ pub(crate) fn count_host_read() {
     HOST_READS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }
 
+/// Copies from the host to a device made in this process (see [`host_writes`]).
+static HOST_WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// How many times this process has copied host values to a device through this crate's
+/// updates and acting ([`upload`]: a minibatch with its noise, an observation, the host Adam's
+/// parameters, a learned lambda's statistic), on any thread. On a GPU each is a transfer; a
+/// test counts them around an update (one for the batch and its noise on the device path).
+pub fn host_writes() -> u64 {
+    HOST_WRITES.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// `values` as a tensor on `dev`: one counted host-to-device copy ([`host_writes`]).
+pub(crate) fn upload(values: &[f32], dev: &burn::tensor::Device) -> Tensor<1> {
+    HOST_WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    Tensor::from_floats(values, dev)
+}
+
 /// A tensor's values as `f64` (empty if they cannot be read).
 pub(crate) fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     count_host_read();

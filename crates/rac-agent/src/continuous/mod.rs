@@ -7,7 +7,7 @@
 use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_target, discount};
-use crate::agent::{normal, obs_row, Act, Agent, HostBatch, Mode};
+use crate::agent::{normal, normal_values, obs_row, Act, Agent, HostBatch, Mode};
 use crate::diagnostics::Diagnostics;
 use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
@@ -144,17 +144,19 @@ impl Agent for ContinuousRac {
         dev: &Device,
         rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite> {
+        // Both noises are drawn in a fixed order and go up with the batch, in one transfer.
+        let n = batch.len() * self.actor.act_dim();
+        let (eps_next, eps_pi) = (normal_values(rng, n), normal_values(rng, n));
+        let up = batch.upload(&[&eps_next, &eps_pi], dev);
         let tensors = Batch {
-            obs: batch.rows(batch.obs, dev),
-            action: batch.rows(batch.action, dev),
-            reward: batch.column(batch.reward, dev),
-            next_obs: batch.rows(batch.next_obs, dev),
-            terminated: batch.column(batch.terminated, dev),
+            obs: up.obs,
+            action: up.action,
+            reward: up.reward,
+            next_obs: up.next_obs,
+            terminated: up.terminated,
         };
-        let (b, act_dim) = (batch.len(), self.actor.act_dim());
-        let plain = dev.clone().inner();
-        let eps_next = normal(rng, b, act_dim, &plain);
-        let eps_pi = normal(rng, b, act_dim, &plain);
+        let mut noise = up.extra.into_iter().map(Tensor::inner);
+        let (eps_next, eps_pi) = (noise.next().expect("two"), noise.next().expect("two"));
         self.update_with_noise(&tensors, eps_next, eps_pi)
     }
 

@@ -179,13 +179,15 @@ impl Agent for DiscreteRac {
         _rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite> {
         // The losses are exact expectations over actions: no noise.
-        let idx: Vec<i64> = batch.action.iter().map(|&a| a as i64).collect();
+        let up = batch.upload(&[], dev);
+        let b = batch.len() as i32;
         let tensors = DiscreteBatch {
-            obs: batch.rows(batch.obs, dev),
-            action: Tensor::<1, Int>::from_ints(idx.as_slice(), dev),
-            reward: batch.column(batch.reward, dev),
-            next_obs: batch.rows(batch.next_obs, dev),
-            terminated: batch.column(batch.terminated, dev),
+            obs: up.obs,
+            // Indices below 2^24 are exact as f32.
+            action: up.action.reshape([b]).int(),
+            reward: up.reward,
+            next_obs: up.next_obs,
+            terminated: up.terminated,
         };
         DiscreteRac::update(self, &tensors)
     }
