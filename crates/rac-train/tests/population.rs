@@ -139,6 +139,12 @@ fn sigterm_stops_every_member_and_the_same_command_resumes_them_bit_for_bit() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(3), "{err}");
     assert!(
+        err.lines()
+            .last()
+            .is_some_and(|l| l.contains("run the same command again")),
+        "the last line says how to resume a population: {err}"
+    );
+    assert!(
         !member(&stopped, "0.1", 0).join("finished.json").exists(),
         "the running member was not stopped: lengthen the run\n{err}"
     );

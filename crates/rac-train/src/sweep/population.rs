@@ -96,6 +96,7 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
         return Err(Interrupted {
             step: e.downcast_ref::<Interrupted>().map_or(0, |i| i.step),
             run_dir: sweep.out.clone(),
+            population: true,
         }
         .into());
     }

@@ -529,6 +529,7 @@ impl<'a> Session<'a> {
                 Err(Interrupted {
                     step,
                     run_dir: self.run_dir.clone(),
+                    population: false,
                 }
                 .into())
             }

@@ -18,12 +18,21 @@ pub(crate) fn stop_requested() -> bool {
 pub struct Interrupted {
     /// The step of the checkpoint it saved.
     pub step: usize,
-    /// The run directory.
+    /// The run directory (of a population: the root of its members).
     pub run_dir: std::path::PathBuf,
+    /// A population's members were interrupted: the same command resumes them all.
+    pub population: bool,
 }
 
 impl std::fmt::Display for Interrupted {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.population {
+            return write!(
+                f,
+                "interrupted: every member under {} saved a checkpoint; run the same command again to resume them",
+                self.run_dir.display()
+            );
+        }
         write!(
             f,
             "interrupted at step {}: checkpoint saved; continue with `rac-train --resume {}`",
