@@ -5,7 +5,7 @@
 
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
-use rac_agent::agent::{Agent, HostBatch};
+use rac_agent::agent::Agent;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::{discrete_critic_target, DiscreteRac};
 use rac_agent::losses::discount;
@@ -13,40 +13,11 @@ use rac_core::parse_spec;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+mod support;
+use support::Data;
+
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap()
-}
-
-/// A batch of 16 CartPole-sized transitions (obs 4, 3 actions), non-terminal.
-struct Data {
-    obs: Vec<f32>,
-    action: Vec<f32>,
-    reward: Vec<f32>,
-    next_obs: Vec<f32>,
-    terminated: Vec<f32>,
-}
-
-impl Data {
-    fn new(b: usize) -> Data {
-        let wave = |k: usize, s: f32| (k as f32 * s).sin();
-        Data {
-            obs: (0..b * 4).map(|k| wave(k, 0.37)).collect(),
-            action: (0..b).map(|i| (i % 3) as f32).collect(),
-            reward: (0..b).map(|i| 0.1 * i as f32).collect(),
-            next_obs: (0..b * 4).map(|k| wave(k, 0.53)).collect(),
-            terminated: (0..b).map(|i| (i % 4 == 0) as u8 as f32).collect(),
-        }
-    }
-
-    fn host(&self) -> HostBatch<'_> {
-        HostBatch {
-            obs: &self.obs,
-            action: &self.action,
-            reward: &self.reward,
-            next_obs: &self.next_obs,
-            terminated: &self.terminated,
-        }
-    }
 }
 
 fn discrete(reg: &str, dev: &Device) -> DiscreteRac {
