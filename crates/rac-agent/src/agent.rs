@@ -4,7 +4,7 @@
 //! builds its tensors, so that every random number of a run comes from the loop's generator.
 
 use crate::checkpoint::CheckpointError;
-use crate::update::{NonFinite, UpdateMetrics};
+use crate::update::{Batch, NonFinite, UpdateMetrics};
 use burn::tensor::{Device, Tensor};
 use rand::{Rng, RngCore};
 use rand_distr::StandardNormal;
@@ -87,11 +87,13 @@ impl HostBatch<'_> {
         let reward = next().reshape([b as i32]);
         let (next_obs, terminated) = (next(), next().reshape([b as i32]));
         Uploaded {
-            obs,
-            action,
-            reward,
-            next_obs,
-            terminated,
+            batch: Batch {
+                obs,
+                action,
+                reward,
+                next_obs,
+                terminated,
+            },
             extra,
         }
     }
@@ -100,16 +102,8 @@ impl HostBatch<'_> {
 /// A [`HostBatch`] on a device ([`HostBatch::upload`]): views of one uploaded tensor.
 #[derive(Debug, Clone)]
 pub struct Uploaded {
-    /// Observations `s`, `[batch, obs_dim]`.
-    pub obs: Tensor<2>,
-    /// Actions `a`, `[batch, act_dim]` (indices as floats for discrete actions).
-    pub action: Tensor<2>,
-    /// Rewards `r`, `[batch]`.
-    pub reward: Tensor<1>,
-    /// Next observations `s'`, `[batch, obs_dim]`.
-    pub next_obs: Tensor<2>,
-    /// 1 for a terminal transition, else 0, `[batch]`.
-    pub terminated: Tensor<1>,
+    /// The minibatch (`action` with `dim(A)` columns, indices as floats for discrete actions).
+    pub batch: Batch,
     /// The `extra` values, `[batch, cols]` each, in the order given.
     pub extra: Vec<Tensor<2>>,
 }

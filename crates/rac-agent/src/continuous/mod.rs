@@ -148,16 +148,9 @@ impl Agent for ContinuousRac {
         let n = batch.len() * self.actor.act_dim();
         let (eps_next, eps_pi) = (normal_values(rng, n), normal_values(rng, n));
         let up = batch.upload(&[&eps_next, &eps_pi], dev);
-        let tensors = Batch {
-            obs: up.obs,
-            action: up.action,
-            reward: up.reward,
-            next_obs: up.next_obs,
-            terminated: up.terminated,
-        };
         let mut noise = up.extra.into_iter().map(Tensor::inner);
         let (eps_next, eps_pi) = (noise.next().expect("two"), noise.next().expect("two"));
-        self.update_with_noise(&tensors, eps_next, eps_pi)
+        self.update_with_noise(&up.batch, eps_next, eps_pi)
     }
 
     fn q_values(&self, obs: &[f32], actions: &[f32], dev: &Device) -> Vec<f64> {

@@ -179,12 +179,11 @@ impl Agent for DiscreteRac {
         _rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite> {
         // The losses are exact expectations over actions: no noise.
-        let up = batch.upload(&[], dev);
-        let b = batch.len() as i32;
+        let up = batch.upload(&[], dev).batch;
         let tensors = DiscreteBatch {
             obs: up.obs,
             // Indices below 2^24 are exact as f32.
-            action: up.action.reshape([b]).int(),
+            action: up.action.reshape([batch.len() as i32]).int(),
             reward: up.reward,
             next_obs: up.next_obs,
             terminated: up.terminated,
