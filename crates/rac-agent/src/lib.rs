@@ -19,7 +19,8 @@
 //! - [`temperature`]: lambda, fixed or learned; [`checkpoint`]: saving and loading the learners'
 //!   state; [`config`] and [`update`]: the hyperparameters, the minibatch, the metrics and the
 //!   error both share; [`diagnostics`]: what an update can measure to diagnose a learner
-//!   (entropy, the critics' spread and disagreement, the TD error, gradient norms).
+//!   (entropy, the critics' spread and disagreement, the TD error, gradient norms); [`init`]:
+//!   seeded network initialization, safe across threads.
 
 #![warn(missing_docs)]
 
@@ -34,6 +35,7 @@ pub mod discrete;
 pub mod encoder;
 pub mod finite_params;
 pub mod guard;
+pub mod init;
 pub mod losses;
 pub mod mlp;
 pub mod optimizer;

@@ -11,6 +11,7 @@ use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::adam::{AdamConstants, FusedAdam};
+use rac_agent::init::hold;
 use rac_agent::mlp::{Mlp, MlpConfig};
 
 struct Flat(Vec<f64>);
@@ -50,6 +51,7 @@ fn setup() -> (Device, Mlp, Tensor<2>, Tensor<2>) {
 
 #[test]
 fn fused_adam_matches_burns_adam_step_for_step() {
+    let _generator = hold();
     let (_dev, net, x, w) = setup();
     for eps in [1e-8, 1.5e-3] {
         let mut b = net.clone();
@@ -84,6 +86,7 @@ fn fused_adam_matches_burns_adam_step_for_step() {
 
 #[test]
 fn fused_adam_state_survives_save_and_load() {
+    let _generator = hold();
     let (_dev, net, x, w) = setup();
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("fused_adam");
     let _ = std::fs::remove_dir_all(&dir);

@@ -7,6 +7,7 @@ use burn::tensor::{Device, Tensor};
 use rac_agent::continuous::actor::{tanh_gaussian_log_prob, TanhGaussianActor};
 use rac_agent::continuous::critic::TwinQ;
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
+use rac_agent::init::hold;
 use rac_agent::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi};
 
@@ -32,6 +33,7 @@ fn direct_log_prob(u: f64, mean: f64, log_std: f64) -> f64 {
 
 #[test]
 fn tanh_gaussian_log_prob_matches_the_direct_formula() {
+    let _generator = hold();
     let dev = Device::flex();
     let us = [-3.0, -1.0, -0.2, 0.0, 0.5, 2.5];
     for &(mean, log_std) in &[(0.0, 0.0), (0.7, -1.0), (-1.5, 0.5)] {
@@ -52,6 +54,7 @@ fn tanh_gaussian_log_prob_matches_the_direct_formula() {
 
 #[test]
 fn tanh_gaussian_density_integrates_to_one() {
+    let _generator = hold();
     // integral over a in (-1, 1) of pi(a) da = integral over u of pi(tanh u) (1 - tanh^2 u) du.
     let dev = Device::flex();
     for &(mean, log_std) in &[(0.0, 0.0), (1.2, -0.5), (-0.4, 0.8)] {
@@ -81,6 +84,7 @@ fn tanh_gaussian_density_integrates_to_one() {
 
 #[test]
 fn actor_samples_are_squashed_and_log_probs_finite_at_the_edges() {
+    let _generator = hold();
     let dev = Device::flex();
     let actor = TanhGaussianActor::new(3, 2, &[16, 16], &dev);
     let obs = Tensor::<2>::from_floats([[0.1f32, -0.2, 0.3], [1e3, -1e3, 5e2]], &dev);
@@ -98,6 +102,7 @@ fn actor_samples_are_squashed_and_log_probs_finite_at_the_edges() {
 
 #[test]
 fn polyak_update_interpolates_parameters() {
+    let _generator = hold();
     let dev = Device::flex();
     let online = TwinQ::new(3, 1, &[8], &dev);
     let target = TwinQ::new(3, 1, &[8], &dev);
@@ -155,6 +160,7 @@ impl<M: Module> Flat for M {
 
 #[test]
 fn losses_match_hand_computed_values_and_shannon_is_sac() {
+    let _generator = hold();
     let dev = Device::flex();
     let (gamma, lambda) = (0.99, 0.2);
     let reward = [1.0, -0.5, 0.25];

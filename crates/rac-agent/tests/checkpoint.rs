@@ -3,6 +3,7 @@
 
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
+use rac_agent::init::{hold, seeded};
 use rac_agent::temperature::LambdaSetting;
 use rac_core::parse_spec;
 
@@ -12,6 +13,7 @@ fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
 
 #[test]
 fn a_loaded_learner_continues_exactly() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     dev.seed(0);
     let config = RacConfig {
@@ -56,10 +58,8 @@ fn a_loaded_learner_continues_exactly() {
     );
     assert_eq!(a.temperature.value(), b2.temperature.value());
     // The same noise for both next updates: identical results need the Adam states back.
-    dev.seed(7);
-    let ma = a.update(&batch).unwrap();
-    dev.seed(7);
-    let mb = b2.update(&batch).unwrap();
+    let ma = seeded(&dev, 7, || a.update(&batch).unwrap());
+    let mb = seeded(&dev, 7, || b2.update(&batch).unwrap());
     assert_eq!(ma.critic_loss, mb.critic_loss);
     let (pa, pb) = (
         values(a.actor.valid_deterministic(probe.clone())),

@@ -5,6 +5,7 @@
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
+use rac_agent::init::hold;
 use rac_core::parse_spec;
 
 fn batch(dev: &Device, reward_value: f32) -> Batch {
@@ -24,6 +25,7 @@ fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
 
 #[test]
 fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     dev.seed(0);
     for spec in ["shannon", "tsallis", "cos", "exp"] {
@@ -68,6 +70,7 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
 
 #[test]
 fn the_target_critics_move_only_every_target_update_interval_updates() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     dev.seed(3);
     let config = RacConfig {

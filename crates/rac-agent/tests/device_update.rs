@@ -8,6 +8,7 @@ use rac_agent::agent::Agent;
 use rac_agent::config::Placement;
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::discrete::{DiscreteBatch, DiscreteRac};
+use rac_agent::init::{hold, seeded};
 use rac_agent::temperature::LambdaSetting;
 use rac_core::parse_spec;
 
@@ -58,12 +59,14 @@ fn noise(dev: &Device) -> Tensor<2> {
 }
 
 fn continuous(spec: &str, lambda: LambdaSetting, cfg: RacConfig, dev: &Device) -> ContinuousRac {
-    dev.seed(7);
-    ContinuousRac::new(3, 2, parse_spec(spec).unwrap(), lambda, cfg, dev)
+    seeded(dev, 7, || {
+        ContinuousRac::new(3, 2, parse_spec(spec).unwrap(), lambda, cfg, dev)
+    })
 }
 
 #[test]
 fn the_device_update_gives_the_host_update_s_numbers_on_flex() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let auto = LambdaSetting::Auto {
         init: 0.5,
@@ -117,18 +120,20 @@ fn the_device_update_gives_the_host_update_s_numbers_on_flex() {
 
 #[test]
 fn the_discrete_device_update_is_the_host_update_bit_for_bit() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     for spec in ["shannon", "tsallis"] {
         let make = |p| {
-            dev.seed(3);
-            DiscreteRac::new(
-                &[4],
-                3,
-                parse_spec(spec).unwrap(),
-                0.1,
-                config(p, 100),
-                &dev,
-            )
+            seeded(&dev, 3, || {
+                DiscreteRac::new(
+                    &[4],
+                    3,
+                    parse_spec(spec).unwrap(),
+                    0.1,
+                    config(p, 100),
+                    &dev,
+                )
+            })
         };
         let (mut host, mut device) = (make(Placement::Host), make(Placement::Device));
         dev.seed(5);
@@ -152,6 +157,7 @@ fn the_discrete_device_update_is_the_host_update_bit_for_bit() {
 
 #[test]
 fn a_non_finite_loss_is_found_at_the_next_check_and_the_last_good_state_comes_back() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let fixed = LambdaSetting::Fixed(0.2);
     let mut rac = continuous("tsallis", fixed, config(Placement::Device, 3), &dev);
@@ -214,6 +220,7 @@ fn a_non_finite_loss_is_found_at_the_next_check_and_the_last_good_state_comes_ba
 
 #[test]
 fn a_checkpoint_moves_between_the_host_and_the_device_optimizer() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let auto = LambdaSetting::Auto {
         init: 0.5,

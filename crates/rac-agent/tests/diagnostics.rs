@@ -8,6 +8,7 @@ use burn::tensor::{Device, Tensor};
 use rac_agent::agent::Agent;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::{discrete_critic_target, DiscreteRac};
+use rac_agent::init::{hold, seeded};
 use rac_agent::losses::discount;
 use rac_core::parse_spec;
 use rand::SeedableRng;
@@ -21,16 +22,18 @@ fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
 }
 
 fn discrete(reg: &str, dev: &Device) -> DiscreteRac {
-    dev.seed(7);
     let config = RacConfig {
         hidden: vec![16, 16],
         ..RacConfig::default()
     };
-    DiscreteRac::new(&[4], 3, parse_spec(reg).unwrap(), 0.1, config, dev)
+    seeded(dev, 7, || {
+        DiscreteRac::new(&[4], 3, parse_spec(reg).unwrap(), 0.1, config, dev)
+    })
 }
 
 #[test]
 fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let plain = dev.clone().inner();
     let data = Data::new(16);
@@ -115,6 +118,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
 
 #[test]
 fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let plain = dev.clone().inner();
     let data = Data::new(32);
@@ -145,12 +149,13 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
     };
     let mut finals = Vec::new();
     for diagnose in [false, true] {
-        dev.seed(11);
         let config = RacConfig {
             hidden: vec![16, 16],
             ..RacConfig::default()
         };
-        let mut rac = ContinuousRac::new(4, 2, parse_spec("exp").unwrap(), 0.1, config, &dev);
+        let mut rac = seeded(&dev, 11, || {
+            ContinuousRac::new(4, 2, parse_spec("exp").unwrap(), 0.1, config, &dev)
+        });
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let mut last = None;
         for _ in 0..5 {

@@ -9,6 +9,7 @@ use rac_agent::discrete::{
     discrete_actor_loss, discrete_critic_target, relu_leaky_backward, DiscreteActor, DiscreteBatch,
     DiscreteRac, RELU_BACKWARD_LEAK,
 };
+use rac_agent::init::{hold, seeded};
 use rac_agent::losses::discount;
 use rac_core::parse_spec;
 
@@ -28,6 +29,7 @@ fn t1(xs: &[f64], dev: &Device) -> Tensor<1> {
 
 #[test]
 fn the_sparse_head_gives_distributions_with_exact_zeros() {
+    let _generator = hold();
     let dev = Device::flex();
     dev.seed(3);
     let actor = DiscreteActor::new(&[4], 6, &[32], true, &dev);
@@ -50,6 +52,7 @@ fn the_sparse_head_gives_distributions_with_exact_zeros() {
 
 #[test]
 fn the_relu_branch_is_a_relu_forward_with_a_leaky_backward() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let z = Tensor::<1>::from_floats([-2.0, -0.5, 0.5, 3.0], &dev)
         .reshape([1, 4])
@@ -70,6 +73,7 @@ fn the_relu_branch_is_a_relu_forward_with_a_leaky_backward() {
 
 #[test]
 fn discrete_losses_match_hand_computed_values() {
+    let _generator = hold();
     let dev = Device::flex();
     let (gamma, lambda) = (0.9, 0.5);
     let probs = [[0.5, 0.5, 0.0], [1.0, 0.0, 0.0]];
@@ -121,6 +125,7 @@ fn discrete_losses_match_hand_computed_values() {
 
 #[test]
 fn the_discrete_learner_fits_terminal_rewards() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     dev.seed(0);
     for spec in ["shannon", "tsallis", "cos"] {
@@ -163,6 +168,7 @@ fn the_discrete_learner_fits_terminal_rewards() {
 
 #[test]
 fn the_discrete_learner_on_minatar_sized_grids_uses_the_cnn_and_fits_a_target() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     dev.seed(2);
     let config = RacConfig {
@@ -217,6 +223,7 @@ fn the_discrete_learner_on_minatar_sized_grids_uses_the_cnn_and_fits_a_target() 
 /// of shannon ignores it (bit for bit the same update).
 #[test]
 fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let b = 32;
     let batch = DiscreteBatch {
@@ -236,14 +243,15 @@ fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
         terminated: Tensor::zeros([b], &dev),
     };
     let build = |spec: &str, c: f64| {
-        dev.seed(5);
         let config = RacConfig {
             hidden: vec![16],
             lr: 1e-2,
             logit_decay: c,
             ..RacConfig::default()
         };
-        DiscreteRac::new(&[4], 3, parse_spec(spec).unwrap(), 0.1, config, &dev)
+        seeded(&dev, 5, || {
+            DiscreteRac::new(&[4], 3, parse_spec(spec).unwrap(), 0.1, config, &dev)
+        })
     };
     let square = |rac: &DiscreteRac| {
         let (_, z_1) = rac.actor.probs_and_logits(batch.obs.clone());

@@ -2,6 +2,7 @@
 //! direction of the update.
 
 use burn::tensor::Device;
+use rac_agent::init::hold;
 use rac_agent::temperature::{
     continuous_target, discrete_target, gaussian_h_phi, reference_width, LambdaSetting, Temperature,
 };
@@ -9,6 +10,7 @@ use rac_core::{parse_spec, DensityExtension, DensityPhi};
 
 #[test]
 fn shannon_targets_are_sacs() {
+    let _generator = hold();
     let shannon = DensityPhi::from(parse_spec("shannon").unwrap());
     for d in [1, 3, 6, 8] {
         let t = continuous_target(&shannon, d);
@@ -29,6 +31,7 @@ fn shannon_targets_are_sacs() {
 /// `P(p <= 1)` and `P(p > e^20)` are negligible (d = 6: log p ~ 6 +- 1.7).
 #[test]
 fn tangent_targets_match_closed_forms() {
+    let _generator = hold();
     let s = reference_width();
     let d = 6;
     let mean_p = (2.0 * std::f64::consts::PI.sqrt() * s).powi(-(d as i32));
@@ -50,6 +53,7 @@ fn tangent_targets_match_closed_forms() {
 /// (a wider Gaussian earns at least the bonus of a narrower one), for d = 1, 3, 6, 8.
 #[test]
 fn targets_are_finite_and_monotone_in_the_width() {
+    let _generator = hold();
     for spec in [
         "shannon",
         "tsallis",
@@ -80,6 +84,7 @@ fn targets_are_finite_and_monotone_in_the_width() {
 /// cos's raw H_phi is not monotone in the width.
 #[test]
 fn raw_targets_show_the_problem() {
+    let _generator = hold();
     let raw = |spec: &str| DensityPhi::new(parse_spec(spec).unwrap(), DensityExtension::Raw);
     assert!(continuous_target(&raw("exp"), 6) < -1e20);
     let cos = raw("cos");
@@ -92,6 +97,7 @@ fn raw_targets_show_the_problem() {
 
 #[test]
 fn lambda_moves_against_the_gap_and_a_fixed_one_stays() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let mut above = Temperature::new(
         LambdaSetting::Auto {

@@ -21,6 +21,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 mod support;
+use rac_agent::init::hold;
 use support::Data;
 
 fn config(optimizer: Placement) -> RacConfig {
@@ -47,6 +48,7 @@ fn transfers_per_update(agent: &mut dyn Agent, data: &Data, n: usize) -> Vec<(u6
 
 #[test]
 fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
+    let _generator = hold();
     let dev = Device::flex().autodiff();
     let auto = LambdaSetting::Auto {
         init: 0.5,

@@ -18,9 +18,9 @@ pub use rac_agent::agent::Mode;
 /// its networks initialized from `seed`; a discrete agent on `[H, W, C]` grid observations gets
 /// MinAtar's CNN.
 ///
-/// Burn's device generator, which the initialization draws from, is one per process: seeding
-/// it and building the networks happen under one lock, so that learners built at the same time
-/// on several threads (a population's members) each get the networks of their own seed.
+/// The networks are built under [`rac_agent::init::seeded`], so that learners built at the
+/// same time on several threads (a population's members) each get the networks of their own
+/// seed.
 pub fn make_agent(
     obs_space: &Space,
     action_space: &Space,
@@ -30,9 +30,19 @@ pub fn make_agent(
     dev: &Device,
     seed: u64,
 ) -> Box<dyn Agent> {
-    static INIT: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    let _init = INIT.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    dev.seed(seed);
+    rac_agent::init::seeded(dev, seed, || {
+        build(obs_space, action_space, reg, lambda, config, dev)
+    })
+}
+
+fn build(
+    obs_space: &Space,
+    action_space: &Space,
+    reg: SharedRegularizer,
+    lambda: LambdaSetting,
+    config: RacConfig,
+    dev: &Device,
+) -> Box<dyn Agent> {
     let obs_shape = match obs_space {
         Space::Box(b) => b.shape.clone(),
         Space::Discrete { .. } => vec![1],
