@@ -222,6 +222,82 @@ fn sigusr1_saves_a_checkpoint_exits_3_and_the_run_resumes() {
     a_signal_stops_the_run_resumably("-USR1", "safety_sigusr1");
 }
 
+/// A Pendulum run into `d` of 200 steps, learning from step 100, whose two evaluations (steps
+/// 100 and 200) of 300 greedy episodes take most of its time (about 2 s each here).
+fn long_evaluations(d: &str) -> Vec<&str> {
+    vec![
+        "--env",
+        "Pendulum",
+        "--reg",
+        "tsallis",
+        "--total-steps",
+        "200",
+        "--learning-starts",
+        "100",
+        "--batch-size",
+        "32",
+        "--hidden",
+        "32,32",
+        "--eval-every",
+        "100",
+        "--eval-episodes",
+        "300",
+        "--run-dir",
+        d,
+    ]
+}
+
+/// A signal that lands in an evaluation cuts it short and its row is not written; the
+/// checkpoint asks for it (`eval_due`), and the resumed run does it before its first step, so
+/// the stopped and resumed run writes the rows of the run never stopped, byte for byte.
+#[test]
+fn an_evaluation_cut_short_by_a_signal_is_done_again_on_resume() {
+    let straight = scratch("safety_eval_straight");
+    ok(&rac(&long_evaluations(straight.to_str().unwrap())));
+    // The signal is sent a while after the run starts, in the first evaluation (steps 1-100
+    // are random actions, milliseconds); a signal that lands before it is tried again, later.
+    let cut = (0..5).find_map(|attempt| {
+        let dir = scratch(&format!("safety_eval_cut_{attempt}"));
+        let child = spawn(&long_evaluations(dir.to_str().unwrap()));
+        let t0 = Instant::now();
+        while !dir.join("config.json").exists() {
+            assert!(t0.elapsed() < Duration::from_secs(120), "no start");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        std::thread::sleep(Duration::from_millis(300 + 300 * attempt));
+        let status = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(3), "{err}");
+        err.contains("step 100: the evaluation was cut short by the signal")
+            .then_some(dir)
+    });
+    let dir = cut.expect("no signal of 5 landed in the evaluation of step 100");
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint/state.json")).unwrap())
+            .unwrap();
+    assert_eq!(state["step"], 100, "{state}");
+    assert_eq!(state["eval_due"], true, "{state}");
+    assert_eq!(steps(&dir.join("eval.csv")), Vec::<usize>::new());
+    let out = rac(&["--resume", dir.to_str().unwrap()]);
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("step 100: the evaluation cut short by the stop, again"),
+        "{err}"
+    );
+    for file in ["eval.csv", "metrics.csv"] {
+        assert!(
+            std::fs::read(dir.join(file)).unwrap() == std::fs::read(straight.join(file)).unwrap(),
+            "{file} of the stopped run differs from the run never stopped"
+        );
+    }
+}
+
 #[test]
 fn a_lock_left_by_a_dead_process_is_taken_over() {
     let dir = scratch("safety_stale_lock");

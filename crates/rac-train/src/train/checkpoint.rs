@@ -35,6 +35,10 @@ pub struct LoopState {
     /// before it was saved: those resume with a new episode).
     #[serde(default)]
     pub episode: Option<EpisodeLog>,
+    /// The evaluation of `step` was cut short by the signal that stopped the run, and not
+    /// written: the resumed run does it before its first step.
+    #[serde(default)]
+    pub eval_due: bool,
 }
 
 /// What a checkpoint's networks were built for: the env id and its spaces. A resume into another
@@ -67,10 +71,12 @@ impl LoopState {
         rng: &ChaCha8Rng,
         identity: &RunIdentity,
         episode: &EpisodeLog,
+        eval_due: bool,
     ) -> Self {
         LoopState {
             identity: Some(identity.clone()),
             episode: Some(episode.clone()),
+            eval_due,
             step,
             updates: learner.updates(),
             rng_seed: rng.get_seed(),

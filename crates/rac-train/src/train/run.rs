@@ -125,8 +125,18 @@ pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Res
     train_in(opts, reg, start)
 }
 
-/// Steps 1-4 for every step from the first to `total_steps`, and why they stopped.
+/// Steps 1-4 for every step from the first to `total_steps`, and why they stopped (after the
+/// evaluation a stop cut short, when the run resumes from that stop).
 fn run_steps(s: &mut Session, total_steps: usize) -> Step<End> {
+    if s.eval_due {
+        let (last, reached) = (s.first_step - 1, s.evaluate_due()?);
+        if stop_requested() {
+            return Ok(End::Interrupted(last));
+        }
+        if reached {
+            return Ok(End::StopReturn(last));
+        }
+    }
     for t in s.first_step..=total_steps {
         s.collect(t)?;
         s.update(t)?;

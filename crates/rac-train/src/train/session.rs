@@ -96,6 +96,8 @@ pub(super) struct Session<'a> {
     pub(super) first_step: usize,
     /// The step of the checkpoint on disk (kept when a run diverges with broken weights).
     last_saved: Option<usize>,
+    /// The evaluation of the last step was cut short by a signal (see [`Self::evaluate`]).
+    pub(super) eval_due: bool,
     /// Updates start once the buffer holds this many transitions.
     min_fill: usize,
     start: Instant,
@@ -146,6 +148,7 @@ impl<'a> Session<'a> {
         let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
         let mut first_step = 1;
         let mut last_saved = None;
+        let mut eval_due = false;
         let mut refill = String::new();
         let mut episode = (!resume).then(|| EpisodeLog::new(opts.seed));
         if resume {
@@ -160,6 +163,7 @@ impl<'a> Session<'a> {
             rng = state.rng()?;
             first_step = state.step + 1;
             last_saved = Some(state.step);
+            eval_due = state.eval_due;
             episode = state.episode.clone();
             refill = if checkpoint::load_buffer(&run_dir, &mut buffer)? {
                 format!("{} transitions restored", buffer.len())
@@ -255,6 +259,7 @@ impl<'a> Session<'a> {
             episode,
             first_step,
             last_saved,
+            eval_due,
             min_fill: opts.batch_size.min(opts.learning_starts).max(1),
             start: Instant::now(),
             _lock: lock,
@@ -362,8 +367,14 @@ impl<'a> Session<'a> {
     /// 3. Evaluate: every `eval_every` steps and at the last, `eval_episodes` greedy episodes on
     ///    the evaluation env (episode k reset with seed `seed + 1000000 + k`), a row of
     ///    `eval.csv`. Returns whether the mean reached `stop_return`.
+    ///
+    ///    A signal cuts a long evaluation short. Its row is not written and `eval_due` is set:
+    ///    the checkpoint of the stop records it, and the resumed run does this evaluation again
+    ///    before its first step ([`Self::evaluate_due`]). The greedy episodes draw nothing from
+    ///    the loop's generator and reset the evaluation env with fixed seeds, so the row is the
+    ///    one the run would have written without the stop.
     pub(super) fn evaluate(&mut self, t: usize) -> Step<bool> {
-        let sps = (t + 1 - self.first_step) as f64 / self.start.elapsed().as_secs_f64();
+        let sps = self.sps(t);
         if t % 1000 == 0 {
             self.log.scalar("perf/sps", t, sps)?;
         }
@@ -371,6 +382,32 @@ impl<'a> Session<'a> {
         if !(t % self.opts.eval_every == 0 || t == self.opts.total_steps) {
             return Ok(false);
         }
+        self.evaluate_now(t)
+    }
+
+    /// Steps per second since this process started, as `perf/sps` logs it.
+    fn sps(&self, t: usize) -> f64 {
+        (t + 1 - self.first_step) as f64 / self.start.elapsed().as_secs_f64()
+    }
+
+    /// A resumed run whose stop cut the evaluation of the checkpoint's step short does it now,
+    /// then saves the checkpoint again so that it no longer asks for it. Returns whether the
+    /// mean reached `stop_return`.
+    pub(super) fn evaluate_due(&mut self) -> Step<bool> {
+        let t = self.first_step - 1;
+        self.progress.println(&format!(
+            "step {t}: the evaluation cut short by the stop, again"
+        ));
+        let reached = self.evaluate_now(t)?;
+        if !self.eval_due {
+            self.checkpoint(t, true)?;
+        }
+        Ok(reached)
+    }
+
+    /// The evaluation of step `t` (see [`Self::evaluate`]).
+    fn evaluate_now(&mut self, t: usize) -> Step<bool> {
+        let sps = self.sps(t);
         let evaluation = evaluate(
             self.learner.as_ref(),
             self.eval_env.as_mut(),
@@ -393,9 +430,15 @@ impl<'a> Session<'a> {
             }
         })?;
         if stop_requested() {
-            // A signal cut the evaluation short: discard it (the run stops after this step).
+            // A signal cut the evaluation short: discard it (the run stops after this step, and
+            // its checkpoint asks the resumed run to do it again).
+            self.eval_due = true;
+            self.progress.println(&format!(
+                "step {t}: the evaluation was cut short by the signal; the resumed run does it again"
+            ));
             return Ok(false);
         }
+        self.eval_due = false;
         let (mean, std) = mean_std(&evaluation.returns);
         self.eval_csv.row(format_args!("{t},{mean},{std}"))?;
         self.log.scalar("eval/return", t, mean)?;
@@ -451,6 +494,7 @@ impl<'a> Session<'a> {
             buffer: &self.buffer,
             rng: &self.rng,
             episode: &self.episode,
+            eval_due: self.eval_due,
         }
         .save(t)?;
         let seconds = started.elapsed().as_secs_f64();
@@ -486,6 +530,7 @@ impl<'a> Session<'a> {
                     buffer: &self.buffer,
                     rng: &self.rng,
                     episode: &self.episode,
+                    eval_due: self.eval_due,
                 };
                 let save_before = |s| snapshot.save(s);
                 let keep: Option<&dyn Fn(usize) -> Result<()>> =
@@ -560,12 +605,20 @@ struct Snapshot<'s> {
     buffer: &'s ReplayBuffer,
     rng: &'s ChaCha8Rng,
     episode: &'s EpisodeLog,
+    eval_due: bool,
 }
 
 impl Snapshot<'_> {
     /// Writes `RUN_DIR/checkpoint/` as of step `t` (the buffer too with `save_buffer`).
     fn save(&self, t: usize) -> Result<()> {
-        let state = LoopState::capture(t, self.learner, self.rng, self.identity, self.episode);
+        let state = LoopState::capture(
+            t,
+            self.learner,
+            self.rng,
+            self.identity,
+            self.episode,
+            self.eval_due,
+        );
         checkpoint::save(
             self.run_dir,
             self.learner,
