@@ -1,7 +1,7 @@
 //! The `rac-train` binary as rac-train's integration tests call it (shared via `#[path]`).
 #![allow(dead_code)]
 
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output};
 
 /// Runs `rac-train ARGS` and collects its output.
 pub fn rac(args: &[&str]) -> Output {
@@ -22,6 +22,25 @@ pub fn assert_one_line_error(args: &[&str], needle: &str) {
         !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
         "{args:?}: {err}"
     );
+}
+
+/// Sends `signal` (`-TERM`, `-INT`, ...) to `child`.
+pub fn send(signal: &str, child: &Child) {
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success(), "kill {signal} {}", child.id());
+}
+
+/// `child` stopped by SIGTERM: its exit code and stderr (piped).
+pub fn terminate(child: Child) -> (Option<i32>, String) {
+    send("-TERM", &child);
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
 }
 
 /// A path `name` under the test's scratch folder, removed if an earlier run left it.

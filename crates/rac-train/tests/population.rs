@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::{assert_one_line_error, ok, rac, scratch};
+use cli::{assert_one_line_error, ok, rac, scratch, terminate};
 
 /// A short Pendulum run's settings.
 const RUN: &[&str] = &[
@@ -130,14 +130,8 @@ fn sigterm_stops_every_member_and_the_same_command_resumes_them_bit_for_bit() {
         assert!(t0.elapsed() < Duration::from_secs(300), "no member started");
         std::thread::sleep(Duration::from_millis(20));
     }
-    let status = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(3), "{err}");
+    let (code, err) = terminate(child);
+    assert_eq!(code, Some(3), "{err}");
     assert!(
         err.lines()
             .last()

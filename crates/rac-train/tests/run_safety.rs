@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::{assert_one_line_error, ok, rac, scratch};
+use cli::{assert_one_line_error, ok, rac, scratch, send, terminate};
 
 /// Every file under `dir` with its bytes.
 fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
@@ -172,11 +172,7 @@ fn a_signal_stops_the_run_resumably(signal: &str, name: &str) {
     std::thread::sleep(Duration::from_secs(2));
     // A second process into the same directory is kept out by the lock.
     assert_one_line_error(&cartpole(d, "300"), "another rac-train (pid");
-    let status = Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    send(signal, &child);
     // A second signal while the checkpoint is being written only asks again.
     std::thread::sleep(Duration::from_millis(20));
     let _ = Command::new("kill")
@@ -265,14 +261,8 @@ fn an_evaluation_cut_short_by_a_signal_is_done_again_on_resume() {
             std::thread::sleep(Duration::from_millis(10));
         }
         std::thread::sleep(Duration::from_millis(300 + 300 * attempt));
-        let status = Command::new("kill")
-            .args(["-TERM", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(status.success());
-        let out = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr).to_string();
-        assert_eq!(out.status.code(), Some(3), "{err}");
+        let (code, err) = terminate(child);
+        assert_eq!(code, Some(3), "{err}");
         err.contains("step 100: the evaluation was cut short by the signal")
             .then_some(dir)
     });

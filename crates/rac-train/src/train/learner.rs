@@ -30,36 +30,25 @@ pub fn make_agent(
     dev: &Device,
     seed: u64,
 ) -> Box<dyn Agent> {
-    rac_agent::init::seeded(dev, seed, || {
-        build(obs_space, action_space, reg, lambda, config, dev)
-    })
-}
-
-fn build(
-    obs_space: &Space,
-    action_space: &Space,
-    reg: SharedRegularizer,
-    lambda: LambdaSetting,
-    config: RacConfig,
-    dev: &Device,
-) -> Box<dyn Agent> {
     let obs_shape = match obs_space {
         Space::Box(b) => b.shape.clone(),
         Space::Discrete { .. } => vec![1],
     };
-    match action_space {
-        Space::Discrete { n } => {
-            Box::new(DiscreteRac::new(&obs_shape, *n, reg, lambda, config, dev))
+    rac_agent::init::seeded(dev, seed, || -> Box<dyn Agent> {
+        match action_space {
+            Space::Discrete { n } => {
+                Box::new(DiscreteRac::new(&obs_shape, *n, reg, lambda, config, dev))
+            }
+            Space::Box(b) => Box::new(ContinuousRac::new(
+                obs_space.flat_dim(),
+                b.flat_dim(),
+                reg,
+                lambda,
+                config,
+                dev,
+            )),
         }
-        Space::Box(b) => Box::new(ContinuousRac::new(
-            obs_space.flat_dim(),
-            b.flat_dim(),
-            reg,
-            lambda,
-            config,
-            dev,
-        )),
-    }
+    })
 }
 
 /// Values stored per action in the replay buffer (the index for discrete actions).
