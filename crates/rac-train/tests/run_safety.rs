@@ -218,16 +218,16 @@ fn sigusr1_saves_a_checkpoint_exits_3_and_the_run_resumes() {
     a_signal_stops_the_run_resumably("-USR1", "safety_sigusr1");
 }
 
-/// A Pendulum run into `d` of 200 steps, learning from step 100, whose two evaluations (steps
-/// 100 and 200) of 300 greedy episodes take most of its time (about 2 s each here).
-fn long_evaluations(d: &str) -> Vec<&str> {
+/// A Pendulum run into `d` of `total` steps, learning from step 100, whose evaluations (every
+/// 100 steps) of 300 greedy episodes take most of its time (about 2 s each here).
+fn long_evaluations<'a>(d: &'a str, total: &'a str) -> Vec<&'a str> {
     vec![
         "--env",
         "Pendulum",
         "--reg",
         "tsallis",
         "--total-steps",
-        "200",
+        total,
         "--learning-starts",
         "100",
         "--batch-size",
@@ -243,18 +243,14 @@ fn long_evaluations(d: &str) -> Vec<&str> {
     ]
 }
 
-/// A signal that lands in an evaluation cuts it short and its row is not written; the
-/// checkpoint asks for it (`eval_due`), and the resumed run does it before its first step, so
-/// the stopped and resumed run writes the rows of the run never stopped, byte for byte.
-#[test]
-fn an_evaluation_cut_short_by_a_signal_is_done_again_on_resume() {
-    let straight = scratch("safety_eval_straight");
-    ok(&rac(&long_evaluations(straight.to_str().unwrap())));
-    // The signal is sent a while after the run starts, in the first evaluation (steps 1-100
-    // are random actions, milliseconds); a signal that lands before it is tried again, later.
+/// A [`long_evaluations`] run stopped by SIGTERM in its first evaluation (step 100): the
+/// evaluation cut short, its row not written, the checkpoint at step 100 asking for it. The
+/// signal is sent a while after the run starts (steps 1-100 are random actions, milliseconds);
+/// one that lands before the evaluation is tried again, later.
+fn stopped_in_the_first_evaluation(name: &str, total: &str) -> PathBuf {
     let cut = (0..5).find_map(|attempt| {
-        let dir = scratch(&format!("safety_eval_cut_{attempt}"));
-        let child = spawn(&long_evaluations(dir.to_str().unwrap()));
+        let dir = scratch(&format!("{name}_{attempt}"));
+        let child = spawn(&long_evaluations(dir.to_str().unwrap(), total));
         let t0 = Instant::now();
         while !dir.join("config.json").exists() {
             assert!(t0.elapsed() < Duration::from_secs(120), "no start");
@@ -273,6 +269,11 @@ fn an_evaluation_cut_short_by_a_signal_is_done_again_on_resume() {
     assert_eq!(state["step"], 100, "{state}");
     assert_eq!(state["eval_due"], true, "{state}");
     assert_eq!(steps(&dir.join("eval.csv")), Vec::<usize>::new());
+    dir
+}
+
+/// `--resume DIR` succeeds and says it does the evaluation of step 100 again.
+fn resume_redoes_the_evaluation(dir: &Path) {
     let out = rac(&["--resume", dir.to_str().unwrap()]);
     ok(&out);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -280,12 +281,31 @@ fn an_evaluation_cut_short_by_a_signal_is_done_again_on_resume() {
         err.contains("step 100: the evaluation cut short by the stop, again"),
         "{err}"
     );
+}
+
+/// A signal that lands in an evaluation cuts it short; the checkpoint asks for it
+/// (`eval_due`), and the resumed run does it before its first step, so the stopped and resumed
+/// run writes the rows of the run never stopped, byte for byte. Where the cut evaluation is the
+/// last step's, the resume does it and finishes the run.
+#[test]
+fn an_evaluation_cut_short_by_a_signal_is_done_again_on_resume() {
+    let straight = scratch("safety_eval_straight");
+    ok(&rac(&long_evaluations(straight.to_str().unwrap(), "200")));
+    let dir = stopped_in_the_first_evaluation("safety_eval_cut", "200");
+    resume_redoes_the_evaluation(&dir);
     for file in ["eval.csv", "metrics.csv"] {
         assert!(
             std::fs::read(dir.join(file)).unwrap() == std::fs::read(straight.join(file)).unwrap(),
             "{file} of the stopped run differs from the run never stopped"
         );
     }
+
+    let last = stopped_in_the_first_evaluation("safety_eval_cut_last", "100");
+    assert!(!last.join("finished.json").exists());
+    resume_redoes_the_evaluation(&last);
+    assert_eq!(steps(&last.join("eval.csv")), vec![100]);
+    let finished = std::fs::read_to_string(last.join("finished.json")).unwrap();
+    assert!(finished.contains("\"step\":100"), "{finished}");
 }
 
 #[test]

@@ -155,7 +155,9 @@ impl<'a> Session<'a> {
             checkpoint::recover(&run_dir)?;
             let (loaded, state) = checkpoint::load(&run_dir, learner)?;
             state.check_identity(&identity)?;
-            if state.step >= opts.total_steps {
+            // A stop that cut the last step's evaluation short leaves only that evaluation.
+            let last_eval_due = state.eval_due && state.step == opts.total_steps;
+            if state.step >= opts.total_steps && !last_eval_due {
                 bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", state.step, opts.total_steps);
             }
             learner = loaded;
