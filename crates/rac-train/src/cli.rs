@@ -49,7 +49,7 @@ pub struct TrainArgs {
     /// 0..5 for seeds 0 to 4) and per lambda of `--lambda A,B,...`; each member an ordinary run
     /// directory under --run-dir (default runs), named as a sweep names its runs. Running the
     /// same command again skips finished members and resumes the others.
-    #[arg(long, value_name = "START..END", value_parser = crate::sweep::population::parse_seeds, conflicts_with = "resume")]
+    #[arg(long, value_name = "START..END", value_parser = crate::sweep::population::parse_seeds, conflicts_with_all = ["resume", "seed"])]
     pub seeds: Option<std::ops::Range<u64>>,
     /// Population members trained at once [default: one per two cores].
     #[arg(long, value_name = "N", value_parser = positive_count)]

@@ -205,6 +205,9 @@ fn bad_population_input_is_a_one_line_error() {
     let mut args: Vec<&str> = RUN.to_vec();
     args.extend(["--seeds", "0..2", "--jobs", "0", "--run-dir", d]);
     assert_one_line_error(&args, "at least 1");
+    let mut args: Vec<&str> = RUN.to_vec();
+    args.extend(["--seeds", "0..2", "--seed", "5", "--run-dir", d]);
+    assert_one_line_error(&args, "cannot be used with");
     assert!(!dir.exists(), "a refused population creates nothing");
 }
 

@@ -415,6 +415,9 @@ fn settings_out_of_range_are_one_line_errors() {
             "0",
             "target_kappa must be a finite number > 0",
         ),
+        ("--buffer-size", "0", "buffer_size must be at least 1"),
+        // Updates wait for min(batch_size 256, learning_starts 5000) = 256 transitions.
+        ("--buffer-size", "50", "no update would ever run"),
     ] {
         assert_one_line_error(&["--env", "CartPole", flag, value], needle);
     }

@@ -24,6 +24,7 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
         ("eval_every", opts.eval_every),
         ("eval_episodes", opts.eval_episodes),
         ("batch_size", opts.batch_size),
+        ("buffer_size", opts.buffer_size),
         ("checkpoint_every", opts.checkpoint_every),
         ("train_freq", opts.train_freq),
         ("gradient_steps", opts.gradient_steps),
@@ -34,6 +35,15 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     ];
     if let Some((name, _)) = counts.iter().find(|(_, v)| *v == 0) {
         bail!("{name} must be at least 1 (--{})", name.replace('_', "-"));
+    }
+    // Updates wait for this many transitions (see `Session::update`): a smaller buffer never
+    // holds them, and the run would only ever act at random.
+    let min_fill = opts.batch_size.min(opts.learning_starts).max(1);
+    if opts.buffer_size < min_fill {
+        bail!(
+            "buffer_size {} is smaller than the {min_fill} transitions updates wait for (the smaller of batch_size and learning_starts): no update would ever run; raise --buffer-size",
+            opts.buffer_size
+        );
     }
     if !(opts.adam_eps > 0.0 && opts.adam_eps.is_finite()) {
         bail!("adam_eps must be > 0 (got {})", opts.adam_eps);
