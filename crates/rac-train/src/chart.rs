@@ -113,6 +113,23 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The largest font size, 18 px down to 10, at which `title` fits the width of `area` (a
+/// longer title is drawn at 10 px).
+fn caption_size<DB: DrawingBackend>(
+    title: &str,
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) -> u32 {
+    let width = area.dim_in_pixel().0;
+    (10..=18)
+        .rev()
+        .find(|&px| {
+            let font = ("sans-serif", px).into_text_style(area);
+            area.estimate_text_size(title, &font)
+                .is_ok_and(|(w, _)| w + 20 <= width)
+        })
+        .unwrap_or(10)
+}
+
 fn draw_panel<'a, DB: DrawingBackend + 'a>(
     panel: &Panel,
     area: &'a DrawingArea<DB, plotters::coord::Shift>,
@@ -154,7 +171,10 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
     let (x0, x1) = bounds(all().map(|p| p.0));
     let (y0, y1) = bounds(all().map(|p| p.1));
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 18))
+        .caption(
+            &panel.title,
+            ("sans-serif", caption_size(&panel.title, area)),
+        )
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -271,6 +291,23 @@ fn tick(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+    use plotters::prelude::*;
+
+    #[test]
+    fn a_panel_title_shrinks_to_fit_its_plot() {
+        let mut pixels = vec![0u8; 520 * 100 * 3];
+        let area = BitMapBackend::with_buffer(&mut pixels, (520, 100)).into_drawing_area();
+        let width = |title: &str, px: u32| {
+            let style = ("sans-serif", px).into_text_style(&area);
+            area.estimate_text_size(title, &style).unwrap().0
+        };
+        assert_eq!(super::caption_size("Hopper-v5", &area), 18);
+        let long = "MinAtar/Breakout (mean over seeds; shaded: 95% bootstrap CI of the mean)";
+        assert!(width(long, 18) > 520, "the long title overflows at 18 px");
+        let px = super::caption_size(long, &area);
+        assert!(px < 18 && width(long, px) + 20 <= 520, "{px} px");
+    }
+
     #[test]
     fn tick_labels_are_short() {
         let t: Vec<String> = [20000.0, 12500.0, 250.0, 0.0, 0.25, 0.012, -1500.0]
