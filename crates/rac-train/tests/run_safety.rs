@@ -256,7 +256,7 @@ fn stopped_in_the_first_evaluation(name: &str, total: &str) -> PathBuf {
             assert!(t0.elapsed() < Duration::from_secs(120), "no start");
             std::thread::sleep(Duration::from_millis(10));
         }
-        std::thread::sleep(Duration::from_millis(300 + 300 * attempt));
+        std::thread::sleep(Duration::from_millis(150 * (attempt + 1)));
         let (code, err) = terminate(child);
         assert_eq!(code, Some(3), "{err}");
         err.contains("step 100: the evaluation was cut short by the signal")
