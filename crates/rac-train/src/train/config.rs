@@ -60,6 +60,12 @@ impl RunConfig {
         Ok(c)
     }
 
+    /// The transitions the buffer must hold before updates start: the smaller of
+    /// `batch_size` and `learning_starts` (at least 1).
+    pub fn min_fill(&self) -> usize {
+        self.batch_size.min(self.learning_starts).max(1)
+    }
+
     /// The run directory: the configured one or `runs/<env>-<reg>-s<seed>`.
     pub fn resolved_run_dir(&self) -> PathBuf {
         self.run_dir.clone().unwrap_or_else(|| {

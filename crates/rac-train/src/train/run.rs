@@ -36,9 +36,9 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     if let Some((name, _)) = counts.iter().find(|(_, v)| *v == 0) {
         bail!("{name} must be at least 1 (--{})", name.replace('_', "-"));
     }
-    // Updates wait for this many transitions (see `Session::update`): a smaller buffer never
-    // holds them, and the run would only ever act at random.
-    let min_fill = opts.batch_size.min(opts.learning_starts).max(1);
+    // A buffer smaller than what updates wait for never holds it: the run would only ever act
+    // at random.
+    let min_fill = opts.min_fill();
     if opts.buffer_size < min_fill {
         bail!(
             "buffer_size {} is smaller than the {min_fill} transitions updates wait for (the smaller of batch_size and learning_starts): no update would ever run; raise --buffer-size",

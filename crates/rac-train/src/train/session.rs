@@ -98,8 +98,6 @@ pub(super) struct Session<'a> {
     last_saved: Option<usize>,
     /// The evaluation of the last step was cut short by a signal (see [`Self::evaluate`]).
     pub(super) eval_due: bool,
-    /// Updates start once the buffer holds this many transitions.
-    min_fill: usize,
     start: Instant,
     /// The directory's lock, released when the session ends.
     _lock: RunLock,
@@ -262,7 +260,6 @@ impl<'a> Session<'a> {
             first_step,
             last_saved,
             eval_due,
-            min_fill: opts.batch_size.min(opts.learning_starts).max(1),
             start: Instant::now(),
             _lock: lock,
         })
@@ -330,7 +327,7 @@ impl<'a> Session<'a> {
     ///    halts the run.
     pub(super) fn update(&mut self, t: usize) -> Step {
         let o = self.opts;
-        if !(t > o.learning_starts && self.buffer.len() >= self.min_fill && t % o.train_freq == 0) {
+        if !(t > o.learning_starts && self.buffer.len() >= o.min_fill() && t % o.train_freq == 0) {
             return Ok(());
         }
         let logged = t % 1000 < o.train_freq;
