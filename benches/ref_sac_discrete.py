@@ -249,12 +249,18 @@ class Learner:
         return q_loss.item(), pi_loss.item(), 0.5 * (q1.mean() + q2.mean()).item()
 
     def act(self, obs, rng, greedy):
+        if greedy:
+            return int(self.greedy(obs[None])[0])
         with torch.no_grad():
             p, _ = self.policy(torch.from_numpy(obs[None]))
         p = p[0].double().numpy()
-        if greedy:
-            return int(np.argmax(p))
         return int(rng.choice(self.n, p=p / p.sum()))
+
+    def greedy(self, obs):
+        """The argmax of pi(.|s) for each row of `obs` (a batch of observations)."""
+        with torch.no_grad():
+            p, _ = self.policy(torch.from_numpy(obs))
+        return np.argmax(p.double().numpy(), axis=1)
 
 
 class DqnLearner:
@@ -295,8 +301,12 @@ class DqnLearner:
     def act(self, obs, rng, greedy):
         if not greedy and rng.random() < self.epsilon:
             return int(rng.integers(self.n))
+        return int(self.greedy(obs[None])[0])
+
+    def greedy(self, obs):
+        """The argmax of Q(s, .) for each row of `obs` (a batch of observations)."""
         with torch.no_grad():
-            return int(self.q(torch.from_numpy(obs[None]))[0].argmax())
+            return self.q(torch.from_numpy(obs)).argmax(1).numpy()
 
 
 def collect(env, learner, buffer, obs, t, a, rng):
@@ -311,17 +321,26 @@ def collect(env, learner, buffer, obs, t, a, rng):
     return next_obs, reward, terminated, truncated
 
 
-def evaluate(learner, env, episodes, seed, rng):
-    returns = []
-    for k in range(episodes):
-        obs = env.reset(seed=seed + k)
-        ret = 0.0
-        for _ in range(EVAL_MAX_STEPS):
-            obs, reward, terminated, truncated = env.step(learner.act(obs, rng, greedy=True))
-            ret += reward
-            if terminated or truncated:
-                break
-        returns.append(ret)
+def evaluate(learner, envs, seed):
+    """rac's evaluation: greedy episode k on envs[k], reset with seed + k, at most EVAL_MAX_STEPS
+    steps; their returns. The episodes run side by side, one batched greedy forward pass per step
+    over those still running (each env has its own random stream, and greedy acting draws
+    nothing, so this is the episodes one after another, ~10x faster where they are long: a
+    greedy Seaquest policy that never dies plays all 27000 steps)."""
+    obs = [env.reset(seed=seed + k) for k, env in enumerate(envs)]
+    returns = [0.0] * len(envs)
+    running = list(range(len(envs)))
+    for _ in range(EVAL_MAX_STEPS):
+        if not running:
+            break
+        actions = learner.greedy(np.stack([obs[k] for k in running]))
+        still = []
+        for k, action in zip(running, actions):
+            obs[k], reward, terminated, truncated = envs[k].step(int(action))
+            returns[k] += reward
+            if not (terminated or truncated):
+                still.append(k)
+        running = still
     return returns
 
 
@@ -379,7 +398,7 @@ def main():
     torch.manual_seed(a.seed)
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(a.seed)
-    env, eval_env = make_env(a.env), make_env(a.env)
+    env, eval_envs = make_env(a.env), [make_env(a.env) for _ in range(a.eval_episodes)]
     reg = REGS[a.algo]
     lam_name = "auto" if a.lam == "auto" else toml_float(a.lam)
     # rac's sweeps name the env folder with '/' replaced by '_' (MinAtar_Breakout).
@@ -455,7 +474,7 @@ def main():
                     scalar("train/actor_loss", t, pi_loss)
                     scalar("train/lambda", t, learner.alpha)
         if t % a.eval_every == 0 or t == a.total_steps:
-            returns = evaluate(learner, eval_env, a.eval_episodes, a.seed + EVAL_SEED_OFFSET, rng)
+            returns = evaluate(learner, eval_envs, a.seed + EVAL_SEED_OFFSET)
             mean, std = mean_std(returns)
             eval_csv.write(f"{t},{rust_float(mean)},{rust_float(std)}\n")
             eval_csv.flush()

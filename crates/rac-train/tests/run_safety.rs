@@ -281,6 +281,12 @@ fn resume_redoes_the_evaluation(dir: &Path) {
         err.contains("step 100: the evaluation cut short by the stop, again"),
         "{err}"
     );
+    // Its line says it was redone rather than quoting a speed over no steps.
+    let line = err.lines().find(|l| l.starts_with("step      100: eval return"));
+    assert!(
+        line.is_some_and(|l| l.contains("(redone after the stop, ") && !l.contains("steps/s")),
+        "{err}"
+    );
 }
 
 /// A signal that lands in an evaluation cuts it short; the checkpoint asks for it

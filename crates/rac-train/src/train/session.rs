@@ -406,7 +406,13 @@ impl<'a> Session<'a> {
 
     /// The evaluation of step `t` (see [`Self::evaluate`]).
     fn evaluate_now(&mut self, t: usize) -> Step<bool> {
-        let sps = self.sps(t);
+        // The speed since this process started; none for the evaluation a resumed run redoes
+        // before its first step.
+        let speed = if t >= self.first_step {
+            format!("{:.0} steps/s", self.sps(t))
+        } else {
+            "redone after the stop".to_string()
+        };
         let evaluation = evaluate(
             self.learner.as_ref(),
             self.eval_env.as_mut(),
@@ -450,7 +456,7 @@ impl<'a> Session<'a> {
         self.progress.eval(
             mean,
             &format!(
-                "step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({sps:.0} steps/s, {} transitions stored)",
+                "step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({speed}, {} transitions stored)",
                 self.buffer.len()
             ),
         );
