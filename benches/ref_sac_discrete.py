@@ -325,8 +325,8 @@ def evaluate(learner, envs, seed):
     """rac's evaluation: greedy episode k on envs[k], reset with seed + k, at most EVAL_MAX_STEPS
     steps; their returns. The episodes run side by side, one batched greedy forward pass per step
     over those still running (each env has its own random stream, and greedy acting draws
-    nothing, so this is the episodes one after another, ~10x faster where they are long: a
-    greedy Seaquest policy that never dies plays all 27000 steps)."""
+    nothing, so this is the episodes one after another; a greedy Seaquest policy that never dies
+    plays all 27000 steps, and there this took the run of docs/results.md from 99.6 s to 65.3 s)."""
     obs = [env.reset(seed=seed + k) for k, env in enumerate(envs)]
     returns = [0.0] * len(envs)
     running = list(range(len(envs)))
