@@ -282,7 +282,9 @@ fn resume_redoes_the_evaluation(dir: &Path) {
         "{err}"
     );
     // Its line says it was redone rather than quoting a speed over no steps.
-    let line = err.lines().find(|l| l.starts_with("step      100: eval return"));
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("step      100: eval return"));
     assert!(
         line.is_some_and(|l| l.contains("(redone after the stop, ") && !l.contains("steps/s")),
         "{err}"
