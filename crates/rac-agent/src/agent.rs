@@ -125,8 +125,18 @@ pub fn normal(rng: &mut dyn RngCore, rows: usize, cols: usize, dev: &Device) -> 
 
 /// One observation as a `[1, len]` tensor on `dev`.
 pub fn obs_row(obs: &[f64], dev: &Device) -> Tensor<2> {
-    let v: Vec<f32> = obs.iter().map(|&x| x as f32).collect();
-    crate::update::upload(&v, dev).reshape([1, obs.len() as i32])
+    obs_rows(&f32_row(obs), 1, dev)
+}
+
+/// `rows` observations (`[rows * obs_dim]`, row-major) as a `[rows, obs_dim]` tensor on `dev`.
+pub fn obs_rows(obs: &[f32], rows: usize, dev: &Device) -> Tensor<2> {
+    let cols = obs.len() / rows.max(1);
+    crate::update::upload(obs, dev).reshape([rows as i32, cols as i32])
+}
+
+/// An observation as the networks read it, `f32`.
+pub fn f32_row(obs: &[f64]) -> Vec<f32> {
+    obs.iter().map(|&x| x as f32).collect()
 }
 
 /// A RAC learner as the training loop sees it.
@@ -141,6 +151,14 @@ pub trait Agent: Send {
         dev: &Device,
         rng: &mut dyn RngCore,
     ) -> Result<Act, NonFinite>;
+
+    /// The greedy action (`tanh(mean)`, or the most probable action) of each of the `rows`
+    /// observations in `obs` (`[rows * obs_dim]`, row-major), in one forward pass on the plain
+    /// device `dev`; nothing is drawn. `act(obs, Mode::Greedy, ..)` is this for one row. A batch
+    /// of rows gives each row the action it gets alone up to the matmul's summation order: the
+    /// same bits for layers up to 256 wide, last-bit differences measured on 1024-wide ones
+    /// (docs/design.md). Non-finite action probabilities are an error.
+    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite>;
 
     /// One update (Algorithm 1's inner loop) from `batch`, built on the learner's autodiff
     /// device `dev`, its noise drawn from `rng`. On a non-finite loss nothing changes.

@@ -79,6 +79,10 @@ pub enum Command {
         /// Episode k is reset with seed SEED + k.
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Episodes played side by side, one batched forward pass per step (the training
+        /// setting eval_batch).
+        #[arg(long, default_value_t = 1)]
+        eval_batch: usize,
     },
     /// Learning curves (PNG and SVG), summary.md and summary.json (mean, sample std, 95%
     /// bootstrap CI and IQM per setting; each regularizer against --baseline) of every run
@@ -195,7 +199,8 @@ pub fn run(cli: Cli) -> Result<()> {
             checkpoint,
             episodes,
             seed,
-        } => crate::train::eval_checkpoint(&checkpoint, episodes, seed),
+            eval_batch,
+        } => crate::train::eval_checkpoint(&checkpoint, episodes, seed, eval_batch),
         Command::Plot(args) => crate::report::plot(&args),
         Command::Sweep {
             config,

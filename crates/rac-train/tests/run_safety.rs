@@ -424,11 +424,16 @@ fn settings_out_of_range_are_one_line_errors() {
             "target_kappa must be a finite number > 0",
         ),
         ("--buffer-size", "0", "buffer_size must be at least 1"),
+        ("--eval-batch", "0", "eval_batch must be at least 1"),
         // Updates wait for min(batch_size 256, learning_starts 5000) = 256 transitions.
         ("--buffer-size", "50", "no update would ever run"),
     ] {
         assert_one_line_error(&["--env", "CartPole", flag, value], needle);
     }
+    assert_one_line_error(
+        &["eval", "--checkpoint", "/nonexistent", "--eval-batch", "0"],
+        "--eval-batch must be at least 1",
+    );
     // The largest seed is valid: the evaluation seeds (seed + 1000000 + k) wrap around.
     let dir = scratch("safety_max_seed");
     let mut args = cartpole(dir.to_str().unwrap(), "300");

@@ -289,3 +289,66 @@ fn atari_without_the_feature_is_a_one_line_error_naming_it() {
         "--features atari",
     );
 }
+
+/// `--eval-batch` through the CLI: a CartPole run (64-64 networks, where a batch's rows are the
+/// bits of each row alone) writes the same `eval.csv` and `eval/*` scalars with its 6 evaluation
+/// episodes one by one, 4 and 6 side by side; `rac-train eval --eval-batch` prints the same line.
+#[test]
+fn eval_batch_plays_the_same_evaluations_side_by_side() {
+    let run = |batch: &str| {
+        let dir = fresh_dir(&format!("options_eval_batch_{batch}"));
+        let d = dir.to_str().unwrap().to_string();
+        ok(&rac(&[
+            "--env",
+            "CartPole",
+            "--hidden",
+            "64,64",
+            "--total-steps",
+            "600",
+            "--learning-starts",
+            "200",
+            "--batch-size",
+            "32",
+            "--eval-every",
+            "200",
+            "--eval-episodes",
+            "6",
+            "--eval-batch",
+            batch,
+            "--run-dir",
+            &d,
+        ]));
+        let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+        let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+        let scalars: Vec<String> = metrics
+            .lines()
+            .filter(|l| l.contains("eval/"))
+            .map(str::to_string)
+            .collect();
+        let out = rac(&[
+            "eval",
+            "--checkpoint",
+            &d,
+            "--episodes",
+            "5",
+            "--eval-batch",
+            batch,
+        ]);
+        ok(&out);
+        (
+            eval,
+            scalars,
+            String::from_utf8_lossy(&out.stdout).to_string(),
+        )
+    };
+    let alone = run("1");
+    assert_eq!(alone.0.lines().count(), 4, "{}", alone.0);
+    assert!(
+        alone.1.iter().any(|l| l.contains("eval/q_bias")),
+        "{:?}",
+        alone.1
+    );
+    for batch in ["4", "6"] {
+        assert_eq!(run(batch), alone, "--eval-batch {batch}");
+    }
+}

@@ -7,7 +7,9 @@
 use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_target, discount};
-use crate::agent::{normal, normal_values, obs_row, Act, Agent, HostBatch, Mode};
+use crate::agent::{
+    f32_row, normal, normal_values, obs_row, obs_rows, Act, Agent, HostBatch, Mode,
+};
 use crate::diagnostics::Diagnostics;
 use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
@@ -127,15 +129,26 @@ impl Agent for ContinuousRac {
         dev: &Device,
         rng: &mut dyn RngCore,
     ) -> Result<Act, NonFinite> {
-        let x = obs_row(obs, dev);
-        let action = match mode {
+        match mode {
             Mode::Explore => {
                 let eps = normal(rng, 1, self.actor.act_dim(), dev);
-                self.actor.valid().sample_with(x, eps).action
+                let action = self
+                    .actor
+                    .valid()
+                    .sample_with(obs_row(obs, dev), eps)
+                    .action;
+                Ok(Act::Continuous(values(action)))
             }
-            Mode::Greedy => self.actor.valid_deterministic(x),
-        };
-        Ok(Act::Continuous(values(action)))
+            Mode::Greedy => Ok(self.greedy(&f32_row(obs), 1, dev)?.remove(0)),
+        }
+    }
+
+    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite> {
+        let action = values(self.actor.valid_deterministic(obs_rows(obs, rows, dev)));
+        Ok(action
+            .chunks(self.actor.act_dim())
+            .map(|row| Act::Continuous(row.to_vec()))
+            .collect())
     }
 
     fn update(

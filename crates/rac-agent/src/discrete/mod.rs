@@ -2,7 +2,7 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::agent::{obs_row, Act, Agent, HostBatch, Mode};
+use crate::agent::{f32_row, obs_row, obs_rows, Act, Agent, HostBatch, Mode};
 use crate::config::RacConfig;
 use crate::diagnostics::Diagnostics;
 use crate::losses::discount;
@@ -146,6 +146,29 @@ fn categorical(probs: &[f64], rng: &mut dyn RngCore) -> usize {
     probs.iter().rposition(|&p| p > 0.0).unwrap_or(0)
 }
 
+impl DiscreteRac {
+    /// `pi(.|s)` of each row of `x` (`[rows, obs_dim]`), `|A|` values per row; a non-finite
+    /// probability is an error (a divergence, not action 0).
+    fn checked_probs(&self, x: Tensor<2>) -> Result<Vec<f64>, NonFinite> {
+        let probs = values(self.actor.valid_probs(x));
+        match probs.iter().find(|p| !p.is_finite()) {
+            Some(&bad) => Err(NonFinite::refused(
+                "an action probability of the policy",
+                bad,
+            )),
+            None => Ok(probs),
+        }
+    }
+}
+
+/// The most probable action (the first of equals).
+fn argmax(probs: &[f64]) -> usize {
+    probs
+        .iter()
+        .enumerate()
+        .fold(0, |best, (i, &p)| if p > probs[best] { i } else { best })
+}
+
 impl Agent for DiscreteRac {
     fn act(
         &self,
@@ -154,22 +177,21 @@ impl Agent for DiscreteRac {
         dev: &Device,
         rng: &mut dyn RngCore,
     ) -> Result<Act, NonFinite> {
-        let probs = values(self.actor.valid_probs(obs_row(obs, dev)));
-        if let Some(&bad) = probs.iter().find(|p| !p.is_finite()) {
-            return Err(NonFinite::refused(
-                "an action probability of the policy",
-                bad,
-            ));
+        match mode {
+            Mode::Explore => Ok(Act::Discrete(categorical(
+                &self.checked_probs(obs_row(obs, dev))?,
+                rng,
+            ))),
+            Mode::Greedy => Ok(self.greedy(&f32_row(obs), 1, dev)?.remove(0)),
         }
-        Ok(Act::Discrete(match mode {
-            Mode::Explore => categorical(&probs, rng),
-            Mode::Greedy => {
-                probs
-                    .iter()
-                    .enumerate()
-                    .fold(0, |best, (i, &p)| if p > probs[best] { i } else { best })
-            }
-        }))
+    }
+
+    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite> {
+        let probs = self.checked_probs(obs_rows(obs, rows, dev))?;
+        Ok(probs
+            .chunks(self.actor.n_actions())
+            .map(|row| Act::Discrete(argmax(row)))
+            .collect())
     }
 
     fn update(

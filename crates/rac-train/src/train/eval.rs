@@ -3,23 +3,40 @@
 use super::checkpoint;
 use super::config::RunConfig;
 use super::env::make_env;
-use super::learner::{env_action, make_agent, Mode};
-use super::q_bias::{QBias, QBiasSums, Segment};
+use super::learner::{env_action, make_agent};
+use super::q_bias::{QBias, QBiasSums, Segment, SegmentSums};
 use crate::spec::parse_regularizer;
 use crate::stats::mean_std;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
-use rac_agent::agent::Agent;
+use rac_agent::agent::{Act, Agent};
 use rac_agent::temperature::LambdaSetting;
-use rac_envs::Env;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use rac_envs::{Env, Obs};
 
 /// The longest evaluation episode, in env steps: envs without a time limit (MinAtar) can have
 /// greedy policies that never end an episode (a Seaquest sub that never dives lives forever;
 /// measured: a 20k-step evaluation that did not return). 27000 steps is the usual Atari
 /// evaluation cap (108k frames at frame skip 4); time-limited envs end before it.
 pub const EVAL_MAX_STEPS: usize = 27_000;
+
+/// The envs an evaluation of `episodes` episodes plays on with `eval_batch` side by side:
+/// `min(eval_batch, episodes)` of them, at least one.
+pub fn eval_envs(env: &str, eval_batch: usize, episodes: usize) -> Result<Vec<Box<dyn Env>>> {
+    check_eval_batch(eval_batch)?;
+    (0..eval_batch.min(episodes).max(1))
+        .map(|_| make_env(env))
+        .collect()
+}
+
+/// An error for an `eval_batch` of 0.
+fn check_eval_batch(eval_batch: usize) -> Result<()> {
+    if eval_batch == 0 {
+        bail!(
+            "--eval-batch must be at least 1 (1 plays the evaluation episodes one after another)"
+        );
+    }
+    Ok(())
+}
 
 /// What an evaluation measured: each episode's return and the critics against the Monte Carlo
 /// returns of its states ([`QBias`]; `None` where no state counted).
@@ -32,59 +49,65 @@ pub struct Evaluation {
 }
 
 /// Runs `episodes` episodes with the greedy policy (`tanh(mean)` or the argmax), each at most
-/// [`EVAL_MAX_STEPS`] steps; episode k resets with `seed + k`. An env that reports its own
-/// episodes ([`Env::reports_episodes`]: the Atari stacks, whose learner episodes are single
-/// lives with clipped rewards) is played until a whole game ends, and its raw return is the
-/// episode's return. Along the way the critics' values of the states are compared with their
-/// discounted returns (`gamma`, on the rewards and episodes the learner sees; see
-/// [`super::q_bias`]).
+/// [`EVAL_MAX_STEPS`] steps; episode k resets with `seed + k`. The envs of `envs` (all the same
+/// env) play side by side: each plays one episode at a time and takes the next unplayed one when
+/// its episode ends, and every step acts for all of them in one batched forward pass
+/// ([`Agent::greedy`]), which is what a long episode costs least with (a greedy MinAtar Seaquest
+/// policy that never dies plays all 27000 steps). One env plays them one after another. A seeded
+/// reset is a whole new episode, so an episode's steps do not depend on which env plays it; with
+/// more than one env the actions are a batch's rows, the same bits up to the matmul's summation
+/// order (docs/design.md).
+///
+/// An env that reports its own episodes ([`Env::reports_episodes`]: the Atari stacks, whose
+/// learner episodes are single lives with clipped rewards) is played until a whole game ends,
+/// and its raw return is the episode's return. Along the way the critics' values of the states
+/// are compared with their discounted returns (`gamma`, on the rewards and episodes the learner
+/// sees; see [`super::q_bias`]), summed in episode order whatever env played them.
 pub fn evaluate(
     learner: &dyn Agent,
-    env: &mut dyn Env,
+    envs: &mut [Box<dyn Env>],
     episodes: usize,
     seed: u64,
     gamma: f64,
     dev: &Device,
-    rng: &mut ChaCha8Rng,
 ) -> Result<Evaluation> {
+    let mut done: Vec<Option<Played>> = (0..episodes).map(|_| None).collect();
+    let mut next = 0;
+    let mut playing: Vec<Option<Playing>> = Vec::with_capacity(envs.len());
+    for env in envs.iter_mut() {
+        playing.push(Playing::start(&mut next, episodes, env.as_mut(), seed));
+    }
+    let mut rows: Vec<f32> = Vec::new();
+    while playing.iter().any(Option::is_some) {
+        rows.clear();
+        let live: Vec<usize> = (0..playing.len())
+            .filter(|&i| playing[i].is_some())
+            .collect();
+        for p in playing.iter().flatten() {
+            rows.extend(p.obs.iter().map(|&x| x as f32));
+        }
+        let acts = learner.greedy(&rows, live.len(), dev)?;
+        for (&i, act) in live.iter().zip(acts) {
+            let env = envs[i].as_mut();
+            let Some(p) = playing[i].as_mut() else {
+                continue;
+            };
+            if p.step(env, act, gamma, learner, dev)? {
+                let p = playing[i].take().expect("playing");
+                done[p.episode] = Some(p.played);
+                playing[i] = Playing::start(&mut next, episodes, env, seed);
+            }
+        }
+        if super::stop::stop_requested() {
+            // The caller discards a cut evaluation.
+            break;
+        }
+    }
+    let mut sums = QBiasSums::default();
     let mut returns = Vec::with_capacity(episodes);
-    let whole_games = env.reports_episodes();
-    let (mut segment, mut sums) = (Segment::default(), QBiasSums::default());
-    for k in 0..episodes {
-        let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)));
-        let mut ret = 0.0;
-        let mut ended = false;
-        for _ in 0..EVAL_MAX_STEPS {
-            let act = learner.act(&obs, Mode::Greedy, dev, rng)?;
-            let step = env.step(&env_action(act.clone()))?;
-            segment.push(&obs, &act, step.reward, learner, dev);
-            ret += step.reward;
-            if super::stop::stop_requested() {
-                break;
-            }
-            if step.done() {
-                sums.add(&mut segment, step.terminated, gamma, learner, dev);
-                match (whole_games, step.info.episode) {
-                    (false, _) => ended = true,
-                    (true, Some(game)) => {
-                        ret = game.ret;
-                        ended = true;
-                    }
-                    // A lost life: the game goes on.
-                    (true, None) => obs = env.reset(None).0,
-                }
-                if ended {
-                    break;
-                }
-            } else {
-                obs = step.obs;
-            }
-        }
-        if !ended {
-            // Cut by the step cap (or a signal): the rewards past the cut are missing.
-            sums.add(&mut segment, false, gamma, learner, dev);
-        }
-        returns.push(ret);
+    for played in done.into_iter().flatten() {
+        played.segments.iter().for_each(|seg| sums.include(seg));
+        returns.push(played.ret);
     }
     Ok(Evaluation {
         returns,
@@ -92,11 +115,96 @@ pub fn evaluate(
     })
 }
 
+/// What one evaluation episode left: its return and its segments' critic sums, in order.
+struct Played {
+    ret: f64,
+    segments: Vec<SegmentSums>,
+}
+
+/// An evaluation episode in play on one env.
+struct Playing {
+    episode: usize,
+    obs: Obs,
+    steps: usize,
+    segment: Segment,
+    played: Played,
+}
+
+impl Playing {
+    /// Starts the next unplayed episode (`next`, then counted) on `env`, reset with
+    /// `seed + episode`; `None` when all `episodes` have started.
+    fn start(next: &mut usize, episodes: usize, env: &mut dyn Env, seed: u64) -> Option<Self> {
+        if *next >= episodes {
+            return None;
+        }
+        let episode = *next;
+        *next += 1;
+        let (obs, _) = env.reset(Some(seed.wrapping_add(episode as u64)));
+        Some(Playing {
+            episode,
+            obs,
+            steps: 0,
+            segment: Segment::default(),
+            played: Played {
+                ret: 0.0,
+                segments: Vec::new(),
+            },
+        })
+    }
+
+    /// One step with `act`; returns whether the episode is over (a whole game on an env that
+    /// reports its episodes, or the step cap).
+    fn step(
+        &mut self,
+        env: &mut dyn Env,
+        act: Act,
+        gamma: f64,
+        learner: &dyn Agent,
+        dev: &Device,
+    ) -> Result<bool> {
+        let step = env.step(&env_action(act.clone()))?;
+        self.segment
+            .push(&self.obs, &act, step.reward, learner, dev);
+        self.played.ret += step.reward;
+        self.steps += 1;
+        let mut ended = false;
+        if step.done() {
+            let sums = self.segment.finish(step.terminated, gamma, learner, dev);
+            self.played.segments.push(sums);
+            match (env.reports_episodes(), step.info.episode) {
+                (false, _) => ended = true,
+                (true, Some(game)) => {
+                    self.played.ret = game.ret;
+                    ended = true;
+                }
+                // A lost life: the game goes on.
+                (true, None) => self.obs = env.reset(None).0,
+            }
+        } else {
+            self.obs = step.obs;
+        }
+        if !ended && self.steps == EVAL_MAX_STEPS {
+            // Cut by the step cap: the rewards past the cut are missing.
+            let sums = self.segment.finish(false, gamma, learner, dev);
+            self.played.segments.push(sums);
+            ended = true;
+        }
+        Ok(ended)
+    }
+}
+
 /// `rac-train eval --checkpoint DIR`: the saved policy's greedy returns, one JSON line.
-pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Result<()> {
+/// `eval_batch` episodes play side by side ([`evaluate`]).
+pub fn eval_checkpoint(
+    dir: &std::path::Path,
+    episodes: usize,
+    seed: u64,
+    eval_batch: usize,
+) -> Result<()> {
     if episodes == 0 {
         bail!("--episodes must be at least 1");
     }
+    check_eval_batch(eval_batch)?;
     let run_dir = if dir.ends_with("checkpoint") {
         dir.parent().unwrap_or(dir).to_path_buf()
     } else {
@@ -104,7 +212,8 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     };
     let opts = RunConfig::from_run_dir(&run_dir)?;
     let reg = parse_regularizer(&opts.reg)?;
-    let mut env = make_env(&opts.env)?;
+    let mut envs = eval_envs(&opts.env, eval_batch, episodes)?;
+    let env = envs[0].as_ref();
     let action_space = env.action_space().clone();
     let base = opts.device.device()?;
     let fresh = make_agent(
@@ -118,15 +227,13 @@ pub fn eval_checkpoint(dir: &std::path::Path, episodes: usize, seed: u64) -> Res
     );
     // A fixed-lambda learner ignores the temperature files: acting needs only the networks.
     let learner = checkpoint::load(&run_dir, fresh)?.0;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let returns = evaluate(
         learner.as_ref(),
-        env.as_mut(),
+        &mut envs,
         episodes,
         seed,
         opts.gamma,
         &base,
-        &mut rng,
     )?
     .returns;
     let (mean, std) = mean_std(&returns);
@@ -142,7 +249,6 @@ mod tests {
     use super::*;
     use rac_agent::continuous::RacConfig;
     use rac_envs::{Action, BoxSpace, DType, EnvError, Info, Obs, Space, Step};
-    use rand::SeedableRng;
 
     /// `lives: None`: an env whose episodes never end (like a MinAtar Seaquest sub that stays at
     /// the surface), reward 1 per step. `Some(3)`: a game of 3 lives, one lost every 10 steps,
@@ -215,27 +321,83 @@ mod tests {
     #[test]
     fn a_stack_with_life_episodes_is_evaluated_on_whole_games_and_raw_rewards() {
         use rac_envs::wrappers::{ClipReward, EpisodicLife, RecordEpisodeStatistics};
-        let mut env = ClipReward::new(EpisodicLife::new(RecordEpisodeStatistics::new(endless(
-            Some(3),
-        ))));
-        assert!(env.reports_episodes());
+        let stack = || -> Box<dyn Env> {
+            Box::new(ClipReward::new(EpisodicLife::new(
+                RecordEpisodeStatistics::new(endless(Some(3))),
+            )))
+        };
         let dev = burn::tensor::Device::flex();
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, 0.99, &dev, &mut rng)
-            .unwrap()
-            .returns;
-        // 30 steps of reward 5 over 3 lives (not 10 clipped rewards of one life).
-        assert_eq!(returns, vec![150.0; 2]);
+        for batch in [1, 2] {
+            let mut envs: Vec<Box<dyn Env>> = (0..batch).map(|_| stack()).collect();
+            assert!(envs[0].reports_episodes());
+            let returns = evaluate(learner(&dev).as_ref(), &mut envs, 3, 0, 0.99, &dev)
+                .unwrap()
+                .returns;
+            // 30 steps of reward 5 over 3 lives (not 10 clipped rewards of one life).
+            assert_eq!(returns, vec![150.0; 3], "{batch} side by side");
+        }
     }
 
     #[test]
     fn an_evaluation_episode_that_never_ends_is_cut_at_eval_max_steps() {
-        let mut env = endless(None);
         let dev = burn::tensor::Device::flex();
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let returns = evaluate(learner(&dev).as_ref(), &mut env, 2, 0, 0.99, &dev, &mut rng)
-            .unwrap()
-            .returns;
-        assert_eq!(returns, vec![EVAL_MAX_STEPS as f64; 2]);
+        for batch in [1, 2] {
+            let mut envs: Vec<Box<dyn Env>> =
+                (0..batch).map(|_| Box::new(endless(None)) as _).collect();
+            let returns = evaluate(learner(&dev).as_ref(), &mut envs, 3, 0, 0.99, &dev)
+                .unwrap()
+                .returns;
+            assert_eq!(
+                returns,
+                vec![EVAL_MAX_STEPS as f64; 3],
+                "{batch} side by side"
+            );
+        }
+    }
+
+    /// Episodes played side by side are the episodes played one after another, bit for bit,
+    /// returns and critic sums, for networks up to 256 wide (where a batch's rows are the
+    /// bits of each row alone): CartPole (discrete, episodes of different lengths, so envs
+    /// take new episodes at different steps) and Pendulum (continuous, 200 steps each).
+    #[test]
+    fn side_by_side_episodes_are_the_one_by_one_episodes_bit_for_bit() {
+        let dev = burn::tensor::Device::flex();
+        for (env_id, hidden) in [("CartPole", vec![64, 64]), ("Pendulum", vec![256, 256])] {
+            let probe = make_env(env_id).unwrap();
+            let agent = make_agent(
+                probe.observation_space(),
+                probe.action_space(),
+                parse_regularizer("tsallis").unwrap(),
+                LambdaSetting::Fixed(0.1),
+                RacConfig {
+                    hidden,
+                    ..RacConfig::default()
+                },
+                &dev.clone().autodiff(),
+                3,
+            );
+            let run = |batch: usize| {
+                let mut envs = eval_envs(env_id, batch, 7).unwrap();
+                assert_eq!(envs.len(), batch.min(7));
+                evaluate(agent.as_ref(), &mut envs, 7, 50, 0.99, &dev).unwrap()
+            };
+            let alone = run(1);
+            assert_eq!(alone.returns.len(), 7);
+            // CartPole's episodes end at terminal states, so their states count; Pendulum's are
+            // cut by its time limit 200 steps in, shorter than the 459 steps of margin.
+            assert_eq!(alone.q_bias.is_some(), env_id == "CartPole", "{env_id}");
+            for batch in [2, 3, 7, 10] {
+                assert_eq!(run(batch), alone, "{env_id}, {batch} side by side");
+            }
+        }
+    }
+
+    #[test]
+    fn an_eval_batch_of_zero_is_refused_with_the_flag_named() {
+        let Err(err) = eval_envs("CartPole", 0, 10) else {
+            panic!("an eval batch of 0 was accepted")
+        };
+        let err = err.to_string();
+        assert!(err.contains("--eval-batch must be at least 1"), "{err}");
     }
 }

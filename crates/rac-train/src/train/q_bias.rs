@@ -105,6 +105,40 @@ impl Segment {
     }
 }
 
+/// A finished segment's sums of Q and G over its counted states.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SegmentSums {
+    q: f64,
+    g: f64,
+    states: usize,
+}
+
+impl Segment {
+    /// Ends the segment (`terminated`: at a terminal state): its counted states' sums, and the
+    /// segment cleared for the next one.
+    pub fn finish(
+        &mut self,
+        terminated: bool,
+        gamma: f64,
+        learner: &dyn Agent,
+        dev: &Device,
+    ) -> SegmentSums {
+        self.flush(learner, dev);
+        let counted = counted_states(self.rewards.len(), terminated, gamma);
+        let mut sums = SegmentSums::default();
+        if counted > 0 {
+            let g = discounted_returns(&self.rewards, gamma);
+            sums = SegmentSums {
+                q: self.q[..counted].iter().sum::<f64>(),
+                g: g[..counted].iter().sum::<f64>(),
+                states: counted,
+            };
+        }
+        *self = Segment::default();
+        sums
+    }
+}
+
 /// Sums of Q and G over the counted states of the segments seen so far.
 #[derive(Debug, Default)]
 pub struct QBiasSums {
@@ -114,24 +148,13 @@ pub struct QBiasSums {
 }
 
 impl QBiasSums {
-    /// Adds a finished segment (`terminated`: it ended at a terminal state) and clears it.
-    pub fn add(
-        &mut self,
-        seg: &mut Segment,
-        terminated: bool,
-        gamma: f64,
-        learner: &dyn Agent,
-        dev: &Device,
-    ) {
-        seg.flush(learner, dev);
-        let counted = counted_states(seg.rewards.len(), terminated, gamma);
-        if counted > 0 {
-            let g = discounted_returns(&seg.rewards, gamma);
-            self.q += seg.q[..counted].iter().sum::<f64>();
-            self.g += g[..counted].iter().sum::<f64>();
-            self.states += counted;
+    /// Adds a finished segment's sums (none if no state of it counted).
+    pub fn include(&mut self, seg: &SegmentSums) {
+        if seg.states > 0 {
+            self.q += seg.q;
+            self.g += seg.g;
+            self.states += seg.states;
         }
-        *seg = Segment::default();
     }
 
     /// The means, or `None` if no state counted.
@@ -189,9 +212,9 @@ mod tests {
         let mut sums = QBiasSums::default();
         // A terminated segment of 3 steps counts all 3 (gamma 0.5: G = 2.75, 3.5, 3 for rewards
         // 1, 2, 3); a cut one of 9 counts 9 - 7 = 2 (ln 0.01 / ln 0.5 = 6.6, 7 steps of margin).
-        sums.add(&mut segment(3), true, 0.5, learner.as_ref(), &dev);
+        sums.include(&segment(3).finish(true, 0.5, learner.as_ref(), &dev));
         let mut cut = segment(9);
-        sums.add(&mut cut, false, 0.5, learner.as_ref(), &dev);
+        sums.include(&cut.finish(false, 0.5, learner.as_ref(), &dev));
         assert!(cut.rewards.is_empty(), "the segment is cleared");
         let g_cut = discounted_returns(&(1..=9).map(f64::from).collect::<Vec<_>>(), 0.5);
         let bias = sums.finish().unwrap();
@@ -213,7 +236,7 @@ mod tests {
         // same means as every state through the critics one by one.
         let n = 3 * CHUNK + 17;
         let mut long = QBiasSums::default();
-        long.add(&mut segment(n), true, 0.99, learner.as_ref(), &dev);
+        long.include(&segment(n).finish(true, 0.99, learner.as_ref(), &dev));
         let g = discounted_returns(&(0..n).map(|t| 1.0 + t as f64).collect::<Vec<_>>(), 0.99);
         let bias = long.finish().unwrap();
         let want_q = (0..n).map(q).sum::<f64>() / n as f64;

@@ -23,6 +23,7 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
         ("total_steps", opts.total_steps),
         ("eval_every", opts.eval_every),
         ("eval_episodes", opts.eval_episodes),
+        ("eval_batch", opts.eval_batch),
         ("batch_size", opts.batch_size),
         ("buffer_size", opts.buffer_size),
         ("checkpoint_every", opts.checkpoint_every),

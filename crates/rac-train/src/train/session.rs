@@ -13,7 +13,7 @@ use super::csv::{cut_after, Csv};
 use super::diverged::{check_action, stop_diverged};
 use super::env::make_env;
 use super::episode_log::EpisodeLog;
-use super::eval::evaluate;
+use super::eval::{eval_envs, evaluate};
 use super::event_files::cut_event_files;
 use super::finished::{clear_finished, write_finished, Reason};
 use super::learner::{env_action, host_batch, make_agent, random_action, stored_action_dim, Mode};
@@ -76,7 +76,8 @@ pub(super) struct Session<'a> {
     /// The env and spaces, recorded in every checkpoint.
     identity: RunIdentity,
     env: RecordEpisodeStatistics<Box<dyn Env>>,
-    eval_env: Box<dyn Env>,
+    /// The envs the evaluations play on, `eval_batch` of them (at most `eval_episodes`).
+    eval_envs: Vec<Box<dyn Env>>,
     action_space: Space,
     /// The acting device (`valid()` copies) and the learner's autodiff device.
     base: Device,
@@ -122,7 +123,7 @@ impl<'a> Session<'a> {
             prepare_fresh(&run_dir, start == Start::Overwrite)?;
         }
         let env = RecordEpisodeStatistics::new(make_env(&opts.env)?);
-        let eval_env = make_env(&opts.env)?;
+        let eval_envs = eval_envs(&opts.env, opts.eval_batch, opts.eval_episodes)?;
         let action_space = env.action_space().clone();
         let act_dim = stored_action_dim(&action_space);
         let identity = RunIdentity::of(env.id(), env.observation_space(), &action_space);
@@ -245,7 +246,7 @@ impl<'a> Session<'a> {
             run_dir,
             identity,
             env,
-            eval_env,
+            eval_envs,
             action_space,
             base,
             learner_dev,
@@ -415,12 +416,11 @@ impl<'a> Session<'a> {
         };
         let evaluation = evaluate(
             self.learner.as_ref(),
-            self.eval_env.as_mut(),
+            &mut self.eval_envs,
             self.opts.eval_episodes,
             self.opts.seed.wrapping_add(1_000_000),
             self.opts.gamma,
             &self.base,
-            &mut self.rng,
         )
         .map_err(|cause| {
             // A greedy action from broken weights fails in the env: a divergence too.

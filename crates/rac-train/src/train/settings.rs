@@ -162,6 +162,11 @@ settings! {
     run_dir: Option<PathBuf> = None, "runs/<env>-<reg>-s<seed>", may_change;
     /// Evaluate the greedy policy every N steps (and at the last step).
     eval_every: usize = 5000, "5000", may_change;
+    /// Evaluation episodes played side by side, one batched forward pass per step for all
+    /// of them: faster where greedy episodes are long (MinAtar, Atari). 1 plays them one after
+    /// another; with more, an action can differ in the last bit from the one-by-one evaluation
+    /// on layers wider than 256 (docs/design.md), so keep one value within a comparison.
+    eval_batch: usize = 1, "1", may_change;
     /// Episodes per evaluation.
     eval_episodes: usize = 10, "10", may_change;
     /// Save RUN_DIR/checkpoint/ every N steps (also at the end, on Ctrl-C and on a NaN).
