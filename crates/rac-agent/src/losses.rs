@@ -7,6 +7,9 @@ use burn::tensor::Tensor;
 /// lambda as the losses take it: a number, or a one-element tensor on the learner's plain
 /// device (a learned lambda that stays on the device, `crate::config::Placement::Device`).
 #[derive(Debug, Clone)]
+// The tensor variant is a handle (the values are on the device); boxing it would cost an
+// allocation per update for nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Lambda {
     /// A number.
     Value(f64),

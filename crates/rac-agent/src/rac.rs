@@ -227,7 +227,7 @@ macro_rules! agent_state_methods {
             self: Box<Self>,
             dir: &std::path::Path,
         ) -> Result<Box<dyn crate::agent::Agent>, crate::checkpoint::CheckpointError> {
-            Ok(self.load_boxed(dir)?)
+            Ok(Box::new(crate::rac::Rac::load(*self, dir)?))
         }
 
         fn updates(&self) -> u64 {
@@ -466,14 +466,6 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
             })),
             None => UpdateMetrics::unmeasured(),
         })
-    }
-
-    /// [`Self::load`] of a boxed learner (what [`crate::agent::Agent::load`] does).
-    pub(crate) fn load_boxed(
-        self: Box<Self>,
-        dir: &std::path::Path,
-    ) -> Result<Box<Self>, crate::checkpoint::CheckpointError> {
-        Ok(Box::new((*self).load(dir)?))
     }
 
     /// True if the actor, the critics and the target critics hold only finite parameters.

@@ -22,12 +22,15 @@ fn tensor(xs: &[f64], dev: &Device) -> Tensor<1> {
     Tensor::from_floats(xs.as_slice(), dev)
 }
 
+/// A regularizer's name and its extended phi as a closed form.
+type ClosedForm = (&'static str, fn(f64) -> f64);
+
 /// The closed forms beyond x0 = 1: exp is `-e (x - 1)`, cos `-(pi/2)(x - 1)`,
 /// tsallis(q=2) its own `(1 - x)/2`; below 1 the paper's phi; shannon `-ln x` everywhere.
 /// Tolerance 1e-12 relative (f64 scalar face).
 #[test]
 fn tangent_closed_forms() {
-    let cases: [(&str, fn(f64) -> f64); 4] = [
+    let cases: [ClosedForm; 4] = [
         ("exp", |x| {
             if x <= 1.0 {
                 E - x.exp()
@@ -179,18 +182,16 @@ fn tsallis_q2_and_shannon_are_unchanged() {
             (values(y.inner()), values(g))
         };
         let (raw, ext) = (run(DensityExtension::Raw), run(DensityExtension::Tangent));
-        for i in 0..log_ps.len() {
+        for (i, log_p) in log_ps.iter().enumerate() {
             assert_eq!(
                 raw.0[i].to_bits(),
                 ext.0[i].to_bits(),
-                "{spec} value at {}",
-                log_ps[i]
+                "{spec} value at {log_p}"
             );
             assert_eq!(
                 raw.1[i].to_bits(),
                 ext.1[i].to_bits(),
-                "{spec} grad at {}",
-                log_ps[i]
+                "{spec} grad at {log_p}"
             );
         }
     }

@@ -69,7 +69,7 @@ impl AreaResize {
     pub fn new(src_h: usize, src_w: usize, dst_h: usize, dst_w: usize) -> Self {
         assert!(dst_h <= src_h && dst_w <= src_w && dst_h > 0 && dst_w > 0);
         assert!(
-            src_h % dst_h != 0 || src_w % dst_w != 0,
+            !src_h.is_multiple_of(dst_h) || !src_w.is_multiple_of(dst_w),
             "integer-factor area resizes take OpenCV's other path"
         );
         AreaResize {

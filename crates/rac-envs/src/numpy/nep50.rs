@@ -25,6 +25,9 @@ pub struct Scalar {
     pub kind: Kind,
 }
 
+// The arithmetic is NumPy's under NEP 50's promotion, named as NumPy names it; `cmp` and `eq`
+// compare in the promoted type (a partial order, as for floats), not as `Ord` and `PartialEq`.
+#[allow(clippy::should_implement_trait)]
 impl Scalar {
     /// `value` of type `kind` (rounded to `f32` for `F32`).
     pub fn new(value: f64, kind: Kind) -> Self {

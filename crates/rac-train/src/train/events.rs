@@ -141,7 +141,7 @@ mod tests {
         let c = crc32c(b"123456789");
         assert_eq!(
             masked_crc32c(b"123456789"),
-            ((c >> 15) | (c << 17)).wrapping_add(0xa282_ead8)
+            c.rotate_right(15).wrapping_add(0xa282_ead8)
         );
     }
 

@@ -120,6 +120,7 @@ pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Resul
 /// [`train`] with a given regularizer (a user's own `Regularizer`, say); `opts.reg` is only
 /// recorded in `config.json` (set it to the regularizer's name). The regularizer is checked
 /// against Assumption 1 first. The loop, step by step:
+///
 /// 0. open the run: take the directory's lock, build the envs, the learner, the buffer and the
 ///    logs, or restore them from `RUN_DIR/checkpoint/` with `resume`, checked before anything is
 ///    written (`Session::open`);
@@ -129,6 +130,7 @@ pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Resul
 /// 4. save a checkpoint when due (`Session::checkpoint`);
 /// 5. stop at `total_steps`, at `stop_return` or on Ctrl-C, or when a step halts (a divergence),
 ///    always through `Session::finish`.
+///
 /// A fresh run refuses a directory that already holds one (see [`train_in`] for `--overwrite`);
 /// a stop by signal is the error [`super::Interrupted`].
 pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Result<()> {

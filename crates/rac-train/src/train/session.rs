@@ -328,7 +328,10 @@ impl<'a> Session<'a> {
     ///    halts the run.
     pub(super) fn update(&mut self, t: usize) -> Step {
         let o = self.opts;
-        if !(t > o.learning_starts && self.buffer.len() >= o.min_fill() && t % o.train_freq == 0) {
+        if !(t > o.learning_starts
+            && self.buffer.len() >= o.min_fill()
+            && t.is_multiple_of(o.train_freq))
+        {
             return Ok(());
         }
         let logged = t % 1000 < o.train_freq;
@@ -375,11 +378,11 @@ impl<'a> Session<'a> {
     ///    one the run would have written without the stop.
     pub(super) fn evaluate(&mut self, t: usize) -> Step<bool> {
         let sps = self.sps(t);
-        if t % 1000 == 0 {
+        if t.is_multiple_of(1000) {
             self.log.scalar("perf/sps", t, sps)?;
         }
         self.progress.step(t, sps);
-        if !(t % self.opts.eval_every == 0 || t == self.opts.total_steps) {
+        if !(t.is_multiple_of(self.opts.eval_every) || t == self.opts.total_steps) {
             return Ok(false);
         }
         self.evaluate_now(t)
@@ -466,7 +469,7 @@ impl<'a> Session<'a> {
     /// 4. Checkpoint: every `checkpoint_every` steps, at the last step and when `force`d (the run
     ///    ends here). Broken weights never replace a good checkpoint: they halt the run.
     pub(super) fn checkpoint(&mut self, t: usize, force: bool) -> Step {
-        if !(force || t % self.opts.checkpoint_every == 0 || t == self.opts.total_steps) {
+        if !(force || t.is_multiple_of(self.opts.checkpoint_every) || t == self.opts.total_steps) {
             return Ok(());
         }
         // The device path's divergence check runs now, so that only checked weights are saved.
