@@ -77,23 +77,23 @@ pub fn evaluate(
     for env in envs.iter_mut() {
         playing.push(Playing::start(&mut next, episodes, env.as_mut(), seed));
     }
-    let mut rows: Vec<f32> = Vec::new();
+    // The observations of the envs still playing, in env order, and those envs.
+    let (mut rows, mut live): (Vec<f32>, Vec<usize>) = (Vec::new(), Vec::new());
     while playing.iter().any(Option::is_some) {
         rows.clear();
-        let live: Vec<usize> = (0..playing.len())
-            .filter(|&i| playing[i].is_some())
-            .collect();
-        for p in playing.iter().flatten() {
-            rows.extend(p.obs.iter().map(|&x| x as f32));
+        live.clear();
+        for (i, p) in playing.iter().enumerate() {
+            if let Some(p) = p {
+                rows.extend(p.obs.iter().map(|&x| x as f32));
+                live.push(i);
+            }
         }
         let acts = learner.greedy(&rows, live.len(), dev)?;
         for (&i, act) in live.iter().zip(acts) {
             let env = envs[i].as_mut();
-            let Some(p) = playing[i].as_mut() else {
-                continue;
-            };
+            let p = playing[i].as_mut().expect("a live env plays an episode");
             if p.step(env, act, gamma, learner, dev)? {
-                let p = playing[i].take().expect("playing");
+                let p = playing[i].take().expect("a live env plays an episode");
                 done[p.episode] = Some(p.played);
                 playing[i] = Playing::start(&mut next, episodes, env, seed);
             }
