@@ -6,13 +6,15 @@
 # processes (so they include what a user waits for: start, env steps, evaluation), the targets'
 # rows first:
 #  1. Hopper-v5 training, 20k steps after 5000 random, on cuda: steps per second of the
-#     learning phase (the wall of the random steps alone subtracted);
+#     learning phase (the wall of the random steps alone subtracted), with the replay buffer on
+#     the host and with its copy on the device (--replay device);
 #  2. a population of K = 1, 8, 64 (and 256 with POP256=1) Hopper members on cuda, envs on the
 #     host's cores: member-steps per second;
 #  3. Breakout-dqn (`--features atari`, configs/atari-breakout.toml: the Nature CNN, batch 32
 #     every 4 steps) for 5000 learning steps on cuda and 500 on flex: likewise;
 #  4. the update at Hopper sizes (256-256, twin critics), batch 256, 1024 and 4096, on cuda,
-#     wgpu and flex, with --optimizer host and device: ms per update = (wall of 200 random + U
+#     wgpu and flex, with --optimizer host and device (and on the GPUs device with --replay
+#     device): ms per update = (wall of 200 random + U
 #     learning steps - wall of the same steps all random) / U.
 # Without an NVIDIA GPU (no working `nvidia-smi -L`) the cuda and wgpu rows are skipped with a
 # message and the build leaves those features out (the cuda build alone takes ~17 min on 2
@@ -102,6 +104,11 @@ usable cuda && hop_device=cuda
 sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 0.1 \
   --device "$hop_device" "${QUIET[@]}")
 row "| Hopper-v5 training, $hop_device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
+# 1b. The same with the replay buffer's copy on the device (a gather per minibatch instead of a
+#     host sample and its upload): which replay `auto` should pick on a GPU.
+sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 0.1 \
+  --device "$hop_device" --replay device "${QUIET[@]}")
+row "| Hopper-v5 training, $hop_device, replay device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
 
 # 2. Populations on cuda.
 ks="1 8 64"
@@ -139,10 +146,14 @@ for device in cuda wgpu flex; do
     common=(--env Hopper --reg shannon --lambda 0.1 --device "$device" --batch-size "$batch"
       --total-steps $((WARM + U)) "${QUIET[@]}")
     random=$(wall "${common[@]}" --learning-starts $((WARM + U)))
-    placements="host device"
+    placements="host device device+replay"
+    [ "$device" = flex ] && placements="host device"
     [ "$device" = flex ] && [ "$batch" != 256 ] && placements=host
     for place in $placements; do
-      learn=$(wall "${common[@]}" --learning-starts "$WARM" --optimizer "$place")
+      # device+replay: the device optimizer with the replay buffer's copy on the device.
+      how=(--optimizer "${place%+replay}")
+      [ "$place" = device+replay ] && how+=(--replay device)
+      learn=$(wall "${common[@]}" --learning-starts "$WARM" "${how[@]}")
       if [ -n "$learn" ] && [ -n "$random" ]; then
         ms=$(python3 -c "print(f'{1000 * ($learn - $random) / $U:.2f}')")
         row "| update, Hopper, $device, batch $batch, optimizer $place | $ms ms per update | $U updates |"

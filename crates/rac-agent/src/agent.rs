@@ -69,20 +69,11 @@ impl HostBatch<'_> {
             self.terminated,
         ];
         let parts: Vec<&[f32]> = fields.iter().chain(extra).copied().collect();
-        let all: Vec<f32> = parts.concat();
-        let whole = crate::update::upload(&all, dev);
-        let b = self.len();
-        let mut start = 0;
-        let mut cut = |values: &[f32]| {
-            let cols = values.len() / b.max(1);
-            let t = whole.clone().narrow(0, start, values.len());
-            start += values.len();
-            t.reshape([b as i32, cols as i32])
-        };
-        let mut tensors: Vec<Tensor<2>> = parts.iter().map(|v| cut(v)).collect();
+        let mut tensors = upload_cut(&parts, self.len(), dev);
         let extra = tensors.split_off(fields.len());
         let mut it = tensors.into_iter();
         let mut next = || it.next().expect("five fields");
+        let b = self.len();
         let (obs, action) = (next(), next());
         let reward = next().reshape([b as i32]);
         let (next_obs, terminated) = (next(), next().reshape([b as i32]));
@@ -97,6 +88,76 @@ impl HostBatch<'_> {
             extra,
         }
     }
+}
+
+/// The minibatch of one update, wherever the replay buffer keeps it.
+#[derive(Debug, Clone, Copy)]
+pub enum Minibatch<'a> {
+    /// Rows sampled on the host: uploaded with the update's noise in one transfer
+    /// ([`HostBatch::upload`]).
+    Host(HostBatch<'a>),
+    /// Rows already on the learner's autodiff device (a device-resident replay buffer's
+    /// gather): only the noise is uploaded, in one transfer (none where there is no noise).
+    Device(&'a Batch),
+}
+
+impl<'a> From<HostBatch<'a>> for Minibatch<'a> {
+    fn from(batch: HostBatch<'a>) -> Self {
+        Minibatch::Host(batch)
+    }
+}
+
+impl<'a> From<&'a Batch> for Minibatch<'a> {
+    fn from(batch: &'a Batch) -> Self {
+        Minibatch::Device(batch)
+    }
+}
+
+impl Minibatch<'_> {
+    /// Rows in the batch.
+    pub fn len(&self) -> usize {
+        match self {
+            Minibatch::Host(b) => b.len(),
+            Minibatch::Device(b) => b.reward.dims()[0],
+        }
+    }
+
+    /// True for a batch of no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The batch and `extra` (row-major `[batch, cols]` each) on `dev`: a host batch with its
+    /// extras in one transfer ([`HostBatch::upload`]); a device batch as it is, its extras in one
+    /// transfer of their own (none for no extras).
+    pub fn on_device(&self, extra: &[&[f32]], dev: &Device) -> Uploaded {
+        match self {
+            Minibatch::Host(b) => b.upload(extra, dev),
+            Minibatch::Device(b) => Uploaded {
+                batch: (*b).clone(),
+                extra: upload_cut(extra, self.len(), dev),
+            },
+        }
+    }
+}
+
+/// `parts` (row-major `[rows, cols]` each) uploaded to `dev` in one transfer and cut there into
+/// one `[rows, cols]` view each; no transfer for no parts.
+fn upload_cut(parts: &[&[f32]], rows: usize, dev: &Device) -> Vec<Tensor<2>> {
+    if parts.is_empty() {
+        return Vec::new();
+    }
+    let whole = crate::update::upload(&parts.concat(), dev);
+    let mut start = 0;
+    parts
+        .iter()
+        .map(|values| {
+            let cols = values.len() / rows.max(1);
+            let t = whole.clone().narrow(0, start, values.len());
+            start += values.len();
+            t.reshape([rows as i32, cols as i32])
+        })
+        .collect()
 }
 
 /// A [`HostBatch`] on a device ([`HostBatch::upload`]): views of one uploaded tensor.
@@ -160,11 +221,12 @@ pub trait Agent: Send {
     /// (docs/design.md). Non-finite action probabilities are an error.
     fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite>;
 
-    /// One update (Algorithm 1's inner loop) from `batch`, built on the learner's autodiff
-    /// device `dev`, its noise drawn from `rng`. On a non-finite loss nothing changes.
+    /// One update (Algorithm 1's inner loop) from `batch` (host rows, or rows already on `dev`),
+    /// built on the learner's autodiff device `dev`, its noise drawn from `rng`. On a non-finite
+    /// loss nothing changes.
     fn update(
         &mut self,
-        batch: &HostBatch,
+        batch: Minibatch<'_>,
         dev: &Device,
         rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite>;

@@ -35,6 +35,29 @@ pub struct Batch {
     pub terminated: Tensor<1>,
 }
 
+impl Batch {
+    /// The batch of packed rows `[batch, 2 obs_dim + act_dim + 2]`, each row laid out as
+    /// `s | a | r | s' | d` (a device-resident replay buffer's gather), cut into its fields.
+    pub fn from_packed(rows: Tensor<2>, obs_dim: usize, act_dim: usize) -> Self {
+        let [b, width] = rows.dims();
+        assert_eq!(width, packed_width(obs_dim, act_dim), "packed row width");
+        let (o, a) = (obs_dim, act_dim);
+        let column = |start: usize| rows.clone().narrow(1, start, 1).reshape([b as i32]);
+        Batch {
+            obs: rows.clone().narrow(1, 0, o),
+            action: rows.clone().narrow(1, o, a),
+            reward: column(o + a),
+            next_obs: rows.clone().narrow(1, o + a + 1, o),
+            terminated: column(2 * o + a + 1),
+        }
+    }
+}
+
+/// The values of one packed transition ([`Batch::from_packed`]): `2 obs_dim + act_dim + 2`.
+pub fn packed_width(obs_dim: usize, act_dim: usize) -> usize {
+    2 * obs_dim + act_dim + 2
+}
+
 /// What one update measured.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct UpdateMetrics {
@@ -103,9 +126,16 @@ pub fn host_writes() -> u64 {
 }
 
 /// `values` as a tensor on `dev`: one counted host-to-device copy ([`host_writes`]).
-pub(crate) fn upload(values: &[f32], dev: &burn::tensor::Device) -> Tensor<1> {
+pub fn upload(values: &[f32], dev: &burn::tensor::Device) -> Tensor<1> {
     HOST_WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     Tensor::from_floats(values, dev)
+}
+
+/// `values` as an integer tensor on `dev` (e.g. a minibatch's row indices): one counted
+/// host-to-device copy ([`host_writes`]).
+pub fn upload_ints(values: &[i64], dev: &burn::tensor::Device) -> Tensor<1, burn::tensor::Int> {
+    HOST_WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    Tensor::from_ints(values, dev)
 }
 
 /// A tensor's values as `f64` (empty if they cannot be read).

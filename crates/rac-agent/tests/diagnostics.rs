@@ -83,7 +83,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
 
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         rac.request_diagnostics();
-        let m = Agent::update(&mut rac, &data.host(), &dev, &mut rng).unwrap();
+        let m = Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         let d = m.diagnostics;
         // f32 networks against f64 sums here: 1e-4 relative.
         let close = |name: &str, got: Option<f64>, want: f64| {
@@ -107,7 +107,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
             );
         }
         // The next update was not asked: nothing measured.
-        let m = Agent::update(&mut rac, &data.host(), &dev, &mut rng).unwrap();
+        let m = Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         assert!(
             m.diagnostics.named().is_empty(),
             "{reg}: {:?}",
@@ -133,7 +133,7 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
             if diagnose {
                 rac.request_diagnostics();
             }
-            Agent::update(&mut rac, &data.host(), &dev, &mut rng).unwrap();
+            Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         }
         let q = values(rac.critic.valid().min_q(probe.clone()));
         finals.push((values(rac.actor.valid_probs(probe.clone())), q));
@@ -162,7 +162,7 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
             if diagnose {
                 rac.request_diagnostics();
             }
-            last = Some(Agent::update(&mut rac, &continuous.host(), &dev, &mut rng).unwrap());
+            last = Some(Agent::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap());
         }
         let d = last.unwrap().diagnostics;
         assert_eq!(d.entropy.is_some(), diagnose);

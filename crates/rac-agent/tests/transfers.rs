@@ -6,11 +6,12 @@
 //! Reads: the host path reads its losses and statistics (one read) and copies every parameter
 //! and its gradient to the host for the fused Adam; the device path reads nothing, except at
 //! its periodic check (one read) and on an update asked to measure. Uploads: an update through
-//! the `Agent` trait sends its minibatch and its noise in one transfer; the host Adam adds one
+//! the `Agent` trait sends its minibatch and its noise in one transfer (a minibatch already on
+//! the device: the noise alone, or nothing for the discrete learner); the host Adam adds one
 //! copy back per parameter tensor.
 
 use burn::tensor::Device;
-use rac_agent::agent::Agent;
+use rac_agent::agent::{Agent, Minibatch};
 use rac_agent::config::Placement;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
@@ -33,14 +34,14 @@ fn config(optimizer: Placement) -> RacConfig {
     }
 }
 
-/// The (reads, uploads) of each of `n` updates of `agent` on `data`.
-fn transfers_per_update(agent: &mut dyn Agent, data: &Data, n: usize) -> Vec<(u64, u64)> {
+/// The (reads, uploads) of each of `n` updates of `agent` on `batch`.
+fn transfers_per_update(agent: &mut dyn Agent, batch: Minibatch, n: usize) -> Vec<(u64, u64)> {
     let dev = Device::flex().autodiff();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     (0..n)
         .map(|_| {
             let (reads, writes) = (host_reads(), host_writes());
-            agent.update(&data.host(), &dev, &mut rng).unwrap();
+            agent.update(batch, &dev, &mut rng).unwrap();
             (host_reads() - reads, host_writes() - writes)
         })
         .collect()
@@ -82,7 +83,7 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
                 (Placement::Device, _) => [0, 0, 0, 1, 0, 0, 0, 1].map(|r| (r, 1)).to_vec(),
             };
             assert_eq!(
-                transfers_per_update(&mut rac, &continuous, 8),
+                transfers_per_update(&mut rac, continuous.host().into(), 8),
                 want,
                 "{placement} {lambda:?}"
             );
@@ -90,7 +91,7 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
                 // Asked to measure: the numbers in one read, and the check in another.
                 rac.request_diagnostics();
                 let before = host_reads();
-                let m = Agent::update(&mut rac, &continuous.host(), &dev, &mut rng).unwrap();
+                let m = Agent::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap();
                 assert!(m.measured && m.critic_loss.is_finite());
                 assert!(host_reads() - before >= 2);
             }
@@ -106,7 +107,27 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
         &dev,
     );
     assert_eq!(
-        transfers_per_update(&mut rac, &Data::new(32), 8),
+        transfers_per_update(&mut rac, Data::new(32).host().into(), 8),
         [0, 0, 0, 1, 0, 0, 0, 1].map(|r| (r, 1)).to_vec()
+    );
+    // A minibatch already on the device (a device replay buffer's gather): the discrete update
+    // uploads nothing, the continuous one its noise alone.
+    let on_device = Data::new(32).host().upload(&[], &dev).batch;
+    assert_eq!(
+        transfers_per_update(&mut rac, Minibatch::Device(&on_device), 4),
+        [0, 0, 0, 1].map(|r| (r, 0)).to_vec()
+    );
+    let on_device = continuous.host().upload(&[], &dev).batch;
+    let mut rac = ContinuousRac::new(
+        4,
+        2,
+        parse_spec("tsallis").unwrap(),
+        LambdaSetting::Fixed(0.2),
+        config(Placement::Device),
+        &dev,
+    );
+    assert_eq!(
+        transfers_per_update(&mut rac, Minibatch::Device(&on_device), 4),
+        [0, 0, 0, 1].map(|r| (r, 1)).to_vec()
     );
 }

@@ -6,7 +6,8 @@
 //! draws every network noise), the replay buffer (`save_buffer = auto`) and the env's episode
 //! (replayed on resume).
 //!
-//! Pendulum (continuous, a learned lambda) and CartPole (discrete) run here; Hopper (MuJoCo) is
+//! Pendulum (continuous, a learned lambda) and CartPole (discrete, with the host buffer and with
+//! its device copy, `--replay device`) run here; Hopper (MuJoCo) is
 //! `--ignored` for its time (`cargo test -p rac-train --test resume_bitwise -- --ignored`).
 
 use rac_train::train::event_files::{event_files, scalars, ScalarEvent};
@@ -138,6 +139,37 @@ fn pendulum_with_a_learned_lambda_resumes_bit_for_bit() {
             "3",
         ],
         3000,
+    );
+}
+
+#[test]
+fn cartpole_with_the_device_replay_resumes_bit_for_bit() {
+    // The device copy of the buffer starts empty on resume and copies the loaded rows whole.
+    straight_equals_killed_and_resumed(
+        "bitwise_cartpole_device_replay",
+        &[
+            "--env",
+            "CartPole",
+            "--reg",
+            "tsallis",
+            "--lambda",
+            "0.1",
+            "--replay",
+            "device",
+            "--learning-starts",
+            "300",
+            "--batch-size",
+            "64",
+            "--hidden",
+            "32,32",
+            "--eval-every",
+            "250",
+            "--eval-episodes",
+            "2",
+            "--seed",
+            "6",
+        ],
+        2000,
     );
 }
 

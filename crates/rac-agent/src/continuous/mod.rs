@@ -8,7 +8,7 @@ use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_target, discount};
 use crate::agent::{
-    f32_row, normal, normal_values, obs_row, obs_rows, Act, Agent, HostBatch, Mode,
+    f32_row, normal, normal_values, obs_row, obs_rows, Act, Agent, Minibatch, Mode,
 };
 use crate::diagnostics::Diagnostics;
 use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
@@ -153,14 +153,14 @@ impl Agent for ContinuousRac {
 
     fn update(
         &mut self,
-        batch: &HostBatch,
+        batch: Minibatch<'_>,
         dev: &Device,
         rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite> {
         // Both noises are drawn in a fixed order and go up with the batch, in one transfer.
         let n = batch.len() * self.actor.act_dim();
         let (eps_next, eps_pi) = (normal_values(rng, n), normal_values(rng, n));
-        let up = batch.upload(&[&eps_next, &eps_pi], dev);
+        let up = batch.on_device(&[&eps_next, &eps_pi], dev);
         let mut noise = up.extra.into_iter().map(Tensor::inner);
         let (eps_next, eps_pi) = (noise.next().expect("two"), noise.next().expect("two"));
         self.update_with_noise(&up.batch, eps_next, eps_pi)

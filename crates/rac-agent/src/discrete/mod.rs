@@ -2,7 +2,7 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::agent::{f32_row, obs_row, obs_rows, Act, Agent, HostBatch, Mode};
+use crate::agent::{f32_row, obs_row, obs_rows, Act, Agent, Minibatch, Mode};
 use crate::config::RacConfig;
 use crate::diagnostics::Diagnostics;
 use crate::losses::discount;
@@ -196,12 +196,12 @@ impl Agent for DiscreteRac {
 
     fn update(
         &mut self,
-        batch: &HostBatch,
+        batch: Minibatch<'_>,
         dev: &Device,
         _rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite> {
         // The losses are exact expectations over actions: no noise.
-        let up = batch.upload(&[], dev).batch;
+        let up = batch.on_device(&[], dev).batch;
         let tensors = DiscreteBatch {
             obs: up.obs,
             // Indices below 2^24 are exact as f32.

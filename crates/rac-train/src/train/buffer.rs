@@ -10,7 +10,9 @@
 use rand::Rng;
 
 mod budget;
-pub use budget::check_population_memory;
+pub use budget::{check_device_copy, check_population_memory};
+mod device;
+pub use device::DeviceRows;
 mod io;
 mod rows;
 
@@ -40,6 +42,8 @@ pub struct ReplayBuffer {
     capacity: usize,
     len: usize,
     next: usize,
+    /// Transitions stored since the buffer was made (a loaded buffer counts its rows).
+    pushed: u64,
     obs: Rows,
     next_obs: Rows,
     action: Vec<f32>,
@@ -68,6 +72,7 @@ impl ReplayBuffer {
             capacity,
             len: 0,
             next: 0,
+            pushed: 0,
             obs: Rows::new(capacity * obs_dim, byte_obs),
             next_obs: Rows::new(capacity * obs_dim, byte_obs),
             action: resident(capacity * act_dim),
@@ -82,6 +87,16 @@ impl ReplayBuffer {
 
     pub fn is_empty(&self) -> bool {
         self.len == 0
+    }
+
+    /// Transitions it holds when full.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// `(obs_dim, act_dim)`: the values of an observation and of a stored action.
+    pub fn dims(&self) -> (usize, usize) {
+        (self.obs_dim, self.act_dim)
     }
 
     /// The bytes the storage holds.
@@ -125,12 +140,34 @@ impl ReplayBuffer {
     fn advance(&mut self) {
         self.next = (self.next + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
+        self.pushed += 1;
+    }
+
+    /// `batch` row indices drawn uniformly with replacement from the stored ones, in the order
+    /// [`Self::sample`] draws them (the host and the device sample share this draw).
+    pub fn indices(&self, batch: usize, rng: &mut impl Rng) -> Vec<usize> {
+        debug_assert!(!self.is_empty(), "sampling from an empty replay buffer");
+        (0..batch).map(|_| rng.random_range(0..self.len)).collect()
+    }
+
+    /// Rows `range` of the storage packed as `s | a | r | s' | d` (`rac_agent::update::
+    /// Batch::from_packed`), row-major `f32`.
+    pub fn packed_rows(&self, range: std::ops::Range<usize>) -> Vec<f32> {
+        let (o, a) = (self.obs_dim, self.act_dim);
+        let mut out = Vec::with_capacity(range.len() * rac_agent::update::packed_width(o, a));
+        for i in range {
+            self.obs.extend(i * o, o, &mut out);
+            out.extend_from_slice(&self.action[i * a..(i + 1) * a]);
+            out.push(self.reward[i]);
+            self.next_obs.extend(i * o, o, &mut out);
+            out.push(self.terminated[i]);
+        }
+        out
     }
 
     /// `batch` transitions drawn uniformly with replacement from the stored ones (the buffer
     /// must not be empty).
     pub fn sample(&self, batch: usize, rng: &mut impl Rng) -> Sample {
-        debug_assert!(!self.is_empty(), "sampling from an empty replay buffer");
         let (o, a) = (self.obs_dim, self.act_dim);
         let mut s = Sample {
             obs: Vec::with_capacity(batch * o),
@@ -139,8 +176,7 @@ impl ReplayBuffer {
             next_obs: Vec::with_capacity(batch * o),
             terminated: Vec::with_capacity(batch),
         };
-        for _ in 0..batch {
-            let i = rng.random_range(0..self.len);
+        for i in self.indices(batch, rng) {
             self.obs.extend(i * o, o, &mut s.obs);
             self.next_obs.extend(i * o, o, &mut s.next_obs);
             s.action.extend_from_slice(&self.action[i * a..(i + 1) * a]);

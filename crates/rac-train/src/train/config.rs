@@ -20,7 +20,7 @@ impl RunConfig {
             density_extension: self.density_extension,
             update_order: self.update_order,
             logit_decay: self.logit_decay,
-            optimizer: self.optimizer.placement(self.device),
+            optimizer: self.optimizer.optimizer(self.device),
             sync_every: self.sync_every,
         }
     }

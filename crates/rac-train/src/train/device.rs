@@ -66,6 +66,11 @@ impl TryFrom<String> for DeviceArg {
 }
 
 impl DeviceArg {
+    /// True for the CPU backends (flex, ndarray), whose device memory is this machine's.
+    pub fn is_cpu(self) -> bool {
+        matches!(self, DeviceArg::Flex | DeviceArg::Ndarray)
+    }
+
     /// The plain (non-autodiff) device; a backend this binary was built without, or a GPU that
     /// does not start, is an error that says what is missing.
     pub fn device(self) -> Result<Device> {

@@ -5,7 +5,7 @@
 //! ([`Halt`]: a divergence, which still ends with `finished.json` and the last good checkpoint,
 //! or an I/O error).
 
-use super::buffer::{ReplayBuffer, Transition};
+use super::buffer::{check_device_copy, DeviceRows, ReplayBuffer, Transition};
 use super::checkpoint::RunIdentity;
 use super::checkpoint::{self, LoopState};
 use super::config::RunConfig;
@@ -26,7 +26,9 @@ use crate::stats::mean_std;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
 use rac_agent::agent::Agent;
+use rac_agent::config::Placement;
 use rac_agent::temperature::{continuous_target, discrete_target, LambdaSetting};
+use rac_agent::update::{NonFinite, UpdateMetrics};
 use rac_core::{DensityPhi, SharedRegularizer};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Action, Env, Obs, Space};
@@ -84,6 +86,8 @@ pub(super) struct Session<'a> {
     learner_dev: Device,
     learner: Box<dyn Agent>,
     buffer: ReplayBuffer,
+    /// The buffer's copy on the learner's device (`replay = "device"`), else `None`.
+    device_rows: Option<DeviceRows>,
     /// The loop's random stream: warm-up actions, exploration, minibatches, evaluation noise.
     rng: ChaCha8Rng,
     log: Logger,
@@ -139,11 +143,13 @@ impl<'a> Session<'a> {
             &learner_dev,
             opts.seed,
         );
-        let mut buffer = ReplayBuffer::for_space(
-            opts.buffer_size.min(opts.total_steps).max(1),
-            env.observation_space(),
-            act_dim,
-        )?;
+        let capacity = opts.buffer_size.min(opts.total_steps).max(1);
+        if opts.replay.replay() == Placement::Device && opts.device.is_cpu() {
+            check_device_copy(capacity, env.observation_space(), act_dim)?;
+        }
+        let mut buffer = ReplayBuffer::for_space(capacity, env.observation_space(), act_dim)?;
+        let device_rows =
+            (opts.replay.replay() == Placement::Device).then(|| DeviceRows::new(&buffer, &base));
         let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
         let mut first_step = 1;
         let mut last_saved = None;
@@ -252,6 +258,7 @@ impl<'a> Session<'a> {
             learner_dev,
             learner,
             buffer,
+            device_rows,
             rng,
             log,
             eval_csv,
@@ -336,13 +343,11 @@ impl<'a> Session<'a> {
         }
         let logged = t % 1000 < o.train_freq;
         for _ in 0..o.gradient_steps {
-            let sample = self.buffer.sample(o.batch_size, &mut self.rng);
             if logged {
                 self.learner.request_diagnostics();
             }
             let m = self
-                .learner
-                .update(&host_batch(&sample), &self.learner_dev, &mut self.rng)
+                .update_once(o.batch_size)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
                     // A refused update changed nothing: its state is the one before step t. A
@@ -365,6 +370,23 @@ impl<'a> Session<'a> {
             }
         }
         Ok(())
+    }
+
+    /// One update of the learner on a minibatch of `batch` transitions, drawn from the host
+    /// buffer or its device copy (the same draw either way).
+    fn update_once(&mut self, batch: usize) -> Result<UpdateMetrics, NonFinite> {
+        let dev = &self.learner_dev;
+        match self.device_rows.as_mut() {
+            Some(rows) => {
+                let minibatch = rows.sample(&self.buffer, batch, &mut self.rng);
+                self.learner.update((&minibatch).into(), dev, &mut self.rng)
+            }
+            None => {
+                let sample = self.buffer.sample(batch, &mut self.rng);
+                self.learner
+                    .update(host_batch(&sample).into(), dev, &mut self.rng)
+            }
+        }
     }
 
     /// 3. Evaluate: every `eval_every` steps and at the last, `eval_episodes` greedy episodes on

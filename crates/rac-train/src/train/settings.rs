@@ -8,7 +8,7 @@
 
 use super::device::DeviceArg;
 use super::lambda_arg::LambdaArg;
-use super::optimizer_arg::OptimizerArg;
+use super::placement_arg::PlacementArg;
 use super::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
 use rac_agent::config::UpdateOrder;
@@ -47,7 +47,7 @@ plain_settings!(
     DeviceArg,
     SaveBuffer,
     UpdateOrder,
-    OptimizerArg
+    PlacementArg
 );
 
 impl<T> Setting for Option<T> {
@@ -216,10 +216,15 @@ settings! {
     /// device on wgpu and cuda), host (the fused host Adam; every update's losses read back and
     /// checked) or device (tensor ops on the device; nothing read back inside an update, a
     /// divergence check every sync_every updates). The same numbers either way on flex.
-    optimizer: OptimizerArg = OptimizerArg::Auto, "auto", may_change;
+    optimizer: PlacementArg = PlacementArg::Auto, "auto", may_change;
     /// With the device optimizer: updates between divergence checks (one read each); a failed
     /// check puts the learner back to its state at the last good one.
     sync_every: u64 = 100, "100", may_change;
+    /// Where minibatches are drawn: auto (host on every backend, as measured so far), host (a
+    /// sample of the host buffer, uploaded with the update's noise) or device (a copy of the
+    /// buffer on the learner's device, one gather per minibatch: twice the buffer's memory on
+    /// the CPU backends). The same draws and the same numbers either way.
+    replay: PlacementArg = PlacementArg::Auto, "auto", may_change;
     /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
     #[arg(allow_negative_numbers = true)]
     stop_return: Option<f64> = None, "never", may_change;

@@ -49,18 +49,44 @@ impl ReplayBuffer {
     }
 }
 
-/// The bytes of the replay buffer a run of `config` allocates (it makes the env to learn the
-/// spaces).
+/// Refuses a device copy of the replay buffer (`replay = "device"`) on a CPU backend, whose
+/// "device" is this machine's memory, when the buffer of `capacity` transitions and its copy
+/// together need more than 90% of the available memory, naming the fix; checked before either
+/// is allocated. (A GPU's memory is not known here: a copy that does not fit there fails when
+/// it is made, at step 0.)
+pub fn check_device_copy(capacity: usize, obs_space: &Space, act_dim: usize) -> Result<()> {
+    let obs_dim = obs_space.flat_dim();
+    let host = ReplayBuffer::bytes_for(capacity, obs_dim, act_dim, byte_observations(obs_space));
+    let copy = super::DeviceRows::bytes_for(capacity, obs_dim, act_dim);
+    if let Some(free) = available_memory() {
+        if (host + copy) as f64 > 0.9 * free as f64 {
+            bail!(
+                "replay = device keeps a second copy of the replay buffer in this machine's \
+                 memory on a CPU backend: {:.1} GB with the buffer, and {:.1} GB are available; \
+                 pass --replay host or a smaller --buffer-size",
+                (host + copy) as f64 / 1e9,
+                free as f64 / 1e9
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The bytes of the replay buffer a run of `config` allocates in this machine's memory, its
+/// device copy included on a CPU backend (it makes the env to learn the spaces).
 pub fn run_buffer_bytes(config: &crate::train::RunConfig) -> Result<usize> {
     let env = crate::train::env::make_env(&config.env)?;
     let capacity = config.buffer_size.min(config.total_steps).max(1);
-    let obs = env.observation_space();
-    Ok(ReplayBuffer::bytes_for(
-        capacity,
-        obs.flat_dim(),
-        env.action_space().flat_dim(),
-        byte_observations(obs),
-    ))
+    let (obs, act_dim) = (env.observation_space(), env.action_space().flat_dim());
+    let host = ReplayBuffer::bytes_for(capacity, obs.flat_dim(), act_dim, byte_observations(obs));
+    let copy =
+        config.replay.replay() == rac_agent::config::Placement::Device && config.device.is_cpu();
+    Ok(host
+        + if copy {
+            super::DeviceRows::bytes_for(capacity, obs.flat_dim(), act_dim)
+        } else {
+            0
+        })
 }
 
 /// Refuses a population whose members trained at once (the `jobs` largest buffers of

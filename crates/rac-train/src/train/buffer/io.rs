@@ -106,6 +106,8 @@ impl ReplayBuffer {
             self.reward[..n].copy_from_slice(&fields[1]);
             self.terminated[..n].copy_from_slice(&fields[2]);
             (self.len, self.next) = (n, meta.next);
+            // Counted as stored, so that a device copy takes every loaded row.
+            self.pushed += n as u64;
             return Ok(());
         }
         // Oldest first: a full ring starts at `next`.
