@@ -138,6 +138,33 @@ fn bad_options_and_missing_backends_are_one_line_errors() {
 }
 
 #[test]
+fn a_refused_start_leaves_no_directory_behind() {
+    // The run directory (and the parents it needed) are created for the lock and removed again
+    // when the run stops before writing anything; an existing directory stays.
+    let root = fresh_dir("options_refused");
+    let dir = root.join("a/b");
+    for bad in [["--device", "cuda:1"], ["--env", "Hopperr"]] {
+        let mut args = vec!["--env", "CartPole", "--run-dir", dir.to_str().unwrap()];
+        args.extend(bad);
+        assert_one_line_error(&args, "");
+        assert!(!root.exists(), "{bad:?} left {}", root.display());
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    assert_one_line_error(
+        &[
+            "--env",
+            "CartPole",
+            "--device",
+            "cuda:1",
+            "--run-dir",
+            dir.to_str().unwrap(),
+        ],
+        "built without the CUDA backend",
+    );
+    assert!(dir.exists(), "a directory that was there stays");
+}
+
+#[test]
 fn plot_averages_seeds_and_writes_curves_and_a_table() {
     let root = fresh_dir("options_plot");
     let runs = [("a", 0, "0.0", "100.0"), ("b", 1, "100.0", "200.0")];

@@ -82,11 +82,20 @@ pub fn prepare_fresh(dir: &Path, overwrite: bool) -> Result<()> {
 #[derive(Debug)]
 pub struct RunLock {
     path: PathBuf,
+    /// The directories `acquire` created, innermost first: removed again at the end if they are
+    /// empty, so that a run refused before it wrote anything (a bad device, an unknown env)
+    /// leaves no directory behind.
+    created: Vec<PathBuf>,
 }
 
 impl RunLock {
     /// Takes the lock of `dir` (creating the directory), or says which process holds it.
     pub fn acquire(dir: &Path) -> Result<Self> {
+        let created: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+            .map(Path::to_path_buf)
+            .collect();
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the run directory {}", dir.display()))?;
         let path = dir.join("rac.lock");
@@ -100,7 +109,7 @@ impl RunLock {
                     writeln!(file, "{}", std::process::id())
                         .and_then(|()| file.sync_all())
                         .with_context(|| format!("cannot write {}", path.display()))?;
-                    return Ok(RunLock { path });
+                    return Ok(RunLock { path, created });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                     let holder = std::fs::read_to_string(&path).unwrap_or_default();
@@ -132,6 +141,12 @@ impl RunLock {
 impl Drop for RunLock {
     fn drop(&mut self) {
         let _ = std::fs::remove_file(&self.path);
+        // `remove_dir` removes only empty directories: a run that wrote anything keeps its own.
+        for dir in &self.created {
+            if std::fs::remove_dir(dir).is_err() {
+                break;
+            }
+        }
     }
 }
 
