@@ -131,13 +131,6 @@ pub fn upload(values: &[f32], dev: &burn::tensor::Device) -> Tensor<1> {
     Tensor::from_floats(values, dev)
 }
 
-/// `values` as an integer tensor on `dev` (e.g. a minibatch's row indices): one counted
-/// host-to-device copy ([`host_writes`]).
-pub fn upload_ints(values: &[i64], dev: &burn::tensor::Device) -> Tensor<1, burn::tensor::Int> {
-    HOST_WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    Tensor::from_ints(values, dev)
-}
-
 /// A tensor's values as `f64` (empty if they cannot be read).
 pub(crate) fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     count_host_read();

@@ -148,8 +148,10 @@ impl<'a> Session<'a> {
             check_device_copy(capacity, env.observation_space(), act_dim)?;
         }
         let mut buffer = ReplayBuffer::for_space(capacity, env.observation_space(), act_dim)?;
-        let device_rows =
-            (opts.replay.replay() == Placement::Device).then(|| DeviceRows::new(&buffer, &base));
+        let device_rows = match opts.replay.replay() {
+            Placement::Device => Some(DeviceRows::new(&buffer, &base)?),
+            Placement::Host => None,
+        };
         let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
         let mut first_step = 1;
         let mut last_saved = None;

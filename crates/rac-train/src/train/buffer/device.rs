@@ -1,9 +1,9 @@
 //! A copy of the replay buffer's rows on the learner's device (`replay = "device"`): a minibatch
-//! is then one gather on the device (`select` of the drawn rows) and an upload of its row
-//! indices, instead of a host sample and an upload of the rows. On a GPU this trades a transfer
-//! of `batch * (2 obs_dim + act_dim + 2)` values per update for one of `batch` indices plus the
-//! rows stored since the last sample (`train_freq` of them); which is faster is measured, not
-//! assumed (`benches/gpu.sh`).
+//! is then one gather on the device (`select` of the drawn rows), instead of a host sample and
+//! an upload of its rows. On a GPU this trades an upload of `batch * (2 obs_dim + act_dim + 2)`
+//! values per update for one of `batch` indices and the rows stored since the last sample
+//! (`train_freq` of them), in one transfer; which is faster is measured, not assumed
+//! (`benches/gpu.sh`).
 //!
 //! The host buffer stays the storage of record (checkpoints save it, a resumed run loads it):
 //! the copy follows it, uploading before each sample the rows pushed since the previous one
@@ -12,9 +12,26 @@
 //! a run gives the same numbers with either replay.
 
 use super::ReplayBuffer;
+use anyhow::{bail, Result};
 use burn::tensor::{Device, Tensor};
-use rac_agent::update::{packed_width, upload, upload_ints, Batch};
+use rac_agent::update::{packed_width, upload, Batch};
 use rand::Rng;
+use std::ops::Range;
+
+/// The largest buffer a device copy takes: its row indices go up as `f32`, exact up to 2^24.
+pub const MAX_CAPACITY: usize = 1 << 24;
+
+/// An error naming the fix for a buffer of over [`MAX_CAPACITY`] transitions.
+fn check_capacity(capacity: usize) -> Result<()> {
+    if capacity > MAX_CAPACITY {
+        bail!(
+            "replay = device holds at most {MAX_CAPACITY} transitions (its row indices go to the \
+             device as f32) and the buffer has {capacity}: pass --replay host or a --buffer-size \
+             of at most {MAX_CAPACITY}"
+        );
+    }
+    Ok(())
+}
 
 /// The device copy of a [`ReplayBuffer`]'s rows, packed `s | a | r | s' | d`.
 pub struct DeviceRows {
@@ -29,15 +46,17 @@ pub struct DeviceRows {
 
 impl DeviceRows {
     /// An empty copy of `buffer`'s shape on the plain device `dev` (the learner's device without
-    /// autodiff): `capacity * (2 obs_dim + act_dim + 2) * 4` bytes there, written with zeros.
-    pub fn new(buffer: &ReplayBuffer, dev: &Device) -> Self {
+    /// autodiff): `capacity * (2 obs_dim + act_dim + 2) * 4` bytes there, written with zeros. A
+    /// capacity over [`MAX_CAPACITY`] is an error naming the fix.
+    pub fn new(buffer: &ReplayBuffer, dev: &Device) -> Result<Self> {
+        check_capacity(buffer.capacity())?;
         let (o, a) = buffer.dims();
         let rows = Tensor::zeros([buffer.capacity(), packed_width(o, a)], dev);
-        DeviceRows {
+        Ok(DeviceRows {
             rows: Some(rows),
             mirrored: 0,
             dev: dev.clone(),
-        }
+        })
     }
 
     /// The bytes of the device copy of a buffer of this shape.
@@ -47,55 +66,57 @@ impl DeviceRows {
 
     /// `batch` transitions drawn as [`ReplayBuffer::sample`] draws them (the same generator
     /// calls, the same rows), gathered on the device and lifted onto the learner's autodiff
-    /// device as constants. The rows stored since the last call are uploaded first.
+    /// device as constants. One upload carries the rows stored since the last call and the
+    /// drawn row indices (as `f32`, exact below 2^24); the rows are written into the copy
+    /// before the gather.
     pub fn sample(&mut self, buffer: &ReplayBuffer, batch: usize, rng: &mut impl Rng) -> Batch {
-        self.catch_up(buffer);
-        let idx: Vec<i64> = buffer
-            .indices(batch, rng)
-            .into_iter()
-            .map(|i| i as i64)
-            .collect();
-        let rows = self.rows.as_ref().expect("rows are held between calls");
-        let picked = rows.clone().select(0, upload_ints(&idx, &self.dev));
         let (o, a) = buffer.dims();
+        let width = packed_width(o, a);
+        let spans = self.pending(buffer);
+        let mut values: Vec<f32> = spans
+            .iter()
+            .flat_map(|span| buffer.packed_rows(span.clone()))
+            .collect();
+        let stored = values.len();
+        values.extend(buffer.indices(batch, rng).into_iter().map(|i| i as f32));
+        let whole = upload(&values, &self.dev);
+        let mut at = 0;
+        let mut rows = self.rows.take().expect("rows are held between calls");
+        for span in spans {
+            let new = whole
+                .clone()
+                .narrow(0, at, span.len() * width)
+                .reshape([span.len() as i32, width as i32]);
+            at += span.len() * width;
+            rows = rows.slice_assign([span, 0..width], new);
+        }
+        let idx = whole.narrow(0, stored, batch).int();
+        let picked = rows.clone().select(0, idx);
+        self.rows = Some(rows);
         Batch::from_packed(picked.autodiff(), o, a)
     }
 
-    /// Uploads the rows `buffer` stored since the last call: the ring's positions written by its
-    /// last `pending` pushes (one or two contiguous spans), or every stored row when `pending`
-    /// reaches the stored count.
-    fn catch_up(&mut self, buffer: &ReplayBuffer) {
+    /// The storage rows `buffer` wrote since the last call, marked as copied: the ring's
+    /// positions written by its last `pending` pushes (one or two contiguous spans), or every
+    /// stored row when `pending` reaches the stored count (a fresh copy, a loaded buffer, a whole
+    /// ring of pushes).
+    fn pending(&mut self, buffer: &ReplayBuffer) -> Vec<Range<usize>> {
         let pending = buffer.pushed - self.mirrored;
         self.mirrored = buffer.pushed;
-        if pending == 0 {
-            return;
-        }
         let (len, cap, next) = (buffer.len, buffer.capacity, buffer.next);
-        if pending >= len as u64 {
-            // After a load, a fresh buffer, or a whole ring of pushes: rows 0..len.
-            self.write(buffer, 0..len);
-            return;
-        }
-        let start = (next + cap - pending as usize) % cap;
-        if start < next {
-            self.write(buffer, start..next);
+        let spans = if pending == 0 {
+            vec![]
+        } else if pending >= len as u64 {
+            vec![0..len]
         } else {
-            self.write(buffer, start..cap);
-            self.write(buffer, 0..next);
-        }
-    }
-
-    /// Writes storage rows `range` of `buffer` into the copy (one upload).
-    fn write(&mut self, buffer: &ReplayBuffer, range: std::ops::Range<usize>) {
-        if range.is_empty() {
-            return;
-        }
-        let (o, a) = buffer.dims();
-        let width = packed_width(o, a);
-        let values = upload(&buffer.packed_rows(range.clone()), &self.dev)
-            .reshape([range.len() as i32, width as i32]);
-        let rows = self.rows.take().expect("rows are held between calls");
-        self.rows = Some(rows.slice_assign([range, 0..width], values));
+            let start = (next + cap - pending as usize) % cap;
+            if start < next {
+                vec![start..next]
+            } else {
+                vec![start..cap, 0..next]
+            }
+        };
+        spans.into_iter().filter(|s| !s.is_empty()).collect()
     }
 }
 
@@ -155,10 +176,23 @@ mod tests {
     }
 
     #[test]
+    fn indices_past_f32_precision_are_refused() {
+        // 2^24 + 1 is the first integer an f32 cannot hold.
+        assert_eq!((MAX_CAPACITY as f32) as usize, MAX_CAPACITY);
+        assert_ne!(((MAX_CAPACITY + 1) as f32) as usize, MAX_CAPACITY + 1);
+        assert!(check_capacity(MAX_CAPACITY).is_ok());
+        let err = check_capacity(MAX_CAPACITY + 1).unwrap_err().to_string();
+        assert!(
+            err.contains("--replay host") && err.contains("16777216"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn the_device_copy_samples_the_host_rows_through_wraps_and_reloads() {
         let dev = Device::flex();
         let mut buf = ReplayBuffer::new(5, 2, 1);
-        let mut rows = DeviceRows::new(&buf, &dev);
+        let mut rows = DeviceRows::new(&buf, &dev).unwrap();
         let mut k = 0;
         // Filling, one push between samples (the copy's one-span catch-up), the wrap (two
         // spans), no push at all, and more pushes than the capacity (every row).
@@ -175,7 +209,7 @@ mod tests {
         for j in [9, 4, 7] {
             push(&mut reloaded, j);
         }
-        let mut fresh = DeviceRows::new(&reloaded, &dev);
+        let mut fresh = DeviceRows::new(&reloaded, &dev).unwrap();
         let (device, host) = both(&reloaded, &mut fresh, 3);
         assert_eq!(device, host);
         assert!(host[2].iter().all(|r| [9.0, 4.0, 7.0].contains(r)));
