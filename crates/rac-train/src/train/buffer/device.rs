@@ -21,6 +21,9 @@ use std::ops::Range;
 /// The largest buffer a device copy takes: its row indices go up as `f32`, exact up to 2^24.
 pub const MAX_CAPACITY: usize = 1 << 24;
 
+/// The most bytes of rows one upload carries (the host vector it is made from).
+const CHUNK_BYTES: usize = 64 << 20;
+
 /// An error naming the fix for a buffer of over [`MAX_CAPACITY`] transitions.
 fn check_capacity(capacity: usize) -> Result<()> {
     if capacity > MAX_CAPACITY {
@@ -42,6 +45,8 @@ pub struct DeviceRows {
     mirrored: u64,
     /// The plain device the copy lives on.
     dev: Device,
+    /// The most rows one upload carries ([`CHUNK_BYTES`] of them).
+    chunk_rows: usize,
 }
 
 impl DeviceRows {
@@ -51,11 +56,12 @@ impl DeviceRows {
     pub fn new(buffer: &ReplayBuffer, dev: &Device) -> Result<Self> {
         check_capacity(buffer.capacity())?;
         let (o, a) = buffer.dims();
-        let rows = Tensor::zeros([buffer.capacity(), packed_width(o, a)], dev);
+        let width = packed_width(o, a);
         Ok(DeviceRows {
-            rows: Some(rows),
+            rows: Some(Tensor::zeros([buffer.capacity(), width], dev)),
             mirrored: 0,
             dev: dev.clone(),
+            chunk_rows: (CHUNK_BYTES / (4 * width)).max(1),
         })
     }
 
@@ -68,27 +74,26 @@ impl DeviceRows {
     /// calls, the same rows), gathered on the device and lifted onto the learner's autodiff
     /// device as constants. One upload carries the rows stored since the last call and the
     /// drawn row indices (as `f32`, exact below 2^24); the rows are written into the copy
-    /// before the gather.
+    /// before the gather. More rows than that (the ring's wrap, a loaded buffer) go up first in
+    /// pieces of at most [`CHUNK_BYTES`], so that no host vector is larger.
     pub fn sample(&mut self, buffer: &ReplayBuffer, batch: usize, rng: &mut impl Rng) -> Batch {
         let (o, a) = buffer.dims();
         let width = packed_width(o, a);
-        let spans = self.pending(buffer);
-        let mut values: Vec<f32> = spans
-            .iter()
-            .flat_map(|span| buffer.packed_rows(span.clone()))
-            .collect();
+        let mut spans = self.pending(buffer);
+        let last = spans.pop();
+        let mut rows = self.rows.take().expect("rows are held between calls");
+        for span in spans {
+            let values = upload(&buffer.packed_rows(span.clone()), &self.dev);
+            rows = assign(rows, &values, span, width);
+        }
+        let mut values = last
+            .clone()
+            .map_or_else(Vec::new, |span| buffer.packed_rows(span));
         let stored = values.len();
         values.extend(buffer.indices(batch, rng).into_iter().map(|i| i as f32));
         let whole = upload(&values, &self.dev);
-        let mut at = 0;
-        let mut rows = self.rows.take().expect("rows are held between calls");
-        for span in spans {
-            let new = whole
-                .clone()
-                .narrow(0, at, span.len() * width)
-                .reshape([span.len() as i32, width as i32]);
-            at += span.len() * width;
-            rows = rows.slice_assign([span, 0..width], new);
+        if let Some(span) = last {
+            rows = assign(rows, &whole, span, width);
         }
         let idx = whole.narrow(0, stored, batch).int();
         let picked = rows.clone().select(0, idx);
@@ -96,15 +101,16 @@ impl DeviceRows {
         Batch::from_packed(picked.autodiff(), o, a)
     }
 
-    /// The storage rows `buffer` wrote since the last call, marked as copied: the ring's
-    /// positions written by its last `pending` pushes (one or two contiguous spans), or every
-    /// stored row when `pending` reaches the stored count (a fresh copy, a loaded buffer, a whole
-    /// ring of pushes).
+    /// The storage rows `buffer` wrote since the last call, marked as copied, in spans of at
+    /// most `chunk_rows`: the ring's positions written by its last `pending` pushes (one or two
+    /// contiguous runs), or every stored row when `pending` reaches the stored count (a fresh
+    /// copy, a loaded buffer, a whole ring of pushes).
     fn pending(&mut self, buffer: &ReplayBuffer) -> Vec<Range<usize>> {
+        let chunk = self.chunk_rows;
         let pending = buffer.pushed - self.mirrored;
         self.mirrored = buffer.pushed;
         let (len, cap, next) = (buffer.len, buffer.capacity, buffer.next);
-        let spans = if pending == 0 {
+        let runs = if pending == 0 {
             vec![]
         } else if pending >= len as u64 {
             vec![0..len]
@@ -116,8 +122,23 @@ impl DeviceRows {
                 vec![start..cap, 0..next]
             }
         };
-        spans.into_iter().filter(|s| !s.is_empty()).collect()
+        runs.into_iter()
+            .flat_map(|run| {
+                run.clone()
+                    .step_by(chunk)
+                    .map(move |at| at..(at + chunk).min(run.end))
+            })
+            .collect()
     }
+}
+
+/// `rows` with storage rows `span` set to the first `span.len()` packed rows of `values`.
+fn assign(rows: Tensor<2>, values: &Tensor<1>, span: Range<usize>, width: usize) -> Tensor<2> {
+    let new = values
+        .clone()
+        .narrow(0, 0, span.len() * width)
+        .reshape([span.len() as i32, width as i32]);
+    rows.slice_assign([span, 0..width], new)
 }
 
 #[cfg(test)]
@@ -176,6 +197,26 @@ mod tests {
     }
 
     #[test]
+    fn pending_rows_come_in_spans_of_at_most_the_chunk() {
+        let dev = Device::flex();
+        let mut buf = ReplayBuffer::new(5, 2, 1);
+        let mut rows = DeviceRows::new(&buf, &dev).unwrap();
+        rows.chunk_rows = 2;
+        let mut spans = |buf: &mut ReplayBuffer, pushes: usize| {
+            for k in 0..pushes {
+                push(buf, k);
+            }
+            rows.pending(buf)
+        };
+        assert_eq!(spans(&mut buf, 3), vec![0..2, 2..3]);
+        assert!(spans(&mut buf, 0).is_empty());
+        // Positions 3, 4, then 0, 1, 2 after the wrap.
+        assert_eq!(spans(&mut buf, 4), vec![3..5, 0..2]);
+        assert_eq!(spans(&mut buf, 1), vec![2..3]);
+        assert_eq!(spans(&mut buf, 9), vec![0..2, 2..4, 4..5]);
+    }
+
+    #[test]
     fn indices_past_f32_precision_are_refused() {
         // 2^24 + 1 is the first integer an f32 cannot hold.
         assert_eq!((MAX_CAPACITY as f32) as usize, MAX_CAPACITY);
@@ -209,7 +250,9 @@ mod tests {
         for j in [9, 4, 7] {
             push(&mut reloaded, j);
         }
+        // Uploaded in pieces of 2 rows (the first alone, the last with the indices).
         let mut fresh = DeviceRows::new(&reloaded, &dev).unwrap();
+        fresh.chunk_rows = 2;
         let (device, host) = both(&reloaded, &mut fresh, 3);
         assert_eq!(device, host);
         assert!(host[2].iter().all(|r| [9.0, 4.0, 7.0].contains(r)));
