@@ -12,18 +12,21 @@
 //! Run: `cargo bench -p rac-agent --bench stacked --profile dev`
 //! Overrides: `RAC_BENCH_WARMUP` (default 5), `RAC_BENCH_TIMED` (default 30),
 //! `RAC_BENCH_ROUNDS` (default 5), `RAC_BENCH_K` (default `1,4,8,16`), `RAC_BENCH_PART`
-//! (`step`, the default; `forward`: the forward pass alone; `backward`: forward and backward).
+//! (`step`, the default; `forward`: the forward pass alone; `backward`: forward and backward),
+//! `RAC_BENCH_DEVICE` (`flex`, the default, or `cuda` with `--features cuda`: whether one
+//! launch for K members pays on a GPU, `benches/gpu.sh`; the `step` part's fused Adam is a host
+//! pass, so on a GPU `backward` is the part to read).
 
 #[path = "support.rs"]
 mod support;
 use burn::module::Module;
 use burn::optim::GradientsParams;
-use burn::tensor::{Device, Distribution, Tensor};
+use burn::tensor::{Distribution, Tensor};
 use rac_agent::adam::{AdamConstants, FusedAdam};
 use rac_agent::mlp::{Mlp, MlpConfig};
 use rac_agent::stacked::StackedMlp;
 use std::time::Instant;
-use support::env_usize;
+use support::{bench_device, env_usize};
 
 const INPUT: usize = 14;
 const HIDDEN: [usize; 2] = [256, 256];
@@ -114,7 +117,7 @@ fn main() {
         .split(',')
         .filter_map(|k| k.trim().parse().ok())
         .collect();
-    let dev = Device::flex().autodiff();
+    let dev = bench_device().autodiff();
     let adam = AdamConstants::new(1e-8);
     let mut cases: Vec<(usize, Stacked, Separate)> = ks
         .iter()

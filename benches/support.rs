@@ -19,6 +19,24 @@ pub fn env_usize(name: &str, default: usize) -> usize {
         .unwrap_or(default)
 }
 
+/// The plain device `RAC_BENCH_DEVICE` names: `flex` (the default) or `cuda` (GPU 0, in a bench
+/// built with `--features cuda`); any other value, or cuda without the feature, ends the bench
+/// with a one-line message and exit code 2.
+pub fn bench_device() -> Device {
+    match std::env::var("RAC_BENCH_DEVICE").as_deref() {
+        Err(_) | Ok("flex") => Device::flex(),
+        #[cfg(feature = "cuda")]
+        Ok("cuda") => Device::cuda(0),
+        Ok(other) => {
+            eprintln!(
+                "RAC_BENCH_DEVICE={other}: this bench runs on flex, or on cuda when built with \
+                 `--features cuda`"
+            );
+            std::process::exit(2)
+        }
+    }
+}
+
 /// A random minibatch of `batch` Hopper-sized transitions (1% terminal).
 pub fn hopper_batch(batch: usize, dev: &Device) -> Batch {
     Batch {
