@@ -21,7 +21,7 @@ use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::tensor::activation::relu;
 use burn::tensor::{Device, Distribution, Tensor};
 use std::time::Instant;
-use support::env_usize;
+use support::{env_usize, median};
 
 const SIDE: usize = 10;
 const OUT: usize = 16;
@@ -80,11 +80,6 @@ fn time_call(f: ConvFn, conv: &Conv2d, obs: &Tensor<2>, c: usize, backward: bool
         let _ = y.into_data();
     }
     t.elapsed().as_secs_f64() * 1e3
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 fn main() {

@@ -26,7 +26,7 @@ use rac_agent::adam::{AdamConstants, FusedAdam};
 use rac_agent::mlp::{Mlp, MlpConfig};
 use rac_agent::stacked::StackedMlp;
 use std::time::Instant;
-use support::{bench_device, env_usize};
+use support::{bench_device, env_usize, median};
 
 const INPUT: usize = 14;
 const HIDDEN: [usize; 2] = [256, 256];
@@ -101,11 +101,6 @@ impl Separate {
     }
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
-}
-
 fn main() {
     let (warmup, timed, rounds) = (
         env_usize("RAC_BENCH_WARMUP", 5),
@@ -178,7 +173,7 @@ fn main() {
         "| K | stacked: ms per step of all K | separate: ms per step of all K | separate / stacked |"
     );
     println!("|---|---|---|---|");
-    for ((k, _, _), (s, p)) in cases.iter().zip(times.iter_mut()) {
+    for ((k, _, _), (s, p)) in cases.iter().zip(times.into_iter()) {
         let (ms, mp) = (median(s), median(p));
         println!("| {k} | {ms:.2} | {mp:.2} | {:.2} |", mp / ms);
     }

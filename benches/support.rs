@@ -19,6 +19,12 @@ pub fn env_usize(name: &str, default: usize) -> usize {
         .unwrap_or(default)
 }
 
+/// The median of `v` (the upper one of an even count).
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 /// The plain device `RAC_BENCH_DEVICE` names: `flex` (the default) or `cuda` (GPU 0, in a bench
 /// built with `--features cuda`); any other value, or cuda without the feature, ends the bench
 /// with a one-line message and exit code 2.

@@ -222,8 +222,9 @@ settings! {
     sync_every: u64 = 100, "100", may_change;
     /// Where minibatches are drawn: auto (host on every backend, as measured so far), host (a
     /// sample of the host buffer, uploaded with the update's noise) or device (a copy of the
-    /// buffer on the learner's device, one gather per minibatch: twice the buffer's memory on
-    /// the CPU backends). The same draws and the same numbers either way.
+    /// buffer on the learner's device, all f32, one gather per minibatch: on the CPU backends
+    /// a second buffer in memory, 4x for byte observations). The same draws and the same
+    /// numbers either way.
     replay: PlacementArg = PlacementArg::Auto, "auto", may_change;
     /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
     #[arg(allow_negative_numbers = true)]
