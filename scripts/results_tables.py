@@ -111,10 +111,16 @@ def main():
             if comp is None:
                 continue
             c, d = comp[key], digits[title]
-            p = "-" if c.get("welch_p") is None else f"{c['welch_p']:.2f}"
+
+            def num(x, fmt):
+                return "-" if x is None else format(x, fmt)
+
+            ci = c.get("ci") or [None, None]
             print(f"| {reg} | {title} | {comp['n']} vs {comp['n_baseline']} | "
-                  f"{c['difference']:+.{d}f} [{c['ci'][0]:+.{d}f}, {c['ci'][1]:+.{d}f}] | "
-                  f"{c['p_improvement']:.2f} | {p} | {c['verdict']} |")
+                  f"{num(c.get('difference'), f'+.{d}f')} "
+                  f"[{num(ci[0], f'+.{d}f')}, {num(ci[1], f'+.{d}f')}] | "
+                  f"{num(c.get('p_improvement'), '.2f')} | {num(c.get('welch_p'), '.2f')} | "
+                  f"{c['verdict']} |")
 
 
 if __name__ == "__main__":
