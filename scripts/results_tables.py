@@ -51,8 +51,10 @@ def decimals(x):
     return max(0, min(4, 2 - math.floor(math.log10(abs(x)))))
 
 
-def label(reg):
-    return "reference (PyTorch)" if reg.startswith("ref-") else f"rac {reg}"
+def label(reg, lam=None):
+    """The row's name; `lam` (a string) is named where the env has more than one lambda."""
+    name = "reference (PyTorch)" if reg.startswith("ref-") else f"rac {reg}"
+    return name if lam is None else f"{name}, lambda {lam}"
 
 
 def main():
@@ -66,26 +68,30 @@ def main():
     for name, summary in summaries.items():
         for g in summary["groups"]:
             if g["env"] == env:
-                groups.setdefault(g["reg"], {})[name] = g
+                groups.setdefault((g["reg"], g["lambda"]), {})[name] = g
     if not groups:
         known = sorted({g["env"] for g in summaries["summary.json"]["groups"]})
         fail(f"no group of env {env!r} in {root}/summary.json (its envs: {', '.join(known)})")
-    base = groups.get(baseline, {})
+    several_lambdas = len({lam for _, lam in groups}) > 1
+    base = next((g for (reg, _), g in sorted(groups.items()) if reg == baseline), {})
     digits = {}
     for title, file, key in METRICS:
         ref = base.get(file) or next(iter(groups.values())).get(file)
         digits[title] = decimals(ref[key]["mean"]) if ref else 2
     # The baseline first, then the reference, then the rest by name.
-    order = sorted(groups, key=lambda r: (r != baseline, not r.startswith("ref-"), r))
+    order = sorted(groups, key=lambda k: (k[0] != baseline, not k[0].startswith("ref-"), k))
+
+    def name(key):
+        return label(key[0], key[1] if several_lambdas else None)
 
     head = ["", "n", "seeds"] + [f"{t}: mean ± sample std [95% CI]" if i == 0 else t
                                  for i, (t, _, _) in enumerate(METRICS)]
     print(f"| {env} | " + " | ".join(head[1:]) + " |")
     print("|" + "---|" * len(head))
-    for reg in order:
-        g = groups[reg]
+    for key in order:
+        g = groups[key]
         first = g.get("summary.json") or g.get("summary-train.json")
-        cells = [label(reg), str(first["n"]), ",".join(str(s) for s in first["seeds"])]
+        cells = [name(key), str(first["n"]), ",".join(str(s) for s in first["seeds"])]
         for title, file, key in METRICS:
             m = g.get(file, {}).get(key)
             d = digits[title]
@@ -102,12 +108,12 @@ def main():
     print(f"| against {label(baseline)} | metric | n vs n | difference [95% CI] | P(X > Y) | "
           "Welch p | verdict |")
     print("|---|---|---|---|---|---|---|")
-    for reg in order:
+    for reg, lam in order:
         if reg == baseline:
             continue
         for title, file, key in METRICS:
             comp = next((c for c in summaries[file]["comparisons"]
-                         if c["env"] == env and c["reg"] == reg), None)
+                         if c["env"] == env and c["reg"] == reg and c["lambda"] == lam), None)
             if comp is None:
                 continue
             c, d = comp[key], digits[title]
@@ -116,7 +122,8 @@ def main():
                 return "-" if x is None else format(x, fmt)
 
             ci = c.get("ci") or [None, None]
-            print(f"| {reg} | {title} | {comp['n']} vs {comp['n_baseline']} | "
+            row = f"{reg}, lambda {lam}" if several_lambdas else reg
+            print(f"| {row} | {title} | {comp['n']} vs {comp['n_baseline']} | "
                   f"{num(c.get('difference'), f'+.{d}f')} "
                   f"[{num(ci[0], f'+.{d}f')}, {num(ci[1], f'+.{d}f')}] | "
                   f"{num(c.get('p_improvement'), '.2f')} | {num(c.get('welch_p'), '.2f')} | "
