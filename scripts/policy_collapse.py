@@ -17,7 +17,7 @@ run it prints one markdown row:
   flat and at least 95% of the last N training episodes return the same. Training episodes are
   sampled from the stochastic policy, so a policy that still explores does not pass that test.
 
-Rows are sorted by reg, lambda and seed. A missing DIR, a DIR without runs or a malformed file
+Rows are sorted by reg, lambda (numbers, then `auto`) and seed. A missing DIR, a DIR without runs or a malformed file
 is a one-line error, exit 2.
 """
 
@@ -62,7 +62,9 @@ def run_row(run, tail):
         means = [float(r["mean_return"]) for r in evals]
         stds = [float(r["std_return"]) for r in evals]
         episodes = [float(r["value"]) for r in metrics if r["tag"] == "rollout/ep_return"]
-    except (OSError, ValueError, KeyError) as e:
+        diag = last_scalars(metrics, ["diag/entropy", "train/policy_sparsity", "diag/max_prob"])
+        reg, lam, seed = cfg["reg"], lambda_text(cfg["lambda"]), int(cfg["seed"])
+    except (OSError, ValueError, KeyError, TypeError) as e:
         fail(f"{run}: {e} (expected a rac-train run directory; rerun the run or remove it)")
     if not means:
         fail(f"{run}/eval.csv has no evaluation (the run has not evaluated yet; wait or remove it)")
@@ -73,9 +75,21 @@ def run_row(run, tail):
         flat += 1
     last_eps = episodes[-tail:]
     same = Counter(last_eps).most_common(1)[0][1] / len(last_eps) if last_eps else float("nan")
-    diag = last_scalars(metrics, ["diag/entropy", "train/policy_sparsity", "diag/max_prob"])
     collapsed = stds[-1] == 0.0 and flat >= 3 and same >= 0.95
-    return (cfg["reg"], float(cfg["lambda"]), int(cfg["seed"]), means[-1], flat, same, diag, collapsed)
+    return (reg, lam, seed, means[-1], flat, same, diag, collapsed)
+
+
+def lambda_text(lam):
+    """A config's lambda as the table shows it: `0.01` for 0.01, `auto` as written."""
+    return f"{lam:g}" if isinstance(lam, (int, float)) else str(lam)
+
+
+def lambda_order(lam):
+    """Numeric lambdas in increasing order, then the rest (e.g. `auto`) by name."""
+    try:
+        return (0, float(lam), "")
+    except ValueError:
+        return (1, 0.0, lam)
 
 
 def fmt(x):
@@ -95,12 +109,12 @@ def main():
     runs = [r for r in runs if (r / "config.json").exists()]
     if not runs:
         fail(f"no finished run under {args.dir} (a run directory holds finished.json and config.json)")
-    rows = sorted((run_row(r, args.tail) for r in runs), key=lambda r: (r[0], r[1], r[2]))
+    rows = sorted((run_row(r, args.tail) for r in runs), key=lambda r: (r[0], lambda_order(r[1]), r[2]))
     print(f"| reg | lambda | seed | final greedy | flat evals | same train eps (last {args.tail}) "
           "| entropy | sparsity | max prob | collapsed |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for reg, lam, seed, final, flat, same, diag, collapsed in rows:
-        print(f"| {reg} | {lam:g} | {seed} | {final:g} | {flat} | {same:.2f} "
+        print(f"| {reg} | {lam} | {seed} | {final:g} | {flat} | {same:.2f} "
               f"| {fmt(diag['diag/entropy'])} | {fmt(diag['train/policy_sparsity'])} "
               f"| {fmt(diag['diag/max_prob'])} | {'yes' if collapsed else 'no'} |")
 

@@ -88,10 +88,10 @@ def main():
                                  for i, (t, _, _) in enumerate(METRICS)]
     print(f"| {env} | " + " | ".join(head[1:]) + " |")
     print("|" + "---|" * len(head))
-    for key in order:
-        g = groups[key]
+    for group_key in order:
+        g = groups[group_key]
         first = g.get("summary.json") or g.get("summary-train.json")
-        cells = [name(key), str(first["n"]), ",".join(str(s) for s in first["seeds"])]
+        cells = [name(group_key), str(first["n"]), ",".join(str(s) for s in first["seeds"])]
         for title, file, key in METRICS:
             m = g.get(file, {}).get(key)
             d = digits[title]
