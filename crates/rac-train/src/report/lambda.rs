@@ -162,6 +162,7 @@ mod tests {
             eval: vec![(5000, 0.0), (10000, last)],
             sps: None,
             diverged_after: None,
+            finished_at: None,
         }
     }
 

@@ -64,19 +64,20 @@ pub struct PlotArgs {
 
 /// Writes `curves.png`, `curves.svg`, `summary.md` and `summary.json` into `--out` (default:
 /// the runs directory) and prints the tables (`curves-train.png`, ... for [`Curve::Train`]).
-/// Runs whose last point is before `--min-steps` (unfinished ones) are left out and named on
-/// stderr. A `--baseline` that no run has is an error; the default one missing is a note on
+/// Runs that reached no step at or after `--min-steps` ([`Run::reached`]: unfinished ones) are
+/// left out and named on stderr; a finished run counts at its last step even when its last
+/// training episode ended before it (`--curve train`). A `--baseline` that no run has is an error; the default one missing is a note on
 /// stderr (no comparisons).
 pub fn plot(args: &PlotArgs) -> Result<()> {
     let (runs_dir, curve) = (args.runs_dir.as_path(), args.curve);
     let (runs, unfinished): (Vec<_>, Vec<_>) =
         runs::find_runs(runs_dir, curve, args.split.as_deref())?
             .into_iter()
-            .partition(|r| r.eval.last().is_some_and(|e| e.0 >= args.min_steps));
+            .partition(|r| !r.eval.is_empty() && r.reached() >= args.min_steps);
     for r in &unfinished {
         eprintln!(
-            "left out (curve up to step {} < --min-steps {}): {} {} lambda={} seed {}",
-            r.eval.last().map_or(0, |e| e.0),
+            "left out (run up to step {} < --min-steps {}): {} {} lambda={} seed {}",
+            r.reached(),
             args.min_steps,
             r.config.env,
             r.config.reg,

@@ -89,6 +89,8 @@ pub struct Run {
     pub sps: Option<f64>,
     /// `Some(step)` if `finished.json` says the run stopped on a non-finite loss after `step`.
     pub diverged_after: Option<usize>,
+    /// The step of `finished.json`, whatever the reason the run ended, if it has one.
+    pub finished_at: Option<usize>,
 }
 
 impl Run {
@@ -97,6 +99,15 @@ impl Run {
     /// with rac's `1`), `auto` for `"auto"`, or any other string as written.
     pub fn lambda_label(&self) -> String {
         lambda_label(&self.config.lambda)
+    }
+
+    /// The last step the run is known to have reached: its curve's last point, or the step of
+    /// its `finished.json` where that is later. The two differ on `--curve train` when the last
+    /// training episode was still playing at the end (a MinAtar Seaquest policy that stays at
+    /// the surface plays episodes of 20k+ steps): the run finished, its curve ends earlier.
+    pub fn reached(&self) -> usize {
+        let last = self.eval.last().map_or(0, |e| e.0);
+        last.max(self.finished_at.unwrap_or(0))
     }
 }
 
@@ -210,7 +221,9 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
                 .filter_map(|l| l.split_once(",perf/sps,"))
                 .find_map(|(_, v)| v.parse::<f64>().ok())
         });
-    let diverged_after = read_finished(dir)
+    let finished = read_finished(dir);
+    let diverged_after = finished
+        .as_ref()
         .filter(|f| f.reason == Reason::NonFinite)
         .map(|f| f.step);
     Ok(Run {
@@ -218,6 +231,7 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
         eval,
         sps,
         diverged_after,
+        finished_at: finished.map(|f| f.step),
     })
 }
 
@@ -299,6 +313,7 @@ mod tests {
         assert_eq!(run.lambda_label(), "0.1");
         assert_eq!(run.eval, vec![(5000, 12.5), (10000, 30.0)]);
         assert_eq!((run.sps, run.diverged_after), (None, None));
+        assert_eq!((run.finished_at, run.reached()), (None, 10000));
         // A key the reader needs is named in the error.
         std::fs::write(
             dir.join("config.json"),
@@ -316,6 +331,46 @@ mod tests {
         assert_eq!([label("1.0"), label("1"), label("\"1\"")], ["1"; 3]);
         assert_eq!([label("0.01"), label("1e-2")], ["0.01"; 2]);
         assert_eq!(label("\"auto\""), "auto");
+    }
+
+    #[test]
+    fn a_finished_run_reaches_its_last_step_when_its_last_episode_ended_before() {
+        let dir = crate::scratch::Scratch::new("report-runs-reached");
+        std::fs::write(
+            dir.join("config.json"),
+            r#"{"env": "MinAtar/Seaquest", "reg": "cos", "lambda": 0.01, "seed": 3,
+                "eval_every": 100}"#,
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("eval.csv"),
+            "step,mean_return
+100,0
+500,0
+",
+        )
+        .unwrap();
+        // The last training episode ended at 301; the one after it was still playing at 500.
+        std::fs::write(
+            dir.join("metrics.csv"),
+            "step,tag,value
+150,rollout/ep_return,1
+301,rollout/ep_return,2
+",
+        )
+        .unwrap();
+        let train = read_run(&dir, Curve::Train).unwrap();
+        assert_eq!(train.eval, vec![(200, 1.0), (400, 2.0)]);
+        assert_eq!((train.finished_at, train.reached()), (None, 400));
+        std::fs::write(
+            dir.join("finished.json"),
+            r#"{"step":500,"reason":"total_steps"}"#,
+        )
+        .unwrap();
+        let train = read_run(&dir, Curve::Train).unwrap();
+        assert_eq!((train.finished_at, train.reached()), (Some(500), 500));
+        assert_eq!(train.diverged_after, None);
+        assert_eq!(read_run(&dir, Curve::Eval).unwrap().reached(), 500);
     }
 
     #[test]
