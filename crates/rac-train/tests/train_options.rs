@@ -232,7 +232,7 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("left out (curve up to step 2000") && err.contains("2 left out"),
+        err.contains("left out (run up to step 2000") && err.contains("2 left out"),
         "{err}"
     );
     let empty = fresh_dir("options_plot_empty");
