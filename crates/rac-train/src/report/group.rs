@@ -65,12 +65,15 @@ impl Group<'_> {
 
     /// The steps after which runs stopped on a non-finite loss, one per diverged run.
     pub fn diverged(&self) -> Vec<usize> {
-        self.runs.iter().filter_map(|r| r.diverged_after).collect()
+        self.runs
+            .iter()
+            .filter_map(|r| r.diverged_after())
+            .collect()
     }
 
     /// Every run stopped on a non-finite loss.
     pub fn all_diverged(&self) -> bool {
-        self.runs.iter().all(|r| r.diverged_after.is_some())
+        self.runs.iter().all(|r| r.diverged_after().is_some())
     }
 
     /// `-`, or `k/n after step s1, s2` for the `k` of `n` runs that diverged.

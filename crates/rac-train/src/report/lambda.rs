@@ -149,6 +149,7 @@ mod tests {
     use super::super::runs::Run;
     use super::super::runs::RunInfo;
     use super::*;
+    use crate::train::{Finished, Reason};
 
     fn run(reg: &str, lambda: f64, seed: u64, last: f64) -> Run {
         Run {
@@ -161,8 +162,7 @@ mod tests {
             },
             eval: vec![(5000, 0.0), (10000, last)],
             sps: None,
-            diverged_after: None,
-            finished_at: None,
+            finished: None,
         }
     }
 
@@ -193,7 +193,10 @@ mod tests {
         // exp diverged at both seeds of lambda 1 (its last evaluations would make it the best)
         // and at one seed of 0.1: 0.1 is its best, 1 is named as diverged.
         let diverged = |mut r: Run, step| {
-            r.diverged_after = Some(step);
+            r.finished = Some(Finished {
+                step,
+                reason: Reason::NonFinite,
+            });
             r
         };
         let mut runs = runs;

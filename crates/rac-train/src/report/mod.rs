@@ -66,8 +66,8 @@ pub struct PlotArgs {
 /// the runs directory) and prints the tables (`curves-train.png`, ... for [`Curve::Train`]).
 /// Runs that reached no step at or after `--min-steps` ([`Run::reached`]: unfinished ones) are
 /// left out and named on stderr; a finished run counts at its last step even when its last
-/// training episode ended before it (`--curve train`). A `--baseline` that no run has is an error; the default one missing is a note on
-/// stderr (no comparisons).
+/// training episode ended before it (`--curve train`). A `--baseline` that no run has is an
+/// error; the default one missing is a note on stderr (no comparisons).
 pub fn plot(args: &PlotArgs) -> Result<()> {
     let (runs_dir, curve) = (args.runs_dir.as_path(), args.curve);
     let (runs, unfinished): (Vec<_>, Vec<_>) =

@@ -15,7 +15,7 @@
 //!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
 //!   on a non-finite loss). Without them steps/s is `-` and the run counts as not diverged.
 
-use crate::train::{read_finished, Reason};
+use crate::train::{read_finished, Finished, Reason};
 use anyhow::{Context, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -87,10 +87,8 @@ pub struct Run {
     pub eval: Vec<(usize, f64)>,
     /// The last `perf/sps` of `perf.csv` or `metrics.csv` (the loop's steps/s), if logged.
     pub sps: Option<f64>,
-    /// `Some(step)` if `finished.json` says the run stopped on a non-finite loss after `step`.
-    pub diverged_after: Option<usize>,
-    /// The step of `finished.json`, whatever the reason the run ended, if it has one.
-    pub finished_at: Option<usize>,
+    /// The run's `finished.json`, if it has one (a run still under way has none).
+    pub finished: Option<Finished>,
 }
 
 impl Run {
@@ -107,7 +105,14 @@ impl Run {
     /// the surface plays episodes of 20k+ steps): the run finished, its curve ends earlier.
     pub fn reached(&self) -> usize {
         let last = self.eval.last().map_or(0, |e| e.0);
-        last.max(self.finished_at.unwrap_or(0))
+        last.max(self.finished.map_or(0, |f| f.step))
+    }
+
+    /// `Some(step)` if `finished.json` says the run stopped on a non-finite loss after `step`.
+    pub fn diverged_after(&self) -> Option<usize> {
+        self.finished
+            .filter(|f| f.reason == Reason::NonFinite)
+            .map(|f| f.step)
     }
 }
 
@@ -221,17 +226,11 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
                 .filter_map(|l| l.split_once(",perf/sps,"))
                 .find_map(|(_, v)| v.parse::<f64>().ok())
         });
-    let finished = read_finished(dir);
-    let diverged_after = finished
-        .as_ref()
-        .filter(|f| f.reason == Reason::NonFinite)
-        .map(|f| f.step);
     Ok(Run {
         config,
         eval,
         sps,
-        diverged_after,
-        finished_at: finished.map(|f| f.step),
+        finished: read_finished(dir),
     })
 }
 
@@ -312,8 +311,8 @@ mod tests {
         assert_eq!((run.config.env.as_str(), run.config.seed), ("Hopper", 3));
         assert_eq!(run.lambda_label(), "0.1");
         assert_eq!(run.eval, vec![(5000, 12.5), (10000, 30.0)]);
-        assert_eq!((run.sps, run.diverged_after), (None, None));
-        assert_eq!((run.finished_at, run.reached()), (None, 10000));
+        assert_eq!((run.sps, run.diverged_after()), (None, None));
+        assert_eq!((run.finished, run.reached()), (None, 10000));
         // A key the reader needs is named in the error.
         std::fs::write(
             dir.join("config.json"),
@@ -342,34 +341,24 @@ mod tests {
                 "eval_every": 100}"#,
         )
         .unwrap();
-        std::fs::write(
-            dir.join("eval.csv"),
-            "step,mean_return
-100,0
-500,0
-",
-        )
-        .unwrap();
+        std::fs::write(dir.join("eval.csv"), "step,mean_return\n100,0\n500,0\n").unwrap();
         // The last training episode ended at 301; the one after it was still playing at 500.
         std::fs::write(
             dir.join("metrics.csv"),
-            "step,tag,value
-150,rollout/ep_return,1
-301,rollout/ep_return,2
-",
+            "step,tag,value\n150,rollout/ep_return,1\n301,rollout/ep_return,2\n",
         )
         .unwrap();
         let train = read_run(&dir, Curve::Train).unwrap();
         assert_eq!(train.eval, vec![(200, 1.0), (400, 2.0)]);
-        assert_eq!((train.finished_at, train.reached()), (None, 400));
+        assert_eq!((train.finished, train.reached()), (None, 400));
         std::fs::write(
             dir.join("finished.json"),
             r#"{"step":500,"reason":"total_steps"}"#,
         )
         .unwrap();
         let train = read_run(&dir, Curve::Train).unwrap();
-        assert_eq!((train.finished_at, train.reached()), (Some(500), 500));
-        assert_eq!(train.diverged_after, None);
+        assert_eq!(train.reached(), 500);
+        assert_eq!(train.diverged_after(), None);
         assert_eq!(read_run(&dir, Curve::Eval).unwrap().reached(), 500);
     }
 

@@ -63,7 +63,7 @@ impl GroupSummary {
             seeds: g.seeds(),
             final_return: Estimate::of(g.finals(), bootstrap),
             auc: Estimate::of(g.mean_over_training(), bootstrap),
-            diverged: g.runs.iter().map(|r| r.diverged_after).collect(),
+            diverged: g.runs.iter().map(|r| r.diverged_after()).collect(),
         }
     }
 }
