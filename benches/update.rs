@@ -9,7 +9,9 @@
 //! update alone. They mirror the three parts of `update` (including its read-backs of the loss
 //! values), so they should add up to roughly the shannon row. One more row runs the shannon
 //! update with the optimizer on the device (`--optimizer device`: Adam as tensor ops, nothing
-//! read back), the placement meant for GPUs, against the host Adam on this backend.
+//! read back), the placement meant for GPUs, against the host Adam on this backend. The last
+//! rows run tsallis, cos and exp on their raw face (no density extension), to set against their
+//! rows with it: the extension's cost, measured in one binary.
 //!
 //! Method: a plain `main` (no criterion), so that it prints one Markdown table. Each case gets
 //! `WARMUP` untimed updates, then `TIMED` timed updates, one `Instant` per update (with a device
@@ -34,12 +36,14 @@ use rac_agent::config::Placement;
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::polyak::polyak_update;
-use rac_core::{parse_spec, DensityPhi, SharedRegularizer};
+use rac_core::{parse_spec, DensityExtension, DensityPhi, SharedRegularizer};
 
 const BATCH: usize = 256;
 /// `lambda` (SAC's usual `alpha = 0.2`); the cost of an update does not depend on it.
 const LAMBDA: f64 = 0.2;
 const SPECS: [&str; 6] = ["shannon", "tsallis", "cos", "exp", "min", "mix"];
+/// The presets whose density phi the extension changes (shannon's `-ln x` it leaves as it is).
+const RAW_SPECS: [&str; 3] = ["tsallis", "cos", "exp"];
 
 fn first(t: Tensor<1>) -> f64 {
     t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap()[0]
@@ -63,6 +67,19 @@ type Step<'a> = Box<dyn FnMut() + 'a>;
 /// The full update for one regularizer.
 fn full_update<'a>(spec: &str, dev: &Device, data: &'a Batch) -> Step<'a> {
     let mut rac = learner(spec, dev);
+    Box::new(move || {
+        rac.update(data).expect("finite losses");
+    })
+}
+
+/// The full update for one regularizer on its raw face (`DensityExtension::Raw`: the paper's
+/// phi without the tangent continuation beyond density 1).
+fn raw_update<'a>(spec: &str, dev: &Device, data: &'a Batch) -> Step<'a> {
+    let config = RacConfig {
+        density_extension: DensityExtension::Raw,
+        ..RacConfig::default()
+    };
+    let mut rac = learner_with(spec, dev, config);
     Box::new(move || {
         rac.update(data).expect("finite losses");
     })
@@ -159,6 +176,12 @@ fn main() {
         .map(|s| (s.to_string(), full_update(s, &dev, &data)))
         .collect();
     let n_full = cases.len();
+    // The regularizers whose phi the density extension changes, on their raw face: the
+    // extension's cost is the difference to their rows above, in one binary.
+    let mut raw: Vec<(String, Step)> = RAW_SPECS
+        .iter()
+        .map(|s| (format!("{s}, raw face"), raw_update(s, &dev, &data)))
+        .collect();
     cases.push((
         "shannon, optimizer device".into(),
         device_update(&dev, &data),
@@ -172,6 +195,8 @@ fn main() {
         actor_step(&dev, &data),
     ));
     cases.push(("ref: Polyak update only".into(), polyak_step(&dev)));
+    cases.append(&mut raw);
+    let n_refs = 3;
 
     let threads = std::thread::available_parallelism()
         .map(|n| n.get())
@@ -223,7 +248,7 @@ fn main() {
         println!("| {name} | {median:.2} | {:.0} |", 1e3 / median);
     }
     let base = quantile(&stats[0].1, 0.5);
-    let parts: f64 = stats[n_full + 1..]
+    let parts: f64 = stats[n_full + 1..n_full + 1 + n_refs]
         .iter()
         .map(|(_, t)| quantile(t, 0.5))
         .sum();

@@ -58,12 +58,31 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
 
         let probe = Tensor::<2>::zeros([1, 3], &dev).inner();
         let before = values(rac.actor.valid_deterministic(probe.clone()));
+        let q = |rac: &ContinuousRac| {
+            let (obs, action) = (data.obs.clone().inner(), data.action.clone().inner());
+            let target = rac.critic_target.min_q(obs.clone(), action.clone());
+            (
+                values(rac.critic.valid().min_q(obs, action)),
+                values(target),
+            )
+        };
+        let (q_before, updates_before) = (q(&rac), rac.updates.done);
+        // The critic loss is NaN, the actor loss finite: nothing may step, the actor included.
         let err = rac.update(&batch(&dev, f32::NAN)).unwrap_err();
         assert_eq!(err.what, "critic loss", "{spec}");
         assert_eq!(
             values(rac.actor.valid_deterministic(probe)),
             before,
             "{spec}: the actor changed after a NaN loss"
+        );
+        assert_eq!(
+            q(&rac),
+            q_before,
+            "{spec}: the critics changed after a NaN loss"
+        );
+        assert_eq!(
+            rac.updates.done, updates_before,
+            "{spec}: a refused update was counted"
         );
     }
 }
