@@ -173,7 +173,7 @@ fn main() {
         "| K | stacked: ms per step of all K | separate: ms per step of all K | separate / stacked |"
     );
     println!("|---|---|---|---|");
-    for ((k, _, _), (s, p)) in cases.iter().zip(times.into_iter()) {
+    for ((k, _, _), (s, p)) in cases.iter().zip(times) {
         let (ms, mp) = (median(s), median(p));
         println!("| {k} | {ms:.2} | {mp:.2} | {:.2} |", mp / ms);
     }

@@ -105,6 +105,8 @@ impl DeviceRows {
     /// most `chunk_rows`: the ring's positions written by its last `pending` pushes (one or two
     /// contiguous runs), or every stored row when `pending` reaches the stored count (a fresh
     /// copy, a loaded buffer, a whole ring of pushes).
+    // A list of runs that holds one run is meant here, not the run's positions.
+    #[allow(clippy::single_range_in_vec_init)]
     fn pending(&mut self, buffer: &ReplayBuffer) -> Vec<Range<usize>> {
         let chunk = self.chunk_rows;
         let pending = buffer.pushed - self.mirrored;
