@@ -3,6 +3,8 @@
 //! [`crate::adam::FusedAdam`] in parameter order, so they apply to the loaded networks).
 
 use burn::module::Module;
+use burn::store::ModuleRecord;
+use burn::tensor::Bytes;
 use std::path::Path;
 
 /// A checkpoint file that could not be written or read.
@@ -29,7 +31,16 @@ pub fn save_module<M: Module>(module: &M, dir: &Path, name: &str) -> Result<(), 
 }
 
 /// Loads `dir/name.bpk` into `module` (same architecture).
+///
+/// The file is read into memory whole first. Burn's own `try_load_file` leaves each tensor's
+/// bytes in the file, read at the tensor's first use, so a learner loaded that way panics (or,
+/// were the file replaced, reads other bytes) once its checkpoint directory is swapped or
+/// removed before every parameter was used: the next checkpoint of a resumed run, or a training
+/// run replacing the checkpoint that `eval` had just loaded.
 pub fn load_module<M: Module>(module: M, dir: &Path, name: &str) -> Result<M, CheckpointError> {
     let path = dir.join(format!("{name}.bpk"));
-    module.try_load_file(&path).map_err(|e| err(&path, e))
+    let bytes = std::fs::read(&path).map_err(|e| err(&path, e))?;
+    let record =
+        ModuleRecord::from_bytes(Bytes::from_bytes_vec(bytes)).map_err(|e| err(&path, e))?;
+    module.try_load_record(record).map_err(|e| err(&path, e))
 }

@@ -51,6 +51,9 @@ fn a_loaded_learner_continues_exactly() {
     std::fs::create_dir_all(&dir).unwrap();
     a.save(&dir).unwrap();
     let mut b2 = make().load(&dir).unwrap();
+    // The loaded learner holds its state in memory: the files may go at once (a resumed run
+    // swaps its checkpoint directory; `eval` may load one a training run then replaces).
+    std::fs::remove_dir_all(&dir).unwrap();
     let probe = Tensor::<2>::random([4, 3], Distribution::Uniform(-1.0, 1.0), &dev).inner();
     assert_eq!(
         values(a.actor.valid_deterministic(probe.clone())),
