@@ -4,7 +4,8 @@
 # this target directory, so burn is not rebuilt), then run alternately A B A B (ROUNDS rounds)
 # so that a slow period of the machine hits both alike. Prints each run's table of medians.
 # Each tree's sources are touched before its build, so that each binary is built from its own
-# tree; two byte-equal binaries stop the script (exit 2).
+# tree (the next build of the working tree then recompiles the workspace's crates); two
+# byte-equal binaries stop the script (exit 2).
 #   bash benches/update_before_after.sh BASE_REV        # e.g. 04c406f; ROUNDS=2
 # Compare the rows of the same regularizer; the spread table of each run gives its noise.
 set -euo pipefail
