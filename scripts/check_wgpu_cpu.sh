@@ -7,9 +7,11 @@
 #     discrete learner on flex and on wgpu from the same weights, 20 updates each on the same
 #     minibatches and noise, host and device optimizer: losses, Q values and greedy actions
 #     within 1e-4;
-#  3. a short Pendulum run with `rac-train --device wgpu` (and `--optimizer device`): it must
-#     finish with finite evaluations.
-# The wgpu build is its own (burn with the wgpu feature): ~10 min cold on 2 cores.
+#  3. short runs with `rac-train --device wgpu` (Pendulum with the optimizer on the host and on
+#     the device and with `--replay device`, CartPole's discrete learner): each must finish with
+#     finite evaluations.
+# The wgpu build is its own (burn with the wgpu feature): 29.5 min cold on 2 cores (beside a
+# training run), so this is not part of CI.
 #   bash scripts/check_wgpu_cpu.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,16 +25,26 @@ cargo test -p rac-agent --features wgpu --test wgpu_same_as_flex
 cargo build -p rac-train --features wgpu
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-for opt in host device; do
-  target/debug/rac-train --env Pendulum --reg tsallis --lambda 0.1 --device wgpu --optimizer "$opt" \
+# name | flags: Pendulum with the optimizer on the host and on the device, with the replay
+# buffer's copy on the device, and the discrete learner on CartPole.
+runs=(
+  "pendulum-host|--env Pendulum --optimizer host"
+  "pendulum-device|--env Pendulum --optimizer device"
+  "pendulum-replay-device|--env Pendulum --replay device"
+  "cartpole|--env CartPole"
+)
+for r in "${runs[@]}"; do
+  name=${r%%|*}
+  read -ra flags <<< "${r#*|}"
+  target/debug/rac-train "${flags[@]}" --reg tsallis --lambda 0.1 --device wgpu \
     --total-steps 1500 --learning-starts 500 --eval-every 500 --eval-episodes 2 \
-    --run-dir "$dir/$opt" > "$dir/$opt.log" 2>&1 || { tail -3 "$dir/$opt.log" >&2; exit 1; }
-  python3 - "$dir/$opt/eval.csv" "$opt" <<'EOF'
+    --run-dir "$dir/$name" > "$dir/$name.log" 2>&1 || { tail -3 "$dir/$name.log" >&2; exit 1; }
+  python3 - "$dir/$name/eval.csv" "$name" <<'EOF'
 import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 returns = [float(r["mean_return"]) for r in rows]
 assert len(returns) == 3 and all(math.isfinite(x) for x in returns), returns
-print(f"check_wgpu_cpu: Pendulum on wgpu, optimizer {sys.argv[2]}: eval returns {returns}")
+print(f"check_wgpu_cpu: {sys.argv[2]} on wgpu: eval returns {returns}")
 EOF
 done
 echo "check_wgpu_cpu: the wgpu path runs and matches flex (lavapipe: $(ls /usr/share/vulkan/icd.d/lvp_icd.*.json))"
