@@ -16,8 +16,9 @@
 #     wgpu and flex, with --optimizer host and device (and on the GPUs device with --replay
 #     device): ms per update = (wall of 200 random + U
 #     learning steps - wall of the same steps all random) / U;
-#  5. (last: its own build, in what is left of BUDGET) K = 1, 8, 64 critic-sized MLPs stacked
-#     against the same K separate, forward and backward on cuda (benches/stacked.rs).
+#  5. (last: its own build, in what is left of BUDGET) a population's update, K = 1, 8, 64
+#     Hopper learners stacked into one batched update against the same K updated one by one,
+#     on cuda (benches/population_update.rs; on flex with K = 1, 4 without a GPU).
 # Without an NVIDIA GPU (no working `nvidia-smi -L`) the cuda and wgpu rows are skipped with a
 # message and the build leaves those features out (the cuda build alone takes ~17 min on 2
 # cores); the flex rows still run, so the script is tested end to end on a CPU machine.
@@ -167,26 +168,27 @@ for device in cuda wgpu flex; do
 done
 
 # 5. Whether one launch for K members pays on the GPU (the design question of populations
-#    there): K critic-sized MLPs stacked ([K, in, out] weights) against the same K one after
-#    another, forward and backward (benches/stacked.rs; its Adam is a host pass, left out). Its
-#    own build (rac-agent's benches with cuda) comes last, so a slow one costs only this row.
-if usable cuda; then
-  if [ $(( $(date +%s) - started )) -gt "$BUDGET" ]; then
-    row "| stacked MLPs, cuda | skipped: over the ${BUDGET}s budget | |"
-  elif out=$(RAC_BENCH_DEVICE=cuda RAC_BENCH_PART=backward RAC_BENCH_K="1,8,64" \
-      RAC_BENCH_TIMED=10 RAC_BENCH_ROUNDS=2 \
-      timeout $(( BUDGET + 60 - ($(date +%s) - started) )) \
-      cargo bench -p rac-agent --bench stacked --profile dev --features cuda 2>/dev/null); then
-    while IFS='|' read -r _ k ms mp ratio _; do
-      k=$(echo "$k" | xargs)
-      [[ "$k" =~ ^[0-9]+$ ]] || continue
-      row "| stacked MLPs, cuda, K = $k, forward + backward | $(echo "$ms" | xargs) ms stacked, $(echo "$mp" | xargs) ms separate (separate / stacked $(echo "$ratio" | xargs)) | benches/stacked.rs, 256-256, batch 256 |"
-    done <<< "$out"
-  else
-    row "| stacked MLPs, cuda | failed, or its build and run over the budget | |"
-  fi
+#    there): a population's whole update, K Hopper-sized learners stacked into one batched
+#    update (rac_agent::population) against the same K learners updated one after another,
+#    both with the device optimizer (benches/population_update.rs). Its own build (rac-agent's
+#    benches, with cuda on a GPU) comes last, so a slow one costs only this row. Without a GPU
+#    it runs on flex with K = 1, 4, so that the row is tested.
+pop_device=flex; pop_ks="1,4"; pop_features=""
+if usable cuda; then pop_device=cuda; pop_ks="1,8,64"; pop_features="--features cuda"; fi
+pop_timed=10; [ "$QUICK" = 1 ] && pop_timed=2
+if [ $(( $(date +%s) - started )) -gt "$BUDGET" ]; then
+  row "| population update, $pop_device | skipped: over the ${BUDGET}s budget | |"
+elif out=$(RAC_BENCH_DEVICE=$pop_device RAC_BENCH_K="$pop_ks" RAC_BENCH_TIMED=$pop_timed \
+    RAC_BENCH_ROUNDS=2 RAC_BENCH_WARMUP=2 \
+    timeout $(( BUDGET + 60 - ($(date +%s) - started) )) \
+    cargo bench -p rac-agent --bench population_update --profile dev $pop_features 2>/dev/null); then
+  while IFS='|' read -r _ k ms mp ratio _; do
+    k=$(echo "$k" | xargs)
+    [[ "$k" =~ ^[0-9]+$ ]] || continue
+    row "| population update, $pop_device, K = $k stacked vs separate | $(echo "$ms" | xargs) ms stacked, $(echo "$mp" | xargs) ms separate (separate / stacked $(echo "$ratio" | xargs)) | benches/population_update.rs, Hopper sizes, batch 256, device optimizer |"
+  done <<< "$out"
 else
-  row "| stacked MLPs, cuda | skipped: no GPU | |"
+  row "| population update, $pop_device | failed, or its build and run over the budget | |"
 fi
 
 table | tee "$TABLE"

@@ -7,7 +7,8 @@
 //!   softmax x ReLU head), `critic` (twin Q networks), `losses` (the critic target and the policy
 //!   loss as pure functions of tensors) and, in the module itself, the learner (Algorithm 1);
 //!   [`losses`] holds what both share (the discount, the twin-critic loss).
-//! - [`stacked`]: K MLPs of one shape as `[K, in, out]` weights (a population's networks).
+//! - [`stacked`]: K MLPs of one shape as `[K, in, out]` weights (a population's networks);
+//!   [`population`]: K continuous learners in one batched update on them.
 //! - [`polyak`]: Polyak averaging of target networks.
 //! - [`optimizer`]: the learners' Adam, placed by [`config::Placement`]: [`adam`] fused into
 //!   one host pass per parameter, or [`adam_device`] as device tensor ops; [`guard`]: the
@@ -40,6 +41,7 @@ pub mod losses;
 pub mod mlp;
 pub mod optimizer;
 pub mod polyak;
+pub mod population;
 pub mod rac;
 pub mod stacked;
 pub mod temperature;

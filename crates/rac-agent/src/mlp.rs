@@ -48,6 +48,12 @@ pub struct Mlp {
 }
 
 impl Mlp {
+    /// The network of these linear layers, input first (a stacked population's member,
+    /// `crate::stacked::StackedMlp::member`).
+    pub(crate) fn from_layers(layers: Vec<Linear>) -> Self {
+        Mlp { layers }
+    }
+
     /// The linear layers, input first.
     pub fn layers(&self) -> &[Linear] {
         &self.layers

@@ -256,7 +256,7 @@ pub(crate) use agent_state_methods;
 
 /// One Adam step of the critics on `L_Q`'s gradients, then, when `tau` is given, the Polyak
 /// update of the target critics.
-fn critic_step<C: Module>(
+pub(crate) fn critic_step<C: Module>(
     critic: &mut C,
     target: &mut C,
     opt: &mut Optimizer,
@@ -271,7 +271,12 @@ fn critic_step<C: Module>(
 }
 
 /// One Adam step of the actor on `J_pi`'s gradients.
-fn actor_step<A: Module>(actor: &mut A, opt: &mut Optimizer, grads: GradientsParams, lr: f64) {
+pub(crate) fn actor_step<A: Module>(
+    actor: &mut A,
+    opt: &mut Optimizer,
+    grads: GradientsParams,
+    lr: f64,
+) {
     *actor = opt.step(lr, actor.clone(), grads);
 }
 

@@ -10,6 +10,7 @@
 
 use crate::mlp::Mlp;
 use burn::module::{Module, Param};
+use burn::nn::Linear;
 use burn::tensor::Tensor;
 
 /// One stacked linear layer: `y_k = x_k W_k + b_k` for every member `k`.
@@ -71,6 +72,24 @@ impl StackedMlp {
         StackedMlp { layers }
     }
 
+    /// Member `k`'s network, as [`Self::stack`] took it in (a copy: the stack is unchanged).
+    pub fn member(&self, k: usize) -> Mlp {
+        let layers = self
+            .layers
+            .iter()
+            .map(|layer| {
+                let weight = layer.weight.val().narrow(0, k, 1).squeeze_dim::<2>(0);
+                let out = weight.dims()[1];
+                let bias = layer.bias.val().narrow(0, k, 1).reshape([out as i32]);
+                Linear {
+                    weight: Param::from_tensor(weight.detach()),
+                    bias: Some(Param::from_tensor(bias.detach())),
+                }
+            })
+            .collect();
+        Mlp::from_layers(layers)
+    }
+
     /// Members in the stack.
     pub fn members(&self) -> usize {
         self.layers[0].weight.dims()[0]
@@ -112,7 +131,13 @@ mod tests {
         for (k, net) in nets.iter().enumerate() {
             let xk = x.clone().narrow(0, k, 1).squeeze_dim::<2>(0);
             let yk = y.clone().narrow(0, k, 1).squeeze_dim::<2>(0);
-            assert_eq!(values(yk), values(net.forward(xk)), "member {k}");
+            assert_eq!(values(yk), values(net.forward(xk.clone())), "member {k}");
+            // What the stack gives back as member k computes the same.
+            let back = stacked.member(k).forward(xk);
+            assert_eq!(
+                values(back),
+                values(net.forward(x.clone().narrow(0, k, 1).squeeze_dim::<2>(0)))
+            );
         }
     }
 

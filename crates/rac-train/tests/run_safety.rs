@@ -425,6 +425,7 @@ fn settings_out_of_range_are_one_line_errors() {
         ),
         ("--buffer-size", "0", "buffer_size must be at least 1"),
         ("--eval-batch", "0", "eval_batch must be at least 1"),
+        ("--sync-every", "0", "sync_every must be at least 1"),
         // Updates wait for min(batch_size 256, learning_starts 5000) = 256 transitions.
         ("--buffer-size", "50", "no update would ever run"),
     ] {

@@ -38,6 +38,16 @@ impl TanhGaussianActor {
         }
     }
 
+    /// The actor of an MLP that outputs `[mean, log_std]` (`2 act_dim` outputs).
+    pub(crate) fn from_net(net: Mlp, act_dim: usize) -> Self {
+        TanhGaussianActor { net, act_dim }
+    }
+
+    /// The MLP under the head.
+    pub(crate) fn net(&self) -> &Mlp {
+        &self.net
+    }
+
     /// `(mean, log_std)`, each `[batch, act_dim]`, `log_std` clamped.
     pub fn distribution(&self, obs: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
         let out = self.net.forward(obs); // [batch, 2 * act_dim]

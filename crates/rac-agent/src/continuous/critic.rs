@@ -21,6 +21,16 @@ impl TwinQ {
         }
     }
 
+    /// The twin critics of two MLPs on `[obs, action]`.
+    pub(crate) fn from_heads(q1: Mlp, q2: Mlp) -> Self {
+        TwinQ { q1, q2 }
+    }
+
+    /// The two MLPs, `Q_1` first.
+    pub(crate) fn heads(&self) -> (&Mlp, &Mlp) {
+        (&self.q1, &self.q2)
+    }
+
     /// Both heads, each `[batch]`.
     pub fn forward(&self, obs: Tensor<2>, action: Tensor<2>) -> (Tensor<1>, Tensor<1>) {
         let x = Tensor::cat(vec![obs, action], 1); // [batch, obs + act]

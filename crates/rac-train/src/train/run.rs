@@ -33,6 +33,7 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
             "target_update_interval",
             opts.target_update_interval as usize,
         ),
+        ("sync_every", opts.sync_every as usize),
     ];
     if let Some((name, _)) = counts.iter().find(|(_, v)| *v == 0) {
         bail!("{name} must be at least 1 (--{})", name.replace('_', "-"));

@@ -1,0 +1,321 @@
+//! K continuous RAC learners in one batched update: a population's members (seeds, lambdas,
+//! regularizers) whose networks are stacked ([`networks`]), so that every matmul of an update
+//! serves all K members at once. On a GPU that is one kernel launch for K members instead of
+//! K; on the CPU backend K separate learners on threads are faster (docs/benchmarks.md), which
+//! is why `rac-train`'s populations keep separate learners there.
+//!
+//! One update is Algorithm 1's inner step for every member `k` on its own minibatch:
+//! - the critic target `y_k = r + gamma (1 - d) (min_i Qbar_i^k(s', a') + lambda_k phi_k(pi_k(a'|s')))`
+//!   with `a' ~ pi_k(.|s')` (eq. (9)), and `L_Q^k = E[(Q_1^k - y_k)^2] + E[(Q_2^k - y_k)^2]`;
+//! - the policy loss `J_pi^k = E[-lambda_k phi_k(pi_k(a|s)) - min_i Q_i^k(s, a)]` (eq. (10));
+//! - one Adam step of each member's networks on the gradients of `sum_k L_Q^k` and
+//!   `sum_k J_pi^k` (member `k`'s parameters enter only member `k`'s loss, so each gets its own
+//!   gradient), then Polyak `theta_bar <- tau theta + (1 - tau) theta_bar`.
+//!
+//! Adam and Polyak are elementwise, so stacked moments are the members' own moments. Both halves
+//! read the networks as they were before the update (the learners' default `side-by-side`
+//! order). Nothing is read back inside an update: each member's two losses set a flag on the
+//! device, read every `sync_every` updates by the divergence guard of [`crate::guard`], which on
+//! a failure puts the whole population back to its last good state and names the members that
+//! failed. lambda is fixed per member (the paper's setting).
+
+pub mod networks;
+pub mod phi;
+
+use self::networks::{StackedActor, StackedTwinQ};
+use self::phi::MemberPhis;
+use crate::adam::AdamConstants;
+use crate::config::{RacConfig, UpdateOrder};
+use crate::continuous::actor::TanhGaussianActor;
+use crate::continuous::critic::TwinQ;
+use crate::continuous::{Batch, ContinuousRac};
+use crate::guard::{non_finite, Check, Guard};
+use crate::losses::discount;
+use crate::optimizer::Optimizer;
+use crate::rac::{actor_step, critic_step};
+use crate::threads::side_by_side;
+use crate::update::UpdateCounter;
+use burn::module::Module;
+use burn::optim::GradientsParams;
+use burn::tensor::Tensor;
+use rac_core::DensityPhi;
+
+/// K minibatches stacked, one per member, on the learner's autodiff device.
+#[derive(Debug, Clone)]
+pub struct StackedBatch {
+    /// `[K, batch, obs_dim]`.
+    pub obs: Tensor<3>,
+    /// `[K, batch, act_dim]`.
+    pub action: Tensor<3>,
+    /// `[K, batch]`.
+    pub reward: Tensor<2>,
+    /// `[K, batch, obs_dim]`.
+    pub next_obs: Tensor<3>,
+    /// 1 for a terminal transition, else 0, `[K, batch]`.
+    pub terminated: Tensor<2>,
+}
+
+impl StackedBatch {
+    /// Member `k` trains on `batches[k]` (all of one size).
+    pub fn stack(batches: &[Batch]) -> Self {
+        fn cat<const D: usize, const E: usize>(parts: Vec<Tensor<D>>) -> Tensor<E> {
+            Tensor::cat(
+                parts.into_iter().map(|t| t.unsqueeze_dim::<E>(0)).collect(),
+                0,
+            )
+        }
+        StackedBatch {
+            obs: cat(batches.iter().map(|b| b.obs.clone()).collect()),
+            action: cat(batches.iter().map(|b| b.action.clone()).collect()),
+            reward: cat(batches.iter().map(|b| b.reward.clone()).collect()),
+            next_obs: cat(batches.iter().map(|b| b.next_obs.clone()).collect()),
+            terminated: cat(batches.iter().map(|b| b.terminated.clone()).collect()),
+        }
+    }
+}
+
+/// Why learners cannot be stacked, or why a stacked update failed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PopulationError {
+    /// The learners differ in a way one stack cannot hold; the text says how.
+    Unstackable(String),
+    /// Members' losses were not finite since the last check: the population went back to its
+    /// state then, `undone` updates ago.
+    Diverged {
+        /// The members (indices into the stack) whose critic or policy loss was not finite.
+        members: Vec<usize>,
+        /// Updates undone.
+        undone: u64,
+    },
+}
+
+impl std::fmt::Display for PopulationError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PopulationError::Unstackable(why) => write!(f, "cannot stack these learners: {why}"),
+            PopulationError::Diverged { members, undone } => write!(
+                f,
+                "members {members:?} had a non-finite loss since the last check; the population went back {undone} updates"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PopulationError {}
+
+/// Everything an update changes: what the guard keeps and puts back.
+#[derive(Clone)]
+struct State {
+    actor: StackedActor,
+    critic: StackedTwinQ,
+    critic_target: StackedTwinQ,
+    actor_opt: Optimizer,
+    critic_opt: Optimizer,
+    updates: UpdateCounter,
+}
+
+/// K continuous RAC learners updated as one (see the module doc).
+pub struct StackedRac {
+    state: State,
+    phis: MemberPhis,
+    config: RacConfig,
+    guard: Guard<State>,
+}
+
+fn unstackable<T>(why: String) -> Result<T, PopulationError> {
+    Err(PopulationError::Unstackable(why))
+}
+
+impl StackedRac {
+    /// The population of `members`, fresh learners (no update yet) with the same
+    /// [`RacConfig`], shapes and a fixed lambda each; their regularizers and lambdas may differ.
+    /// Member `k` of the stack starts from exactly `members[k]`'s networks.
+    pub fn stack(members: &[&ContinuousRac]) -> Result<Self, PopulationError> {
+        let Some(first) = members.first() else {
+            return unstackable("a population has at least one member".into());
+        };
+        let first_layer = |m: &ContinuousRac| m.actor.net().layers()[0].weight.dims();
+        let mut lambdas = Vec::with_capacity(members.len());
+        for (k, m) in members.iter().enumerate() {
+            if m.config != first.config {
+                return unstackable(format!("member {k}'s settings differ from member 0's"));
+            }
+            if first_layer(m) != first_layer(first) || m.actor.act_dim() != first.actor.act_dim() {
+                return unstackable(format!(
+                    "member {k}'s networks differ in shape from member 0's"
+                ));
+            }
+            if m.updates.done != 0 {
+                return unstackable(format!(
+                    "member {k} has been updated ({} updates): stack fresh learners",
+                    m.updates.done
+                ));
+            }
+            if m.temperature.target().is_some() {
+                return unstackable(format!(
+                    "member {k} learns lambda: a population stack takes fixed lambdas"
+                ));
+            }
+            lambdas.push(m.temperature.value());
+        }
+        if first.config.update_order != UpdateOrder::SideBySide {
+            return unstackable(
+                "a population stack updates side by side (the default order)".into(),
+            );
+        }
+        let device = first.actor.net().layers()[0].weight.val().device();
+        let config = first.config.clone();
+        let phis = members
+            .iter()
+            .map(|m| DensityPhi::new(m.reg.clone(), config.density_extension))
+            .collect();
+        let actors: Vec<&TanhGaussianActor> = members.iter().map(|m| &m.actor).collect();
+        let critics: Vec<&TwinQ> = members.iter().map(|m| &m.critic).collect();
+        let targets: Vec<&TwinQ> = members.iter().map(|m| &m.critic_target).collect();
+        let actor = StackedActor::stack(&actors);
+        let critic = StackedTwinQ::stack(&critics);
+        let adam = AdamConstants::new(config.adam_eps);
+        let place = config.optimizer;
+        let state = State {
+            actor_opt: Optimizer::new(&actor, adam, place, &device),
+            critic_opt: Optimizer::new(&critic, adam, place, &device),
+            critic_target: StackedTwinQ::stack(&targets),
+            actor,
+            critic,
+            updates: UpdateCounter::default(),
+        };
+        Ok(StackedRac {
+            guard: Guard::new(config.sync_every, state.clone()),
+            phis: MemberPhis::new(phis, &lambdas, &device),
+            state,
+            config,
+        })
+    }
+
+    /// Members in the stack.
+    pub fn members(&self) -> usize {
+        self.state.actor.member_count()
+    }
+
+    /// Distinct regularizers among the members (the `phi` evaluations per loss).
+    pub fn regularizer_groups(&self) -> usize {
+        self.phis.groups()
+    }
+
+    /// Updates done.
+    pub fn updates(&self) -> u64 {
+        self.state.updates.done
+    }
+
+    /// The stacked actors (for acting: [`StackedActor::deterministic`] on `[K, rows, obs]`).
+    pub fn actor(&self) -> &StackedActor {
+        &self.state.actor
+    }
+
+    /// Member `k`'s actor, critics and target critics (copies).
+    pub fn member(&self, k: usize) -> (TanhGaussianActor, TwinQ, TwinQ) {
+        let s = &self.state;
+        (
+            s.actor.member(k),
+            s.critic.member(k),
+            s.critic_target.member(k),
+        )
+    }
+
+    /// One update of every member (see the module doc), with the standard-normal noise of the
+    /// two reparameterized samples given, `[K, batch, act_dim]` each on the plain device:
+    /// `eps_next` for `a' ~ pi(.|s')`, `eps_pi` for `a ~ pi(.|s)` (member `k`'s slice is what
+    /// its own learner's `update_with_noise` would take). Nothing is read back, except every
+    /// `sync_every`-th update, whose check may find members that diverged.
+    pub fn update_with_noise(
+        &mut self,
+        batch: &StackedBatch,
+        eps_next: Tensor<3>,
+        eps_pi: Tensor<3>,
+    ) -> Result<(), PopulationError> {
+        let (gamma, lr, phis) = (self.config.gamma, self.config.lr, &self.phis);
+        let [k, b] = batch.reward.dims();
+        // The critic half, eq. (9), for every member.
+        let critic_half = |critic: &StackedTwinQ, target: &StackedTwinQ, actor: &StackedActor| {
+            let next_obs = batch.next_obs.clone().inner();
+            let next = actor.valid().sample_with(next_obs.clone(), eps_next);
+            let terminated = batch.terminated.clone().inner().reshape([(k * b) as i32]);
+            let disc = discount(terminated, gamma).reshape([k, b]);
+            // y = r + gamma (1 - d) (min_i Qbar_i(s', a') + lambda phi(pi(a'|s'))).
+            let soft = target.min_q(next_obs, next.action) + phis.lambda_phi(next.log_prob);
+            let y = (batch.reward.clone().inner() + disc * soft)
+                .detach()
+                .autodiff();
+            // L_Q^k = E[(Q_1 - y)^2] + E[(Q_2 - y)^2], per member.
+            let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
+            let per = ((q1 - y.clone()).square().mean_dim(1) + (q2 - y).square().mean_dim(1))
+                .reshape([k]);
+            let grads = GradientsParams::from_grads(per.clone().sum().backward(), critic);
+            (grads, per.inner())
+        };
+        // The actor half, eq. (10), for every member, through constant critics.
+        let actor_half = |actor: &StackedActor, critic: &StackedTwinQ| {
+            let sample = actor.sample_with(batch.obs.clone(), eps_pi.autodiff());
+            let q_min = critic
+                .valid()
+                .min_q(batch.obs.clone().inner(), sample.action);
+            // J_pi^k = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)], per member.
+            let per = (phis.lambda_phi(sample.log_prob).neg() - q_min)
+                .mean_dim(1)
+                .reshape([k]);
+            let grads = GradientsParams::from_grads(per.clone().sum().backward(), actor);
+            (grads, per.inner())
+        };
+        let s = &mut self.state;
+        let ((critic_grads, loss_q), (actor_grads, loss_pi)) = side_by_side(
+            || critic_half(&s.critic, &s.critic_target, &s.actor),
+            || actor_half(&s.actor, &s.critic),
+        );
+        let tau = s
+            .updates
+            .tick(self.config.target_update_interval)
+            .then_some(self.config.tau);
+        let State {
+            actor,
+            critic,
+            critic_target,
+            actor_opt,
+            critic_opt,
+            ..
+        } = s;
+        side_by_side(
+            || critic_step(critic, critic_target, critic_opt, critic_grads, lr, tau),
+            || actor_step(actor, actor_opt, actor_grads, lr),
+        );
+        // Flags: entry k for member k's critic loss, entry K + k for its policy loss.
+        self.guard.record(Tensor::cat(
+            vec![non_finite(loss_q), non_finite(loss_pi)],
+            0,
+        ));
+        if self.guard.due() {
+            self.check()?;
+        }
+        Ok(())
+    }
+
+    /// The guard's check now (one read of the flags): all finite since the last check, or the
+    /// population back at its state then and the members that failed.
+    pub fn check(&mut self) -> Result<(), PopulationError> {
+        let state = &self.state;
+        match self.guard.check(|| state.clone()) {
+            Check::Good => Ok(()),
+            Check::Failed {
+                last_good,
+                undone,
+                counts,
+            } => {
+                self.state = last_good;
+                let k = self.members();
+                let members = (0..k)
+                    .filter(|&i| counts[i] != 0.0 || counts[k + i] != 0.0)
+                    .collect();
+                Err(PopulationError::Diverged { members, undone })
+            }
+        }
+    }
+}
