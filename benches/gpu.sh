@@ -19,6 +19,9 @@
 #  5. (last: its own build, in what is left of BUDGET) a population's update, K = 1, 8, 64
 #     Hopper learners stacked into one batched update against the same K updated one by one,
 #     on cuda (benches/population_update.rs; on flex with K = 1, 4 without a GPU).
+# "On cuda" means on the GPU's backend: cuda, or wgpu where the cuda build fails (cubecl-cuda
+# links LLVM, which tracel-llvm-bundler downloads from GitHub at build time: a machine that
+# cannot reach GitHub builds wgpu alone, and the rows say which backend ran).
 # Without an NVIDIA GPU (no working `nvidia-smi -L`) the cuda and wgpu rows are skipped with a
 # message and the build leaves those features out (the cuda build alone takes ~17 min on 2
 # cores); the flex rows still run, so the script is tested end to end on a CPU machine.
@@ -36,11 +39,23 @@ gpu=""
 if command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi -L >/dev/null 2>&1; then
   gpu=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)
 fi
-features=atari
-[ -n "$gpu" ] && features=atari,cuda,wgpu
-echo "gpu.sh: building rac-train --features $features ($(nproc) cores)" >&2
 [ -x .mujoco/lib/libmujoco.so ] || [ -e .mujoco/lib/libmujoco.so ] || bash scripts/setup.sh >&2
-cargo build -p rac-train --features "$features" --quiet || { echo "gpu.sh: the build failed" >&2; exit 1; }
+# The GPU backends of this build: cuda and wgpu, or wgpu alone where the cuda build fails
+# (cubecl-cuda links LLVM, which tracel-llvm-bundler's build script downloads from GitHub: a
+# machine that cannot reach it cannot build cuda), or none without a GPU.
+built=""
+build() { echo "gpu.sh: building rac-train --features $1 ($(nproc) cores)" >&2; cargo build -p rac-train --features "$1" --quiet; }
+if [ -n "$gpu" ]; then
+  if build atari,cuda,wgpu; then built="cuda wgpu"
+  else
+    echo "gpu.sh: the cuda build failed (above); building wgpu alone" >&2
+    build atari,wgpu && built="wgpu"
+  fi
+fi
+[ -n "$built" ] || build atari || { echo "gpu.sh: the build failed" >&2; exit 1; }
+# The GPU backend of the targets' rows: cuda, else wgpu, else flex (so that the rows are tested).
+main=flex
+for d in $built; do main=$d; break; done
 BIN=target/debug/rac-train
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -93,17 +108,20 @@ learning_sps() {
   return 0
 }
 
-# True if device $1 can be measured here.
+# True if device $1 can be measured here; else $why says why not.
+why=""
 usable() {
   case $1 in
     flex) return 0 ;;
-    *) [ -n "$gpu" ] || { echo "gpu.sh: no NVIDIA GPU: skipping the $1 rows" >&2; return 1; } ;;
+    *) if [ -z "$gpu" ]; then why="no GPU"
+       elif [[ " $built " != *" $1 "* ]]; then why="$1 did not build here"
+       else return 0; fi
+       echo "gpu.sh: skipping the $1 rows: $why" >&2; return 1 ;;
   esac
 }
 
-# 1. A Hopper run on cuda (on flex without a GPU, so that the row is tested).
-hop_device=flex
-usable cuda && hop_device=cuda
+# 1. A Hopper run on the GPU (cuda, else wgpu; on flex without a GPU, so that the row is tested).
+hop_device=$main
 sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 0.1 \
   --device "$hop_device" "${QUIET[@]}")
 row "| Hopper-v5 training, $hop_device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
@@ -113,26 +131,27 @@ sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 
   --device "$hop_device" --replay device "${QUIET[@]}")
 row "| Hopper-v5 training, $hop_device, replay device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
 
-# 2. Populations on cuda.
+# 2. Populations on the GPU.
 ks="1 8 64"
 [ "${POP256:-0}" = 1 ] && ks="$ks 256"
-if usable cuda; then
+if [ "$main" != flex ]; then
   for k in $ks; do
-    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device cuda --seeds "0..$k" --jobs "$k" \
+    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device "$main" --seeds "0..$k" --jobs "$k" \
       --total-steps "$POP_STEPS" --learning-starts "$WARM" "${QUIET[@]}")
     if [ -n "$t" ]; then
-      row "| population, Hopper, cuda, K = $k | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
+      row "| population, Hopper, $main, K = $k | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
     else
-      row "| population, Hopper, cuda, K = $k | failed | |"
+      row "| population, Hopper, $main, K = $k | failed | |"
     fi
   done
 else
-  row "| population, Hopper, cuda | skipped: no GPU | |"
+  usable cuda; row "| population, Hopper, cuda | skipped: $why | |"
 fi
 
-# 3. Breakout-dqn on cuda and on flex (flex: DQN_FLEX_STEPS, ~13 steps/s on 2 cores).
-for device in cuda flex; do
-  usable "$device" || { row "| Breakout-dqn, $device | skipped: no GPU | |"; continue; }
+# 3. Breakout-dqn on the GPU and on flex (flex: DQN_FLEX_STEPS, ~13 steps/s on 2 cores).
+devices="$main flex"
+[ "$main" = flex ] && { devices=flex; usable cuda; row "| Breakout-dqn, cuda | skipped: $why | |"; }
+for device in $devices; do
   n=$DQN_STEPS
   [ "$device" = flex ] && n=$DQN_FLEX_STEPS
   sps=$(learning_sps 1000 "$n" --config configs/atari-breakout.toml --device "$device" \
@@ -144,7 +163,7 @@ done
 #    per update) and on the device (nothing read back inside an update); flex measures the
 #    device placement at batch 256 only. The all-random run is shared by both placements.
 for device in cuda wgpu flex; do
-  usable "$device" || { row "| update, Hopper, $device | skipped: no GPU | |"; continue; }
+  usable "$device" || { row "| update, Hopper, $device | skipped: $why | |"; continue; }
   for batch in 256 1024 4096; do
     common=(--env Hopper --reg shannon --lambda 0.1 --device "$device" --batch-size "$batch"
       --total-steps $((WARM + U)) "${QUIET[@]}")
@@ -173,8 +192,8 @@ done
 #    both with the device optimizer (benches/population_update.rs). Its own build (rac-agent's
 #    benches, with cuda on a GPU) comes last, so a slow one costs only this row. Without a GPU
 #    it runs on flex with K = 1, 4, so that the row is tested.
-pop_device=flex; pop_ks="1,4"; pop_features=""
-if usable cuda; then pop_device=cuda; pop_ks="1,8,64"; pop_features="--features cuda"; fi
+pop_device=$main; pop_ks="1,8,64"; pop_features="--features $main"
+[ "$main" = flex ] && { pop_ks="1,4"; pop_features=""; }
 pop_timed=10; [ "$QUICK" = 1 ] && pop_timed=2
 if [ $(( $(date +%s) - started )) -gt "$BUDGET" ]; then
   row "| population update, $pop_device | skipped: over the ${BUDGET}s budget | |"

@@ -25,18 +25,21 @@ pub fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// The plain device `RAC_BENCH_DEVICE` names: `flex` (the default) or `cuda` (GPU 0, in a bench
-/// built with `--features cuda`); any other value, or cuda without the feature, ends the bench
-/// with a one-line message and exit code 2.
+/// The plain device `RAC_BENCH_DEVICE` names: `flex` (the default), `cuda` (GPU 0, in a bench
+/// built with `--features cuda`) or `wgpu` (the default adapter, `--features wgpu`); any other
+/// value, or a GPU backend without its feature, ends the bench with a one-line message and
+/// exit code 2.
 pub fn bench_device() -> Device {
     match std::env::var("RAC_BENCH_DEVICE").as_deref() {
         Err(_) | Ok("flex") => Device::flex(),
         #[cfg(feature = "cuda")]
         Ok("cuda") => Device::cuda(0),
+        #[cfg(feature = "wgpu")]
+        Ok("wgpu") => Device::wgpu(Default::default()),
         Ok(other) => {
             eprintln!(
-                "RAC_BENCH_DEVICE={other}: this bench runs on flex, or on cuda when built with \
-                 `--features cuda`"
+                "RAC_BENCH_DEVICE={other}: this bench runs on flex, or on cuda or wgpu when \
+                 built with `--features cuda` or `--features wgpu`"
             );
             std::process::exit(2)
         }

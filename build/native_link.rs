@@ -6,8 +6,8 @@
 //! this script adds `-lstdc++`.
 //!
 //! MuJoCo:
-//! It does the linking that mujoco-rs's build script would do (that one is skipped through
-//! `DOCS_RS`, see `.cargo/config.toml`), plus what mujoco-rs lacks:
+//! mujoco-rs's build script links `libmujoco.so` from `MUJOCO_DYNAMIC_LINK_DIR` (and panics,
+//! naming that directory, when the library is not there); this script adds what it lacks:
 //! - with the package's `mujoco` feature on and `libmujoco.so` in `MUJOCO_DYNAMIC_LINK_DIR`
 //!   (`.mujoco/lib`, filled by `bash scripts/setup.sh`): link it and add an rpath, so the binaries
 //!   find `libmujoco.so.3.17.0` at run time without `LD_LIBRARY_PATH`;

@@ -256,7 +256,7 @@ pub(crate) use agent_state_methods;
 
 /// One Adam step of the critics on `L_Q`'s gradients, then, when `tau` is given, the Polyak
 /// update of the target critics.
-pub(crate) fn critic_step<C: Module>(
+fn critic_step<C: Module>(
     critic: &mut C,
     target: &mut C,
     opt: &mut Optimizer,
@@ -271,13 +271,22 @@ pub(crate) fn critic_step<C: Module>(
 }
 
 /// One Adam step of the actor on `J_pi`'s gradients.
-pub(crate) fn actor_step<A: Module>(
-    actor: &mut A,
-    opt: &mut Optimizer,
-    grads: GradientsParams,
-    lr: f64,
-) {
+fn actor_step<A: Module>(actor: &mut A, opt: &mut Optimizer, grads: GradientsParams, lr: f64) {
     *actor = opt.step(lr, actor.clone(), grads);
+}
+
+/// Both steps of an update side by side: the critics' ([`critic_step`], with Polyak when `tau`
+/// is given) on one thread and the actor's ([`actor_step`]) on the other.
+pub(crate) fn steps_side_by_side<A: Module, C: Module>(
+    (actor, actor_opt, actor_grads): (&mut A, &mut Optimizer, GradientsParams),
+    (critic, target, critic_opt, critic_grads): (&mut C, &mut C, &mut Optimizer, GradientsParams),
+    lr: f64,
+    tau: Option<f64>,
+) {
+    side_by_side(
+        || critic_step(critic, target, critic_opt, critic_grads, lr, tau),
+        || actor_step(actor, actor_opt, actor_grads, lr),
+    );
 }
 
 impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
@@ -409,17 +418,16 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
                 }
                 let tau = self.updates.tick(interval).then_some(tau);
                 let (critic_grads, actor_grads) = (take(&mut c.grads), take(&mut a.grads));
-                let Rac {
-                    actor,
-                    critic,
-                    critic_target,
-                    actor_opt,
-                    critic_opt,
-                    ..
-                } = self;
-                side_by_side(
-                    || critic_step(critic, critic_target, critic_opt, critic_grads, lr, tau),
-                    || actor_step(actor, actor_opt, actor_grads, lr),
+                steps_side_by_side(
+                    (&mut self.actor, &mut self.actor_opt, actor_grads),
+                    (
+                        &mut self.critic,
+                        &mut self.critic_target,
+                        &mut self.critic_opt,
+                        critic_grads,
+                    ),
+                    lr,
+                    tau,
                 );
                 (c, a, read)
             }

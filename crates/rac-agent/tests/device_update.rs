@@ -2,7 +2,6 @@
 //! flex, bit for bit (a fixed and a learned lambda), a checkpoint that moves between the two,
 //! and the periodic divergence check that puts the learner back to its last good state.
 
-use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Distribution, Int, Tensor};
 use rac_agent::agent::Agent;
 use rac_agent::config::Placement;
@@ -12,21 +11,8 @@ use rac_agent::init::{hold, seeded};
 use rac_agent::temperature::LambdaSetting;
 use rac_core::parse_spec;
 
-/// Every float parameter of a module, flattened, in visiting order.
-struct Flat(Vec<f32>);
-
-impl ModuleVisitor for Flat {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let v = param.val().into_data().convert::<f32>();
-        self.0.extend(v.try_to_vec::<f32>().unwrap());
-    }
-}
-
-fn flat<M: Module>(m: &M) -> Vec<f32> {
-    let mut f = Flat(Vec::new());
-    m.visit(&mut f);
-    f.0
-}
+mod support;
+use support::flat;
 
 fn config(placement: Placement, sync_every: u64) -> RacConfig {
     RacConfig {

@@ -7,7 +7,6 @@
 //! guard finds the member that diverged and puts the population back, and what cannot be
 //! stacked is refused with the reason.
 
-use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::config::Placement;
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
@@ -16,21 +15,8 @@ use rac_agent::population::{PopulationError, StackedBatch, StackedRac};
 use rac_agent::temperature::LambdaSetting;
 use rac_core::parse_spec;
 
-/// Every float parameter of a module, flattened, in visiting order.
-struct Flat(Vec<f32>);
-
-impl ModuleVisitor for Flat {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let v = param.val().into_data().convert::<f32>();
-        self.0.extend(v.try_to_vec::<f32>().unwrap());
-    }
-}
-
-fn flat<M: Module>(m: &M) -> Vec<f32> {
-    let mut f = Flat(Vec::new());
-    m.visit(&mut f);
-    f.0
-}
+mod support;
+use support::flat;
 
 /// The largest |a - b| over the largest |b|.
 fn relative_difference(a: &[f32], b: &[f32]) -> f64 {

@@ -32,7 +32,7 @@ use crate::continuous::{Batch, ContinuousRac};
 use crate::guard::{non_finite, Check, Guard};
 use crate::losses::discount;
 use crate::optimizer::Optimizer;
-use crate::rac::{actor_step, critic_step};
+use crate::rac::steps_side_by_side;
 use crate::threads::side_by_side;
 use crate::update::UpdateCounter;
 use burn::module::Module;
@@ -275,17 +275,16 @@ impl StackedRac {
             .updates
             .tick(self.config.target_update_interval)
             .then_some(self.config.tau);
-        let State {
-            actor,
-            critic,
-            critic_target,
-            actor_opt,
-            critic_opt,
-            ..
-        } = s;
-        side_by_side(
-            || critic_step(critic, critic_target, critic_opt, critic_grads, lr, tau),
-            || actor_step(actor, actor_opt, actor_grads, lr),
+        steps_side_by_side(
+            (&mut s.actor, &mut s.actor_opt, actor_grads),
+            (
+                &mut s.critic,
+                &mut s.critic_target,
+                &mut s.critic_opt,
+                critic_grads,
+            ),
+            lr,
+            tau,
         );
         // Flags: entry k for member k's critic loss, entry K + k for its policy loss.
         self.guard.record(Tensor::cat(

@@ -1,7 +1,26 @@
-//! What rac-agent's integration tests share: an owned host minibatch.
+//! What rac-agent's integration tests share: an owned host minibatch, a module's weights.
 #![allow(dead_code)]
 
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::Tensor;
 use rac_agent::agent::HostBatch;
+
+/// Every float parameter of a module, flattened, in visiting order.
+struct Flat(Vec<f32>);
+
+impl ModuleVisitor for Flat {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let v = param.val().into_data().convert::<f32>();
+        self.0.extend(v.try_to_vec::<f32>().unwrap());
+    }
+}
+
+/// The float parameters of `m`, flattened, in visiting order.
+pub fn flat<M: Module>(m: &M) -> Vec<f32> {
+    let mut f = Flat(Vec::new());
+    m.visit(&mut f);
+    f.0
+}
 
 /// A batch of `b` CartPole-sized transitions (obs 4, actions 0-2 as floats), every fourth
 /// terminal.
