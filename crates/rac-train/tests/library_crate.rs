@@ -23,9 +23,12 @@ fn an_outside_crate_builds_finds_libmujoco_and_trains_its_own_regularizer() {
         .current_dir(&krate)
         .args(["build", "--offline", "--quiet"])
         .env("CARGO_TARGET_DIR", &target)
-        // As rac's .cargo/config.toml resolves it, so that rac's own artifacts are reused.
+        // As rac's .cargo/config.toml resolves it, so that rac's own artifacts are reused (and
+        // no DOCS_RS, which rac's build does not set either: a different value would re-run
+        // mujoco-rs's build script and rebuild, in this shared target directory, the artifacts
+        // the rest of the workspace's tests and doc-tests link against).
         .env("MUJOCO_DYNAMIC_LINK_DIR", root.join(".mujoco/lib"))
-        .env("DOCS_RS", "1")
+        .env_remove("DOCS_RS")
         .output()
         .expect("cargo runs");
     assert!(
