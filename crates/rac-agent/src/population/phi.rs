@@ -10,10 +10,9 @@ use rac_core::DensityPhi;
 /// Densities at which two regularizers must agree to share a group (with equal names).
 const PROBES: [f64; 7] = [1e-6, 1e-2, 0.3, 0.7, 1.0, 3.0, 1e4];
 
-/// One group: the members that share a regularizer, and their row indices on both devices.
+/// One group: the regularizer some members share, and their row indices on both devices.
 struct Group {
     phi: DensityPhi,
-    members: Vec<usize>,
     rows: [Tensor<1, Int>; 2],
 }
 
@@ -70,7 +69,6 @@ impl MemberPhis {
                 .map(|(phi, members)| Group {
                     rows: indices(&members, dev),
                     phi,
-                    members,
                 })
                 .collect(),
             order,
@@ -81,11 +79,6 @@ impl MemberPhis {
     /// The number of distinct regularizers.
     pub fn groups(&self) -> usize {
         self.groups.len()
-    }
-
-    /// The members of each group, in group order.
-    pub fn members(&self) -> Vec<Vec<usize>> {
-        self.groups.iter().map(|g| g.members.clone()).collect()
     }
 
     /// `lambda_k phi_k~(pi)` for every member `k`, from `log pi` (`[K, batch]`, on either
