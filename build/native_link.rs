@@ -15,10 +15,16 @@
 //!   fix (run the setup, or build without the `mujoco` feature), not a panic;
 //! - with the feature off: nothing, unless the library is there, in which case only the
 //!   (harmless) rpath is added, for binaries that get MuJoCo through feature unification.
+//!
+//! rac-train: `RAC_COMMIT`, the short git commit of the source (`-dirty` appended when tracked
+//! files differ from it), which each run records in `numerics.json`; unset outside a git checkout.
 
 use std::path::PathBuf;
 
 fn main() {
+    if std::env::var("CARGO_PKG_NAME").as_deref() == Ok("rac-train") {
+        commit();
+    }
     if std::env::var_os("CARGO_FEATURE_ATARI").is_some() {
         println!("cargo::rustc-link-lib=stdc++");
     }
@@ -49,4 +55,42 @@ fn main() {
         }
         _ => {}
     }
+}
+
+/// Emits `RAC_COMMIT` (see the module doc) and reruns when HEAD, its branch or the index moves.
+fn commit() {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let Some(git_dir) = git(&["rev-parse", "--absolute-git-dir"]) else {
+        return;
+    };
+    for f in ["HEAD", "index"] {
+        println!("cargo::rerun-if-changed={git_dir}/{f}");
+    }
+    if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+        println!("cargo::rerun-if-changed={git_dir}/{branch}");
+    }
+    // An edit of the sources makes the tree dirty (cargo scans a directory's files).
+    let root = format!(
+        "{}/../..",
+        std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default()
+    );
+    for d in ["crates", "build", "Cargo.toml", "Cargo.lock"] {
+        println!("cargo::rerun-if-changed={root}/{d}");
+    }
+    let Some(hash) = git(&["rev-parse", "--short=12", "HEAD"]) else {
+        return;
+    };
+    let dirty =
+        git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    println!(
+        "cargo::rustc-env=RAC_COMMIT={hash}{}",
+        if dirty { "-dirty" } else { "" }
+    );
 }

@@ -5,16 +5,20 @@
 //! - [`descriptive`]: mean, the sample standard deviation (n - 1), the interquartile mean.
 //! - [`bootstrap`]: percentile-bootstrap confidence intervals, seeded.
 //! - [`improvement`]: the probability of improvement P(X > Y).
-//! - [`mod@welch`]: Welch's t-test, on the Student t distribution of [`student_t`].
+//! - [`mod@welch`]: Welch's t-test, its interval and its detectable difference, on the
+//!   Student t distribution of [`student_t`].
+//! - [`family`]: Holm's adjustment of a family of p-values.
 
 pub mod bootstrap;
 pub mod descriptive;
+pub mod family;
 pub mod improvement;
 pub mod student_t;
 pub mod welch;
 
 pub use bootstrap::Bootstrap;
 pub use descriptive::{iqm, mean, sample_std};
+pub use family::{family_size, holm};
 pub use improvement::probability_of_improvement;
 pub use welch::{welch, Welch};
 

@@ -232,7 +232,7 @@ fn summary_json_agrees_with_scipy_and_compares_against_the_baseline() {
     // The curves' band, named in the title.
     let svg = std::fs::read_to_string(root.join("curves.svg")).unwrap();
     assert!(
-        svg.contains("95% bootstrap CI of the mean"),
+        svg.contains("95% t-interval of the mean"),
         "curves.svg title"
     );
 
@@ -285,4 +285,71 @@ fn summary_json_agrees_with_scipy_and_compares_against_the_baseline() {
     assert!(err.contains("no comparisons: no shannon runs"), "{err}");
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["comparisons"], serde_json::json!([]));
+}
+
+/// Writes `numerics.json` into a run directory.
+fn record_numerics(dir: &Path, numerics: &str) {
+    std::fs::write(
+        dir.join("numerics.json"),
+        format!(r#"{{"numerics": "{numerics}", "commit": "0123456789ab", "dirty": false}}"#),
+    )
+    .unwrap();
+}
+
+#[test]
+fn mixed_numerics_are_refused_naming_the_runs_unless_allowed_and_then_marked() {
+    let root = fresh_dir("plot_numerics");
+    write_runs(&root);
+    let dir = root.to_str().unwrap();
+    let runs: Vec<PathBuf> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("config.json").is_file())
+        .collect();
+    for r in &runs {
+        record_numerics(r, "rac-1/flex-x86-64-v4");
+    }
+    // One numerics (and the SB3 runs, another program's, unrecorded): compared as before.
+    plot(&[dir]);
+    let summary = read_json(&root.join("summary.json"));
+    assert_eq!(
+        group(&summary, "tsallis", "0.1")["numerics"],
+        "rac-1/flex-x86-64-v4"
+    );
+    assert_eq!(group(&summary, "sb3-sac", "0.1")["numerics"], "unrecorded");
+    // One tsallis seed of another version: the tsallis group is mixed, and refused.
+    let odd = root.join("tsallis-l0.1-x");
+    record_numerics(&odd, "rac-0/flex-x86-64-v4");
+    assert_one_line_error(&["plot", dir], "tsallis-l0.1-x (rac-0/flex-x86-64-v4)");
+    assert_one_line_error(&["plot", dir], "--allow-mixed-numerics");
+    // A whole group on other kernels against its baseline: refused too.
+    for r in runs.iter().filter(|r| {
+        r.file_name()
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .starts_with("tsallis-l0.1")
+    }) {
+        record_numerics(r, "rac-1/flex-x86-64-v3");
+    }
+    assert_one_line_error(&["plot", dir], "tsallis runs (rac-1/flex-x86-64-v3");
+    // Allowed: the rows say so.
+    record_numerics(&odd, "rac-0/flex-x86-64-v4");
+    let err = plot(&[dir, "--allow-mixed-numerics"]);
+    assert!(err.contains("--allow-mixed-numerics"), "{err}");
+    let summary = read_json(&root.join("summary.json"));
+    let mixed = group(&summary, "tsallis", "0.1")["numerics"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        mixed.starts_with("mixed: rac-0/flex-x86-64-v4 (1 run), rac-1/flex-x86-64-v3 (5 runs)"),
+        "{mixed}"
+    );
+    assert!(comparison(&summary, "tsallis")["numerics"]
+        .as_str()
+        .unwrap()
+        .contains(" vs "));
+    let md = std::fs::read_to_string(root.join("summary.md")).unwrap();
+    assert!(md.contains(&mixed), "{md}");
 }

@@ -1,12 +1,13 @@
 //! The shaded band around a mean curve (`--band`).
 
-use crate::stats::{mean, sample_std, Bootstrap};
+use super::summary::t_interval;
+use crate::stats::{mean, sample_std};
 
 /// What the band around a mean over seeds shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Band {
-    /// The 95% confidence interval of the mean: a percentile bootstrap at each point (2,000
-    /// resamples, seed 0: the tables' method with fewer resamples, as a band is read by eye).
+    /// The 95% confidence interval of the mean at each point: the Student-t interval of the
+    /// tables (`mean -+ t_{0.975, n-1} std / sqrt(n)`).
     Ci,
     /// The mean +- one sample standard deviation (n - 1) over seeds.
     Std,
@@ -16,7 +17,7 @@ impl Band {
     /// For a panel's title.
     pub fn describe(self) -> &'static str {
         match self {
-            Band::Ci => "shaded: 95% bootstrap CI of the mean",
+            Band::Ci => "shaded: 95% t-interval of the mean",
             Band::Std => "shaded: +- 1 sample std",
         }
     }
@@ -33,8 +34,10 @@ impl Band {
     /// chart then draws no band there).
     pub fn at(self, values: &[f64]) -> (f64, f64) {
         match self {
-            // Bootstrap::CURVE: 2,000 resamples, seed 0.
-            Band::Ci => Bootstrap::CURVE.ci(values, mean),
+            Band::Ci => {
+                let [lo, hi] = t_interval(values);
+                (lo, hi)
+            }
             Band::Std => {
                 let (m, s) = (mean(values), sample_std(values));
                 (m - s, m + s)
@@ -58,7 +61,8 @@ mod tests {
         // Two values 100 apart: +- 100 / sqrt(2).
         let (lo, hi) = Band::Std.at(&[100.0, 200.0]);
         assert!((hi - lo - 200.0 / 2f64.sqrt()).abs() < 1e-9);
-        // The bootstrap of two values: means of a, (a + b) / 2 or b, so [a, b].
-        assert_eq!(Band::Ci.at(&[100.0, 200.0]), (100.0, 200.0));
+        // Two values: 150 -+ t_{0.975, 1} 50 (scipy: t.ppf(0.975, 1) = 12.706204736174698).
+        let (lo, hi) = Band::Ci.at(&[100.0, 200.0]);
+        assert!((hi - 150.0 - 12.706_204_736_174_698 * 50.0).abs() < 1e-6 && lo < -400.0);
     }
 }

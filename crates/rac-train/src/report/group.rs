@@ -3,6 +3,9 @@
 use super::runs::Run;
 use std::collections::BTreeMap;
 
+/// The numerics of a run without `numerics.json`.
+pub const UNRECORDED: &str = "unrecorded";
+
 /// The runs of one (env, reg, lambda) setting, one per seed.
 pub struct Group<'a> {
     pub env: String,
@@ -89,6 +92,32 @@ impl Group<'_> {
             self.runs.len(),
             steps.join(", ")
         )
+    }
+
+    /// The numerics of the group's runs: the one value they share (`unrecorded` for runs
+    /// without `numerics.json`), or `mixed: A (k runs), B (l runs)`.
+    pub fn numerics(&self) -> String {
+        let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+        for r in &self.runs {
+            *counts
+                .entry(r.numerics.as_deref().unwrap_or(UNRECORDED))
+                .or_default() += 1;
+        }
+        match counts.len() {
+            0 => UNRECORDED.into(),
+            1 => counts
+                .keys()
+                .next()
+                .map(|k| k.to_string())
+                .unwrap_or_default(),
+            _ => {
+                let parts: Vec<String> = counts
+                    .iter()
+                    .map(|(k, n)| format!("{k} ({n} run{})", if *n == 1 { "" } else { "s" }))
+                    .collect();
+                format!("mixed: {}", parts.join(", "))
+            }
+        }
     }
 
     /// The loop's steps/s of each run that logged it.

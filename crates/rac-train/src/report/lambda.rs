@@ -163,6 +163,8 @@ mod tests {
             eval: vec![(5000, 0.0), (10000, last)],
             sps: None,
             finished: None,
+            numerics: None,
+            dir: std::path::PathBuf::new(),
         }
     }
 

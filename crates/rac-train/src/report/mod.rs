@@ -12,8 +12,11 @@
 //! [`crate::stats`].
 
 mod band;
+#[cfg(test)]
+mod error_rate;
 mod group;
 mod lambda;
+mod numerics;
 mod runs;
 mod summary;
 mod tables;
@@ -60,6 +63,10 @@ pub struct PlotArgs {
     /// such a label, e.g. `--split update_order --baseline 'shannon[update_order=side-by-side]'`.
     #[arg(long)]
     pub split: Option<String>,
+    /// Average and compare runs whose numerics (`numerics.json`: the code version and kernels
+    /// that computed them) differ, instead of refusing; every affected row says so.
+    #[arg(long)]
+    pub allow_mixed_numerics: bool,
 }
 
 /// Writes `curves.png`, `curves.svg`, `summary.md` and `summary.json` into `--out` (default:
@@ -95,6 +102,7 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
     let groups = group(&runs);
     let baseline = args.baseline.as_deref().unwrap_or(DEFAULT_BASELINE);
     check_baseline(&groups, baseline, args.baseline.is_some(), runs_dir)?;
+    numerics::check(&groups, baseline, args.allow_mixed_numerics)?;
     let out = args.out.as_deref().unwrap_or(runs_dir);
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let suffix = curve.file_suffix();

@@ -14,6 +14,9 @@
 //! - Optional: `perf.csv` or `metrics.csv` (`step,tag,value` rows: `perf/sps` gives steps/s,
 //!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
 //!   on a non-finite loss). Without them steps/s is `-` and the run counts as not diverged.
+//! - Optional: `numerics.json`, `{"numerics": "PROGRAM-VERSION/KERNELS", ...}`: what computed
+//!   the run's numbers (`crate::train::numerics`); without it the run's numerics are
+//!   `unrecorded`.
 
 use crate::train::{read_finished, Finished, Reason};
 use anyhow::{Context, Result};
@@ -89,6 +92,10 @@ pub struct Run {
     pub sps: Option<f64>,
     /// The run's `finished.json`, if it has one (a run still under way has none).
     pub finished: Option<Finished>,
+    /// The `numerics` of its `numerics.json` (`crate::train::numerics`), if it has one.
+    pub numerics: Option<String>,
+    /// Its directory.
+    pub dir: PathBuf,
 }
 
 impl Run {
@@ -231,6 +238,8 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
         eval,
         sps,
         finished: read_finished(dir),
+        numerics: crate::train::numerics::read(dir)?.map(|p| p.numerics),
+        dir: dir.to_path_buf(),
     })
 }
 

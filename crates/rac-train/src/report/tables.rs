@@ -59,24 +59,39 @@ fn p_value(p: f64) -> String {
     }
 }
 
-/// The header of both tables: what the columns mean.
+/// The header of the groups' table: what the columns mean, and the runs' numerics when they
+/// all share one.
 fn legend(s: &Summary, label: &str) -> String {
+    let mut numerics: Vec<&str> = s.groups.iter().map(|g| g.numerics.as_str()).collect();
+    numerics.sort();
+    numerics.dedup();
+    let numerics = match numerics.as_slice() {
+        [one] => format!(" Numerics of every run: {one}."),
+        _ => " Numerics: see the column (the groups differ).".into(),
+    };
     format!(
         "final: the last {label} of a run; AUC: its mean {label} over training (area under the \
-         curve / steps). Over seeds: mean ± sample std (n - 1); 95% CI: percentile bootstrap of \
-         the mean ({} resamples, seed {}); IQM: interquartile mean (rliable; Agarwal et al. 2021).\n\n",
-        s.bootstrap.resamples, s.bootstrap.seed
+         curve / steps). Over seeds: mean ± sample std (n - 1); 95% CI: Student-t interval of \
+         the mean; IQM: interquartile mean (rliable; Agarwal et al. 2021).{numerics}\n\n"
     )
+}
+
+/// Whether the groups' numerics differ (then the tables carry a numerics column).
+fn numerics_differ(s: &Summary) -> bool {
+    s.groups.windows(2).any(|w| w[0].numerics != w[1].numerics)
 }
 
 /// The table of the groups; `groups` are the groups `s.groups` were computed from, in order
 /// (for steps, steps/s and divergence).
 pub fn groups_table(s: &Summary, groups: &[Group], label: &str) -> String {
     let mut t = legend(s, label);
+    let with_numerics = numerics_differ(s);
     t.push_str(
-        "| env | regularizer | lambda | n | steps | final: mean ± std | final: 95% CI | final: IQM | AUC: mean ± std | AUC: 95% CI | AUC: IQM | steps/s | diverged (non-finite loss) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| env | regularizer | lambda | n | steps | final: mean ± std | final: 95% CI | final: IQM | AUC: mean ± std | AUC: 95% CI | AUC: IQM | steps/s | diverged (non-finite loss) |",
     );
+    t.push_str(if with_numerics { " numerics |\n" } else { "\n" });
+    t.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    t.push_str(if with_numerics { "---|\n" } else { "\n" });
     for (g, gs) in groups.iter().zip(&s.groups) {
         let steps = g
             .runs
@@ -90,7 +105,7 @@ pub fn groups_table(s: &Summary, groups: &[Group], label: &str) -> String {
         } else {
             pm(mean(&sps), sample_std(&sps), 0)
         };
-        let _ = writeln!(
+        let _ = write!(
             t,
             "| {} | {} | {} | {} | {steps} | {} | {} | {sps} | {} |",
             gs.env,
@@ -101,6 +116,10 @@ pub fn groups_table(s: &Summary, groups: &[Group], label: &str) -> String {
             estimate_cells(&gs.auc),
             g.diverged_label()
         );
+        if with_numerics {
+            let _ = write!(t, " {} |", gs.numerics);
+        }
+        t.push('\n');
     }
     t
 }
@@ -113,7 +132,8 @@ fn with_interval(x: String, ci: [f64; 2], digits: usize) -> String {
     }
 }
 
-/// The cells `difference [CI] | P(X > Y) [CI] | Welch p | verdict` of a contrast.
+/// The cells `difference [CI] | P(X > Y) [CI] | Welch p | adjusted p | detectable | verdict`
+/// of a contrast.
 fn contrast_cells(c: &Contrast) -> String {
     let d = return_digits(c.difference);
     let diff = if c.difference.is_finite() {
@@ -122,16 +142,23 @@ fn contrast_cells(c: &Contrast) -> String {
         "-".into()
     };
     format!(
-        "{} | {} | {} | {}",
+        "{} | {} | {} | {} | {} | {}",
         with_interval(diff, c.ci, d),
         with_interval(num(c.p_improvement, 2), c.p_improvement_ci, 2),
         p_value(c.welch_p),
+        p_value(c.adjusted_p),
+        if c.detectable.is_finite() {
+            format!("±{}", num(c.detectable, d))
+        } else {
+            "-".into()
+        },
         c.verdict
     )
 }
 
 /// The table of the contrasts with the baseline, two rows (final, AUC) per regularizer and
-/// setting; a line saying so when there are none.
+/// setting, after a paragraph that states the family and the rule; a line saying so when there
+/// are none.
 pub fn comparisons_table(s: &Summary) -> String {
     if s.comparisons.is_empty() {
         return format!(
@@ -139,21 +166,37 @@ pub fn comparisons_table(s: &Summary) -> String {
             s.baseline
         );
     }
+    let f = &s.family;
     let mut t = format!(
         "Against the baseline `{}` at the same env and lambda: difference of means (regularizer \
-         - baseline; above 0 is a higher return) with its 95% bootstrap CI (each group resampled \
-         on its own); P(X > Y): the probability that a run of the regularizer beats one of the \
-         baseline (ties half; rliable), with its 95% bootstrap CI; Welch's t-test two-sided p \
-         (Welch 1947); verdict: better / worse where the CI of the difference excludes 0. With \
-         few seeds the percentile interval is too narrow (of two seeds it is their range), so \
-         read a verdict at n < 5 as a hint.\n\n\
-         | env | lambda | regularizer | baseline | metric | n vs n | difference [95% CI] | P(X > Y) [95% CI] | Welch p | verdict |\n\
-         |---|---|---|---|---|---|---|---|---|---|\n",
-        s.baseline
+         - baseline; above 0 is a higher return) with its 95% Welch interval; P(X > Y): the \
+         probability that a run of the regularizer beats one of the baseline (ties half; \
+         rliable), with its 95% percentile-bootstrap CI ({} resamples, seed {}); Welch's t-test \
+         two-sided p (Welch 1947) and that p adjusted by {} over the family; detectable: the \
+         smallest true difference this comparison would call with {:.0}% power, at its spread \
+         and seed counts, when it is the family's only real difference (Welch at level {} / \
+         m).\n\nFamily: {}, m = {} tests. Rule: {}\n\n",
+        s.baseline,
+        s.bootstrap.resamples,
+        s.bootstrap.seed,
+        f.adjustment,
+        100.0 * super::summary::POWER,
+        f.alpha,
+        f.comparisons,
+        f.size,
+        f.rule
     );
+    let with_numerics = s
+        .comparisons
+        .iter()
+        .any(|c| c.numerics.contains(" vs ") || c.numerics.starts_with("mixed"));
+    t.push_str("| env | lambda | regularizer | baseline | metric | n vs n | difference [95% CI] | P(X > Y) [95% CI] | Welch p | adjusted p | detectable | verdict |");
+    t.push_str(if with_numerics { " numerics |\n" } else { "\n" });
+    t.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    t.push_str(if with_numerics { "---|\n" } else { "\n" });
     for c in &s.comparisons {
         for (metric, contrast) in [("final", &c.final_return), ("AUC", &c.auc)] {
-            let _ = writeln!(
+            let _ = write!(
                 t,
                 "| {} | {} | {} | {} | {metric} | {} vs {} | {} |",
                 c.env,
@@ -164,6 +207,10 @@ pub fn comparisons_table(s: &Summary) -> String {
                 c.n_baseline,
                 contrast_cells(contrast)
             );
+            if with_numerics {
+                let _ = write!(t, " {} |", c.numerics);
+            }
+            t.push('\n');
         }
     }
     t

@@ -34,14 +34,6 @@ impl Bootstrap {
         confidence: 0.95,
     };
 
-    /// The learning curves' bands, one interval per evaluation step: 2,000 resamples (coarser,
-    /// but a band is read by eye), seed 0, 95%.
-    pub const CURVE: Bootstrap = Bootstrap {
-        resamples: 2_000,
-        seed: 0,
-        confidence: 0.95,
-    };
-
     /// The interval of `stat(x)`; `(NaN, NaN)` for fewer than two values, where resamples
     /// cannot vary and the interval is undefined.
     pub fn ci(&self, x: &[f64], stat: impl Fn(&[f64]) -> f64) -> (f64, f64) {

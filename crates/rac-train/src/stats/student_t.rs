@@ -112,6 +112,26 @@ pub fn cdf(t: f64, dof: f64) -> f64 {
     }
 }
 
+/// The quantile `t_p` with `P(T <= t_p) = p` of Student's t with `dof` degrees of freedom
+/// (`0 < p < 1`, `dof > 0`): [`cdf`] inverted by bisection on `[-1e6, 1e6]` to a width below
+/// 1e-12 (about 70 steps; the t quantiles rac uses are below 1e3 for `dof >= 0.5` at
+/// `p >= 1e-6`). NaN outside that domain.
+pub fn quantile(p: f64, dof: f64) -> f64 {
+    if !(p > 0.0 && p < 1.0) || dof.is_nan() || dof <= 0.0 {
+        return f64::NAN;
+    }
+    let (mut lo, mut hi) = (-1e6f64, 1e6f64);
+    while hi - lo > 1e-12 * (1.0 + lo.abs().max(hi.abs())) {
+        let mid = 0.5 * (lo + hi);
+        if cdf(mid, dof) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,6 +211,21 @@ mod tests {
             assert!((gc - c).abs() < 1e-11, "cdf({t}, {dof}) = {gc}, want {c}");
         }
         assert_eq!(two_sided_p(f64::INFINITY, 3.0), 0.0);
+        // scipy.stats.t.ppf(p, dof), SciPy 1.17.1.
+        for (p, dof, want) in [
+            (0.975, 4.0, 2.776_445_105_197_793_4),
+            (0.975, 2.0, 4.302_652_729_749_462),
+            (0.8, 7.5, 0.892_209_346_939_674_5),
+            (0.025, 1000.0, -1.962_339_080_826_408_5),
+            (0.99875, 3.3, 8.346_163_209_494_996),
+        ] {
+            let got = quantile(p, dof);
+            assert!(
+                (got - want).abs() < 1e-9 * want.abs(),
+                "t.ppf({p}, {dof}) = {got}, want {want}"
+            );
+        }
+        assert!(quantile(1.0, 3.0).is_nan() && quantile(0.5, 0.0).is_nan());
         assert!(two_sided_p(f64::NAN, 3.0).is_nan() && two_sided_p(1.0, 0.0).is_nan());
     }
 }

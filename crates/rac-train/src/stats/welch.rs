@@ -3,7 +3,7 @@
 //! `scipy.stats.ttest_ind(x, y, equal_var=False)`.
 
 use super::descriptive::{mean, sample_std};
-use super::student_t::two_sided_p;
+use super::student_t::{quantile, two_sided_p};
 
 /// The test's statistic, its degrees of freedom and its two-sided p-value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,6 +14,28 @@ pub struct Welch {
     pub dof: f64,
     /// Two-sided p-value `P(|T_dof| >= |t|)`.
     pub p: f64,
+    /// The difference `mean(x) - mean(y)`.
+    pub difference: f64,
+    /// Its standard error `sqrt(v_x + v_y)`.
+    pub se: f64,
+}
+
+impl Welch {
+    /// The Welch confidence interval of the difference at level `c` (0.95: 95%),
+    /// `difference -+ t_{(1 + c) / 2, dof} se`: the interval that excludes 0 exactly when
+    /// `p < 1 - c`. NaN where the test is undefined.
+    pub fn ci(&self, c: f64) -> [f64; 2] {
+        let half = quantile((1.0 + c) / 2.0, self.dof) * self.se;
+        [self.difference - half, self.difference + half]
+    }
+
+    /// The smallest true difference that a two-sided Welch test at level `alpha` would detect
+    /// with probability `power`, at this spread and these seed counts (the normal-theory
+    /// approximation `(t_{1 - alpha/2, dof} + t_{power, dof}) se`; for alpha 0.05 and 80% power
+    /// about `2.8 se` at many seeds). NaN where the test is undefined.
+    pub fn detectable(&self, alpha: f64, power: f64) -> f64 {
+        (quantile(1.0 - alpha / 2.0, self.dof) + quantile(power, self.dof)) * self.se
+    }
 }
 
 /// Welch's test of `mean(x) == mean(y)`: with sample variances `s_x^2`, `s_y^2` (n - 1) and
@@ -27,6 +49,8 @@ pub fn welch(x: &[f64], y: &[f64]) -> Welch {
         t: f64::NAN,
         dof: f64::NAN,
         p: f64::NAN,
+        difference: mean(x) - mean(y),
+        se: f64::NAN,
     };
     if x.len() < 2 || y.len() < 2 {
         return undefined;
@@ -38,12 +62,15 @@ pub fn welch(x: &[f64], y: &[f64]) -> Welch {
     if se2 == 0.0 {
         return undefined;
     }
-    let t = (mean(x) - mean(y)) / se2.sqrt();
+    let difference = mean(x) - mean(y);
+    let t = difference / se2.sqrt();
     let dof = se2 * se2 / (v_x * v_x / (n - 1.0) + v_y * v_y / (m - 1.0));
     Welch {
         t,
         dof,
         p: two_sided_p(t, dof),
+        difference,
+        se: se2.sqrt(),
     }
 }
 
@@ -67,6 +94,25 @@ mod tests {
         assert!((w.t + 2.251_436_323_159_369_5).abs() < 1e-14);
         assert!((w.dof - 5.520_787_746_170_677).abs() < 1e-12);
         assert!((w.p - 0.069_133_593_192_392_37).abs() < 1e-12, "{w:?}");
+        // The interval: t.ppf(0.975, df) * se about -3.5, and it excludes 0 iff p < 0.05.
+        let [lo, hi] = w.ci(0.95);
+        let half = 2.499_331_092_946_662 * (29.0f64 / 12.0).sqrt();
+        assert!(
+            (lo - (-3.5 - half)).abs() < 1e-8 && (hi - (-3.5 + half)).abs() < 1e-8,
+            "{lo} {hi}"
+        );
+        let [lo90, hi90] = w.ci(0.86);
+        assert!(
+            lo90 < -3.5 && hi90 < 0.0,
+            "p 0.069 < 0.14: the 86% interval excludes 0"
+        );
+        // (t.ppf(0.975, df) + t.ppf(0.8, df)) * se.
+        let mde = (2.499_331_092_946_662 + 0.911_667_334_553_538_1) * (29.0f64 / 12.0).sqrt();
+        assert!(
+            (w.detectable(0.05, 0.8) - mde).abs() < 1e-8,
+            "{}",
+            w.detectable(0.05, 0.8)
+        );
         // The test is symmetric: swapping the groups flips t only.
         let s = welch(&[2.0, 4.0, 6.0, 8.0, 10.0], &[1.0, 2.0, 3.0, 4.0]);
         assert!((s.t + w.t).abs() < 1e-15 && s.dof == w.dof && s.p == w.p);

@@ -31,6 +31,7 @@ mod finished;
 mod lambda_arg;
 mod learner;
 mod logger;
+pub mod numerics;
 mod placement_arg;
 use logger::Logger;
 pub use placement_arg::PlacementArg;

@@ -24,6 +24,7 @@ const RUN_FILES: &[&str] = &[
     "eval.csv",
     "metrics.csv",
     "finished.json",
+    "numerics.json",
     "checkpoint",
     "checkpoint.tmp",
     "checkpoint.old",

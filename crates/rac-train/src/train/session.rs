@@ -17,6 +17,7 @@ use super::eval::{eval_envs, evaluate};
 use super::event_files::cut_event_files;
 use super::finished::{clear_finished, write_finished, Reason};
 use super::learner::{env_action, host_batch, make_agent, random_action, stored_action_dim, Mode};
+use super::numerics;
 use super::progress::Progress;
 use super::run_dir::{prepare_fresh, RunLock, Start};
 use super::save_buffer::SaveBuffer;
@@ -158,7 +159,9 @@ impl<'a> Session<'a> {
         let mut eval_due = false;
         let mut refill = String::new();
         let mut episode = (!resume).then(|| EpisodeLog::new(opts.seed));
+        let provenance = numerics::Provenance::current(opts.device);
         if resume {
+            numerics::check_resume(&run_dir, &provenance)?;
             checkpoint::recover(&run_dir)?;
             let (loaded, state) = checkpoint::load(&run_dir, learner)?;
             state.check_identity(&identity)?;
@@ -206,6 +209,9 @@ impl<'a> Session<'a> {
                 cut_after(&run_dir.join(csv), step)?;
             }
             cut_event_files(&run_dir, step)?;
+        }
+        if !resume {
+            numerics::write(&run_dir, &provenance)?;
         }
         let resolved = RunConfig {
             run_dir: Some(run_dir.clone()),

@@ -68,11 +68,10 @@ fn close_ci(what: &str, got: &Value, want: &Value, tol: f64) {
 }
 
 /// Every number of `summary` against the reference. Tolerances: 1e-9 for what is computed
-/// exactly (means, std, IQM, P(X > Y), Welch's p: SciPy's and rac's t CDFs agree to ~1e-12);
-/// a bootstrap interval end within 0.25 standard errors of the bootstrapped statistic
-/// (`ci_sd`) of the reference's (over 300 NumPy streams of 10,000 resamples of these data the
-/// ends landed at most 0.10 `ci_sd` from the 200,000-resample reference); P(X > Y)'s interval
-/// within 0.1 (its values are multiples of 1 / (2 n m); the ends moved by at most 0.042).
+/// in closed form (means, std, IQM, the t intervals, P(X > Y), Welch's p, Holm's adjusted p,
+/// the detectable difference: SciPy's and rac's t CDFs agree to ~1e-12, rac's t quantile is
+/// a bisection to 1e-12); the verdict exactly; P(X > Y)'s bootstrap interval within 0.1 (its
+/// values are multiples of 1 / (2 n m); the ends moved by at most 0.042).
 pub fn check_against_reference(summary: &Value, reference: &Value) {
     let groups = summary["groups"].as_array().unwrap();
     assert_eq!(groups.len(), reference["groups"].as_array().unwrap().len());
@@ -87,10 +86,13 @@ pub fn check_against_reference(summary: &Value, reference: &Value) {
                 continue;
             }
             close(&format!("{what} std"), &g["std"], &r["std"], 1e-9);
-            let tol = 0.25 * f(&r["ci_sd"]);
-            close_ci(&format!("{what} ci"), &g["ci"], &r["ci"], tol);
+            close_ci(&format!("{what} ci"), &g["ci"], &r["ci"], 1e-7);
         }
     }
+    assert_eq!(
+        summary["family"]["size"], reference["family_size"],
+        "family size"
+    );
     let comparisons = summary["comparisons"].as_array().unwrap();
     assert_eq!(
         comparisons.len(),
@@ -115,15 +117,17 @@ pub fn check_against_reference(summary: &Value, reference: &Value) {
                 &r["p_improvement"],
                 1e-12,
             );
+            let verdict = c["verdict"].as_str().unwrap();
+            assert!(
+                verdict.starts_with(r["verdict"].as_str().unwrap()),
+                "{what}: {verdict} vs {}",
+                r["verdict"]
+            );
             if r.get("welch_p").is_none() {
                 assert!(
-                    c["welch_p"].is_null() && c["ci"][0].is_null(),
+                    c["welch_p"].is_null() && c["ci"][0].is_null() && c["adjusted_p"].is_null(),
                     "{what}: {c}"
                 );
-                assert!(c["verdict"]
-                    .as_str()
-                    .unwrap()
-                    .starts_with("no detectable difference"));
                 continue;
             }
             close(
@@ -132,25 +136,24 @@ pub fn check_against_reference(summary: &Value, reference: &Value) {
                 &r["welch_p"],
                 1e-9,
             );
-            let tol = 0.25 * f(&r["ci_sd"]);
-            close_ci(&format!("{what} ci"), &c["ci"], &r["ci"], tol);
+            close(
+                &format!("{what} adjusted p"),
+                &c["adjusted_p"],
+                &r["adjusted_p"],
+                1e-9,
+            );
+            close(
+                &format!("{what} detectable"),
+                &c["detectable"],
+                &r["detectable"],
+                1e-7,
+            );
+            close_ci(&format!("{what} ci"), &c["ci"], &r["ci"], 1e-7);
             close_ci(
                 &format!("{what} P ci"),
                 &c["p_improvement_ci"],
                 &r["p_improvement_ci"],
                 0.1,
-            );
-            // The verdict is the interval's.
-            let (lo, hi) = (f(&c["ci"][0]), f(&c["ci"][1]));
-            let want = match (lo > 0.0, hi < 0.0) {
-                (true, _) => "better",
-                (_, true) => "worse",
-                _ => "no detectable difference",
-            };
-            let verdict = c["verdict"].as_str().unwrap();
-            assert!(
-                verdict.starts_with(want),
-                "{what}: {verdict} for [{lo}, {hi}]"
             );
         }
     }
