@@ -7,7 +7,7 @@
 # `rac-train plot` draws curves.png/svg and summary.md. Needs `bash scripts/setup.sh` first (libmujoco and the model files).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-OUT=${OUT:-results/hopper-100k-issue4}
+OUT=${OUT:-results/hopper-100k-three-regularizers}
 STEPS=${STEPS:-100000}
 JOBS=${JOBS:-1}
 SEEDS=${SEEDS:-"0 1"}

@@ -11,7 +11,8 @@
 //!   e.g. `{"env": "Hopper", "reg": "sb3-sac", "lambda": 0.1, "seed": 0}`. Optional:
 //!   `eval_every` (default 5000; only `--curve train` uses it). Every other key is ignored.
 //! - `eval.csv`: a header line, then `step,mean_return[,...]` rows in increasing step order.
-//! - Optional: `perf.csv` or `metrics.csv` (`step,tag,value` rows: `perf/sps` gives steps/s,
+//! - Optional: `perf.csv` or `metrics.csv`, either also as a gzip-compressed `*.csv.gz`
+//!   (`step,tag,value` rows: `perf/sps` gives steps/s,
 //!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
 //!   on a non-finite loss). Without them steps/s is `-` and the run counts as not diverged.
 //! - Optional: `numerics.json`, `{"numerics": "PROGRAM-VERSION/KERNELS", ...}`: what computed
@@ -213,7 +214,7 @@ fn collect(
 fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
     let config = RunInfo::from_run_dir(dir)?;
     let metrics_path = dir.join("metrics.csv");
-    let metrics = std::fs::read_to_string(&metrics_path).ok();
+    let metrics = read_log(&metrics_path)?;
     let eval = match (curve, &metrics) {
         (Curve::Eval, _) => read_eval(&dir.join("eval.csv"))?,
         (Curve::Train, Some(text)) => read_train(text, &metrics_path, config.eval_every)?,
@@ -223,7 +224,7 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
         ),
     };
     // perf.csv since the wall-clock rows left metrics.csv; metrics.csv in older runs.
-    let perf = std::fs::read_to_string(dir.join("perf.csv")).ok();
+    let perf = read_log(&dir.join("perf.csv"))?;
     let sps = [perf.as_deref(), metrics.as_deref()]
         .into_iter()
         .flatten()
@@ -241,6 +242,26 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
         numerics: crate::train::numerics::read(dir)?.map(|p| p.numerics),
         dir: dir.to_path_buf(),
     })
+}
+
+/// A run's log `path` (`metrics.csv`, `perf.csv`), or its gzip-compressed `path.gz` (the form
+/// committed studies keep, see `scripts/commit_results.py`) where `path` is absent; `None`
+/// where neither is there, an error naming the file where one cannot be read.
+fn read_log(path: &Path) -> Result<Option<String>> {
+    if path.exists() {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        return Ok(Some(text));
+    }
+    let gz = path.with_extension("csv.gz");
+    if !gz.exists() {
+        return Ok(None);
+    }
+    let file = std::fs::File::open(&gz).with_context(|| format!("cannot read {}", gz.display()))?;
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(file), &mut text)
+        .with_context(|| format!("cannot read {} (not gzip-compressed text?)", gz.display()))?;
+    Ok(Some(text))
 }
 
 /// The `(step, mean_return)` rows of an `eval.csv`.

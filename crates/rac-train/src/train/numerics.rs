@@ -34,10 +34,18 @@ pub const NUMERICS_VERSION: u32 = 1;
 /// [`NUMERICS_VERSION`]: `(kernels, run, FNV-1a 64 of eval.csv then metrics.csv)`. Kernels
 /// without a row cannot be checked there: that test fails and says how to record them.
 pub const GOLDEN: &[(&str, &str, u64)] = &[
-    ("flex-x86-64-v4", "pendulum-tsallis-auto", 0xb8d4_9b18_9172_b087),
+    (
+        "flex-x86-64-v4",
+        "pendulum-tsallis-auto",
+        0xb8d4_9b18_9172_b087,
+    ),
     ("flex-x86-64-v4", "cartpole-tsallis", 0x02f4_51aa_8a6d_8749),
     ("flex-x86-64-v4", "hopper-shannon", 0x6ed8_e5c8_60fd_d114),
-    ("flex-x86-64-v4", "minatar-breakout-cos", 0x237b_4290_0437_a4a9),
+    (
+        "flex-x86-64-v4",
+        "minatar-breakout-cos",
+        0x237b_4290_0437_a4a9,
+    ),
 ];
 
 /// The file's name in a run directory.

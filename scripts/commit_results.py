@@ -1,0 +1,124 @@
+"""Puts a study's run directories into the form results/ commits (and replaces symlinked runs).
+
+    python3 scripts/commit_results.py results/STUDY [results/OTHER ...]
+    python3 scripts/commit_results.py --collect runs/STUDY results/STUDY
+
+With --collect, the finished runs (finished.json present) of a study trained elsewhere (an
+ignored runs/ folder, so that results/ only ever holds finished runs) are copied into
+results/STUDY first (config.json, eval.csv, finished.json, numerics.json, run.toml and the
+logs), keeping their paths below the study folder; runs still going are left out.
+
+For every run directory (config.json and eval.csv) under each folder given:
+- metrics.csv -> metrics.csv.gz and perf.csv -> perf.csv.gz: every `rollout/ep_return` and
+  `perf/sps` row (what `rac-train plot` reads: the training curve and steps/s), and of every
+  other tag its last row (the end-of-run values scripts/policy_collapse.py reads), in their
+  order, gzip-compressed with a zero mtime (the same input gives the same bytes). The full
+  CSVs stay where they are, ignored by git (.gitignore), for local use.
+- A run directory that is a symlink (a study that reused another study's runs) becomes a real
+  directory holding a copy of the linked run's files, so that studies never point into each
+  other; the study's entry in results/index.toml names where the copies came from.
+Idempotent; prints what it changed.
+"""
+
+import gzip
+import shutil
+import sys
+from pathlib import Path
+
+KEEP_ALL = ("rollout/ep_return", "perf/sps")
+# Files a committed run keeps (besides the .gz logs); the rest of a linked run is not copied.
+COPY = ("config.json", "eval.csv", "finished.json", "numerics.json", "run.toml",
+        "metrics.csv", "perf.csv", "metrics.csv.gz", "perf.csv.gz")
+
+
+def slim(text):
+    """The rows kept: all rows of KEEP_ALL, the last row of every other tag, in file order."""
+    lines = text.splitlines(keepends=True)
+    if not lines:
+        return ""
+    header, rows = lines[0], lines[1:]
+    last = {}
+    for i, row in enumerate(rows):
+        parts = row.split(",", 2)
+        if len(parts) == 3 and parts[1] not in KEEP_ALL:
+            last[parts[1]] = i
+    keep = set(last.values())
+    out = [header]
+    for i, row in enumerate(rows):
+        parts = row.split(",", 2)
+        if (len(parts) == 3 and parts[1] in KEEP_ALL) or i in keep:
+            out.append(row)
+    return "".join(out)
+
+
+def write_gz(csv_path):
+    if not csv_path.is_file():
+        return False
+    data = slim(csv_path.read_text()).encode()
+    gz = csv_path.with_name(csv_path.name + ".gz")
+    blob = gzip.compress(data, compresslevel=9, mtime=0)
+    if gz.is_file() and gz.read_bytes() == blob:
+        return False
+    gz.write_bytes(blob)
+    return True
+
+
+def run_dirs(root):
+    for path in sorted(root.rglob("config.json")):
+        d = path.parent
+        if (d / "eval.csv").is_file():
+            yield d
+
+
+def unlink_runs(root):
+    """Replaces every symlinked directory under root by a copy of the run it points to."""
+    for link in sorted(p for p in root.rglob("*") if p.is_symlink()):
+        target = link.resolve()
+        if not target.is_dir():
+            continue
+        link.unlink()
+        link.mkdir()
+        for name in COPY:
+            if (target / name).is_file():
+                shutil.copy2(target / name, link / name)
+        print(f"{link}: now a copy of {target.relative_to(Path.cwd()) if target.is_relative_to(Path.cwd()) else target}")
+
+
+def collect(src, dest):
+    """Copies the finished runs of src into dest (the files of COPY), keeping their paths."""
+    copied = 0
+    for d in run_dirs(src):
+        if not (d / "finished.json").is_file():
+            continue
+        to = dest / d.relative_to(src)
+        to.mkdir(parents=True, exist_ok=True)
+        for name in COPY:
+            if (d / name).is_file() and not name.endswith(".gz"):
+                shutil.copy2(d / name, to / name)
+        copied += 1
+    print(f"{dest}: {copied} finished run(s) copied from {src}")
+
+
+def main():
+    args = sys.argv[1:]
+    if len(args) == 3 and args[0] == "--collect":
+        src, dest = Path(args[1]), Path(args[2])
+        if not src.is_dir():
+            sys.exit(f"{src}: not a directory (the folder the sweep wrote)")
+        collect(src, dest)
+        args = [args[2]]
+    if not args:
+        sys.exit("usage: python3 scripts/commit_results.py results/STUDY [...] | --collect SRC DEST")
+    for arg in args:
+        root = Path(arg)
+        if not root.is_dir():
+            sys.exit(f"{root}: not a directory (give a study folder under results/)")
+        unlink_runs(root)
+        changed = 0
+        for d in run_dirs(root):
+            changed += write_gz(d / "metrics.csv") + write_gz(d / "perf.csv")
+        print(f"{root}: {changed} compressed log(s) written")
+
+
+if __name__ == "__main__":
+    main()
