@@ -23,6 +23,7 @@ is a one-line error, exit 2.
 
 import argparse
 import csv
+import gzip
 import json
 import sys
 from collections import Counter
@@ -35,7 +36,13 @@ def fail(msg):
 
 
 def read_rows(path):
+    """The rows of a CSV, or of its gzip-compressed `.gz` (committed studies keep metrics.csv
+    as the slim metrics.csv.gz of scripts/commit_results.py: every episode, each tag's last row)."""
+    gz = path.with_name(path.name + ".gz")
     try:
+        if not path.exists() and gz.exists():
+            with gzip.open(gz, "rt", newline="") as f:
+                return list(csv.DictReader(f))
         with path.open(newline="") as f:
             return list(csv.DictReader(f))
     except (OSError, csv.Error) as e:

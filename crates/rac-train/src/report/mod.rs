@@ -2,7 +2,7 @@
 //! of the mean or one standard deviation shaded), a lambda-sensitivity plot (final return vs
 //! lambda per regularizer, when several lambdas were run), `summary.md` and `summary.json`:
 //! per run setting the final return and the area under the curve (the mean return over
-//! training) as mean, sample std, 95% bootstrap CI and IQM; each regularizer against a baseline
+//! training) as mean, sample std, 95% t-interval and IQM; each regularizer against a baseline
 //! (`--baseline`, default `shannon`) at the same env and lambda; and the best lambda per
 //! regularizer. Read from the `config.json` and `eval.csv` of every run directory under
 //! `RUNS_DIR` (`runs.rs` documents the minimal format, in which other programs' runs can be
@@ -54,7 +54,7 @@ pub struct PlotArgs {
     /// of the runs' config.json, e.g. `sb3-sac` for Stable-Baselines3 runs) (default: shannon).
     #[arg(long)]
     pub baseline: Option<String>,
-    /// The shaded band of the curves: `ci`, the 95% bootstrap confidence interval of the mean;
+    /// The shaded band of the curves: `ci`, the 95% Student-t interval of the mean;
     /// `std`, +- one sample standard deviation over seeds.
     #[arg(long, value_enum, default_value_t = Band::Ci)]
     pub band: Band,

@@ -10,7 +10,7 @@
 //! difference at 2, 3 and 5 seeds a side (the bootstrap resamples with the population spread
 //! and normal quantiles, so at few seeds its intervals are too narrow; at n = 3 the interval of
 //! a mean is [min, max]). Welch's test keeps its level at these n on normal and skewed returns
-//! (`tests/verdict_error_rate.rs` measures it), and Holm's step-down adjustment over every
+//! (`report/error_rate.rs` measures it), and Holm's step-down adjustment over every
 //! comparison of the summary keeps the chance of even one false verdict in the family at 5%.
 //! Everything the verdict reads is closed-form, so it does not move with a resampling seed;
 //! the bootstrap is left to the probability of improvement's interval, which no verdict reads.
