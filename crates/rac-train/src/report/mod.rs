@@ -47,7 +47,10 @@ pub struct PlotArgs {
     #[arg(long, default_value_t = 0)]
     pub min_steps: usize,
     /// `eval`: the greedy evaluations (eval.csv); `train`: the training episodes' returns
-    /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md.
+    /// averaged per eval_every steps (metrics.csv), into curves-train.png, summary-train.md;
+    /// `paper`: the paper's MuJoCo figures' curve (each episode's return, a 30-episode
+    /// trailing mean, read every eval_every steps; with `--band std`, the paper's figure),
+    /// into curves-paper.png, summary-paper.md.
     #[arg(long, value_enum, default_value_t = Curve::Eval)]
     pub curve: Curve,
     /// The regularizer every other one is compared with at the same env and lambda (a `reg`
@@ -168,24 +171,51 @@ fn check_baseline(groups: &[Group], baseline: &str, explicit: bool, dir: &Path) 
     Ok(())
 }
 
-/// One panel per env: each group's mean curve over seeds with its `band`.
+/// One panel per env (per env and lambda for [`Curve::Paper`], the layout of the paper's
+/// Figures 2 and 5): each group's mean curve over seeds with its `band`.
 fn curve_panels(groups: &[Group], smooth: usize, curve: Curve, band: Band) -> Vec<Panel> {
-    let mut envs: Vec<&str> = groups.iter().map(|g| g.env.as_str()).collect();
-    envs.dedup();
-    envs.iter()
-        .map(|env| Panel {
-            title: format!("{env} (mean over seeds; {})", band.describe()),
+    let by_lambda = curve == Curve::Paper;
+    let key = |g: &Group| {
+        (
+            g.env.clone(),
+            if by_lambda {
+                g.lambda.clone()
+            } else {
+                String::new()
+            },
+        )
+    };
+    let mut keys: Vec<(String, String)> = groups.iter().map(key).collect();
+    keys.sort();
+    keys.dedup();
+    keys.iter()
+        .map(|k| Panel {
+            title: if by_lambda {
+                format!(
+                    "{} lambda={} (mean over seeds; {})",
+                    k.0,
+                    k.1,
+                    band.describe()
+                )
+            } else {
+                format!("{} (mean over seeds; {})", k.0, band.describe())
+            },
             x_label: "env steps".into(),
             y_label: curve.label().into(),
             x_log: false,
             y_log: false,
             series: groups
                 .iter()
-                .filter(|g| g.env == *env)
+                .filter(|g| key(g) == *k)
                 .map(|g| {
                     let points = g.curve(smooth);
                     Series {
-                        name: format!("{} lambda={} ({})", g.reg, g.lambda, seeds(g.runs.len())),
+                        // One colour per regularizer across the panels when lambda is in the title.
+                        name: if by_lambda {
+                            format!("{} ({})", g.reg, seeds(g.runs.len()))
+                        } else {
+                            format!("{} lambda={} ({})", g.reg, g.lambda, seeds(g.runs.len()))
+                        },
                         points: points
                             .iter()
                             .map(|(s, v)| (*s, crate::stats::mean(v)))

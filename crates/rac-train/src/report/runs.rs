@@ -33,7 +33,16 @@ pub enum Curve {
     /// Atari), averaged over windows of `eval_every` env steps: the paper's Atari figures plot
     /// this "score during training".
     Train,
+    /// The paper's form of its MuJoCo figures (Figure 2 / Figure 5: "the total average return
+    /// of rollouts during training ... smoothed with 30 windows", one standard deviation
+    /// shaded): each training episode's return, a trailing moving average over
+    /// [`PAPER_WINDOW`] episodes, read every `eval_every` env steps (the average as of the
+    /// last episode ended by then). Drawn with `--band std`, it is the paper's figure.
+    Paper,
 }
+
+/// The episodes of the moving average of [`Curve::Paper`] (the paper's "30 windows").
+pub const PAPER_WINDOW: usize = 30;
 
 impl Curve {
     /// What the curve's values are, for axes and tables.
@@ -41,6 +50,7 @@ impl Curve {
         match self {
             Curve::Eval => "greedy eval return",
             Curve::Train => "training episode return",
+            Curve::Paper => "training return (30-episode average)",
         }
     }
     /// Appended to the output file names (`curves-train.png`, `summary-train.md`).
@@ -48,6 +58,7 @@ impl Curve {
         match self {
             Curve::Eval => "",
             Curve::Train => "-train",
+            Curve::Paper => "-paper",
         }
     }
 }
@@ -218,7 +229,8 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
     let eval = match (curve, &metrics) {
         (Curve::Eval, _) => read_eval(&dir.join("eval.csv"))?,
         (Curve::Train, Some(text)) => read_train(text, &metrics_path, config.eval_every)?,
-        (Curve::Train, None) => anyhow::bail!(
+        (Curve::Paper, Some(text)) => read_paper(text, &metrics_path, config.eval_every)?,
+        (Curve::Train | Curve::Paper, None) => anyhow::bail!(
             "cannot read {} (--curve train reads the training episodes from it)",
             metrics_path.display()
         ),
@@ -292,16 +304,7 @@ fn read_eval(path: &Path) -> Result<Vec<(usize, f64)>> {
 fn read_train(text: &str, path: &Path, window: usize) -> Result<Vec<(usize, f64)>> {
     let window = window.max(1);
     let mut sums: std::collections::BTreeMap<usize, (f64, usize)> = Default::default();
-    for line in text.lines() {
-        let Some((step, value)) = line.split_once(",rollout/ep_return,") else {
-            continue;
-        };
-        let (Ok(step), Ok(value)) = (step.parse::<usize>(), value.parse::<f64>()) else {
-            anyhow::bail!(
-                "{}: bad row `{line}` (want step,rollout/ep_return,value)",
-                path.display()
-            );
-        };
+    for (step, value) in episodes(text, path)? {
         let end = step.div_ceil(window).max(1) * window;
         let entry = sums.entry(end).or_default();
         entry.0 += value;
@@ -313,9 +316,65 @@ fn read_train(text: &str, path: &Path, window: usize) -> Result<Vec<(usize, f64)
         .collect())
 }
 
+/// The `(step, return)` of every `rollout/ep_return` row of a `metrics.csv`, in file order.
+fn episodes(text: &str, path: &Path) -> Result<Vec<(usize, f64)>> {
+    text.lines()
+        .filter_map(|line| line.split_once(",rollout/ep_return,").map(|p| (line, p)))
+        .map(
+            |(line, (step, value))| match (step.parse::<usize>(), value.parse::<f64>()) {
+                (Ok(step), Ok(value)) => Ok((step, value)),
+                _ => anyhow::bail!(
+                    "{}: bad row `{line}` (want step,rollout/ep_return,value)",
+                    path.display()
+                ),
+            },
+        )
+        .collect()
+}
+
+/// [`Curve::Paper`]: the trailing mean of the last [`PAPER_WINDOW`] training episodes (fewer at
+/// the start), read at `k w` (`w = window` env steps) as of the last episode that ended at or
+/// before it; window ends before the first episode are left out.
+fn read_paper(text: &str, path: &Path, window: usize) -> Result<Vec<(usize, f64)>> {
+    let window = window.max(1);
+    let episodes = episodes(text, path)?;
+    let mut out: Vec<(usize, f64)> = Vec::new();
+    for (i, &(step, _)) in episodes.iter().enumerate() {
+        let recent = &episodes[i + 1 - (i + 1).min(PAPER_WINDOW)..=i];
+        let mean = recent.iter().map(|e| e.1).sum::<f64>() / recent.len() as f64;
+        let end = step.div_ceil(window).max(1) * window;
+        // Later episodes ending in the same window overwrite the earlier ones' reading.
+        match out.last_mut() {
+            Some(last) if last.0 == end => last.1 = mean,
+            _ => out.push((end, mean)),
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_paper_curve_is_a_thirty_episode_trailing_mean_read_per_window() {
+        // 40 episodes ending at steps 10, 20, .., 400 with returns 1..=40; windows of 100.
+        let mut text = String::from("step,tag,value\n");
+        for k in 1..=40 {
+            text.push_str(&format!(
+                "{},rollout/ep_return,{k}\n{},rollout/ep_length,10\n",
+                10 * k,
+                10 * k
+            ));
+        }
+        let got = read_paper(&text, Path::new("m.csv"), 100).unwrap();
+        // At 100: episodes 1..10, mean 5.5; at 200: 1..20, 10.5; at 300: 1..30, 15.5; at 400:
+        // the last 30 (11..40), 25.5.
+        assert_eq!(got, vec![(100, 5.5), (200, 10.5), (300, 15.5), (400, 25.5)]);
+        // A window with no episode ending in it has no point (the first episode ends at 250).
+        let got = read_paper("250,rollout/ep_return,4\n", Path::new("m.csv"), 100).unwrap();
+        assert_eq!(got, vec![(300, 4.0)]);
+    }
 
     #[test]
     fn a_run_of_another_program_needs_env_reg_lambda_and_seed_only() {

@@ -266,6 +266,7 @@ impl Summary {
         s.curve = match curve {
             Curve::Eval => "eval",
             Curve::Train => "train",
+            Curve::Paper => "paper",
         };
         s
     }
