@@ -1,6 +1,6 @@
 //! Command-line definitions and dispatch.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::{Parser, Subcommand, ValueEnum};
@@ -152,6 +152,12 @@ fn resolve(a: TrainArgs) -> Result<(crate::train::RunConfig, crate::train::Start
     a.settings.apply(&mut c);
     let start = match (&saved, a.overwrite) {
         (Some(saved), _) => {
+            if c.run_dir != saved.run_dir && c.run_dir != a.resume {
+                anyhow::bail!(
+                    "--resume {} continues the run in that directory: run_dir cannot be set too (a copy of a run is made with cp -r, then --resume COPY)",
+                    a.resume.as_deref().unwrap_or(Path::new("")).display()
+                );
+            }
             c.run_dir = a.resume.clone();
             crate::train::run_dir::check_resume(saved, &c)?;
             Start::Resume
@@ -214,17 +220,17 @@ pub fn run(cli: Cli) -> Result<()> {
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
                 for (i, p) in sweep.points.iter().enumerate() {
-                    println!("{i}\t{:?}\t{}", p.status(), p.dir.display());
+                    crate::say!("{i}\t{:?}\t{}", p.status(), p.dir.display())?;
                 }
                 Ok(())
             } else if let Some(Emit::Slurm) = emit {
                 let path = crate::sweep::emit_slurm(&sweep, jobs, population)?;
-                println!(
+                crate::say!(
                     "wrote {} ({} runs): sbatch {}",
                     path.display(),
                     sweep.points.len(),
                     path.display()
-                );
+                )?;
                 Ok(())
             } else if let (Some(i), Some(k)) = (index, population) {
                 crate::sweep::run_population(&crate::sweep::population::group(&sweep, k, i)?, k)

@@ -11,6 +11,7 @@
 pub mod chart;
 pub mod cli;
 pub mod commands;
+pub mod out;
 pub mod report;
 #[cfg(test)]
 mod scratch;

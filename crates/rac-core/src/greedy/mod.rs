@@ -50,6 +50,15 @@ pub enum GreedyError {
         /// The value `q[a]`.
         value: f64,
     },
+    /// The spread `q_max - q_min`, or the spread over lambda, overflows f64: the step's
+    /// arithmetic (`(q_a - mu) / lambda`) would not be finite.
+    #[error("(q_max - q_min) / lambda = {spread:e} / {lambda:e} is not a finite number: at such a lambda the step is the argmax (Theorem 3); raise lambda or scale q down")]
+    Overflow {
+        /// `q_max - q_min`.
+        spread: f64,
+        /// The `lambda` given.
+        lambda: f64,
+    },
     /// A batch whose length is not a multiple of the number of actions.
     #[error("q has {len} values, which is not a multiple of the {n_actions} actions")]
     RaggedBatch {
@@ -69,6 +78,16 @@ pub(crate) fn check_input(q: &[f64], lambda: f64) -> Result<(), GreedyError> {
     }
     if let Some((index, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(GreedyError::NonFiniteQ { index, value });
+    }
+    let (lo, hi) = q
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    let spread = hi - lo;
+    // A margin of 1e3 below f64::MAX leaves room for the solvers' sums of such ratios.
+    if !(spread / lambda * 1e3).is_finite() {
+        return Err(GreedyError::Overflow { spread, lambda });
     }
     Ok(())
 }

@@ -85,7 +85,7 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
             .into_iter()
             .partition(|r| !r.eval.is_empty() && r.reached() >= args.min_steps);
     for r in &unfinished {
-        eprintln!(
+        crate::note!(
             "left out (run up to step {} < --min-steps {}): {} {} lambda={} seed {}",
             r.reached(),
             args.min_steps,
@@ -103,6 +103,7 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
         );
     }
     let groups = group(&runs);
+    check_duplicates(&groups)?;
     let baseline = args.baseline.as_deref().unwrap_or(DEFAULT_BASELINE);
     check_baseline(&groups, baseline, args.baseline.is_some(), runs_dir)?;
     numerics::check(&groups, baseline, args.allow_mixed_numerics)?;
@@ -139,13 +140,35 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
         out.join(&json),
         serde_json::to_string_pretty(&summary)? + "\n",
     )?;
-    print!("{text}");
-    eprintln!(
+    crate::out::stdout(&text)?;
+    crate::note!(
         "wrote {}/{}, {md} and {json} ({} runs)",
         out.display(),
         wrote.join(", "),
         runs.len()
     );
+    Ok(())
+}
+
+/// Refuses a group with two runs of one seed (copies of a run, or a run trained twice into two
+/// folders): counted as two seeds they would shrink every interval of the group.
+fn check_duplicates(groups: &[Group]) -> Result<()> {
+    for g in groups {
+        for w in g.runs.windows(2) {
+            if w[0].config.seed == w[1].config.seed {
+                bail!(
+                    "{} {} lambda={} has two runs of seed {}: {} and {} (a copy of one run, or \
+                     one setting trained twice); keep one of them, or plot the folders apart",
+                    g.env,
+                    g.reg,
+                    g.lambda,
+                    w[0].config.seed,
+                    w[0].dir.display(),
+                    w[1].dir.display()
+                );
+            }
+        }
+    }
     Ok(())
 }
 
@@ -164,7 +187,7 @@ fn check_baseline(groups: &[Group], baseline: &str, explicit: bool, dir: &Path) 
             dir.display()
         );
     }
-    eprintln!(
+    crate::note!(
         "no comparisons: no {baseline} runs (the default --baseline) under {}; pass --baseline with one of: {regs}",
         dir.display()
     );

@@ -84,7 +84,7 @@ pub fn check(groups: &[Group], baseline: &str, allow: bool) -> Result<()> {
         return Ok(());
     }
     if allow {
-        eprintln!(
+        crate::note!(
             "note: --allow-mixed-numerics: {} group(s) or comparison(s) mix numerics; their rows say so",
             found.len()
         );

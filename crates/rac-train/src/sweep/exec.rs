@@ -90,7 +90,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
         .iter()
         .filter(|p| p.status() != Status::Done)
         .collect();
-    eprintln!(
+    crate::note!(
         "sweep {}: {} runs, {} done already, {} to run, {} at a time",
         sweep.file.display(),
         sweep.points.len(),
@@ -116,12 +116,12 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                     Status::Resume => "resuming",
                     _ => "starting",
                 };
-                eprintln!("[{}/{}] {how} {}", i + 1, todo.len(), point.label());
+                crate::note!("[{}/{}] {how} {}", i + 1, todo.len(), point.label());
                 match spawn_and_wait(point) {
                     Ok(()) if stop_requested() => {
-                        eprintln!("interrupted {} (checkpoint saved)", point.label())
+                        crate::note!("interrupted {} (checkpoint saved)", point.label())
                     }
-                    Ok(()) => eprintln!("done {}", point.label()),
+                    Ok(()) => crate::note!("done {}", point.label()),
                     // A run that stopped on a non-finite loss is a result, not a failure.
                     Err(e) => match point.diverged() {
                         Some(step) => {
@@ -129,7 +129,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                             diverged.lock().unwrap().push(point.label());
                         }
                         None => {
-                            eprintln!("FAILED {}: {e:#}", point.label());
+                            crate::note!("FAILED {}: {e:#}", point.label());
                             failed.lock().unwrap().push(point.label());
                         }
                     },
@@ -139,18 +139,22 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     });
     let failed = failed.into_inner().unwrap();
     if stop_requested() {
-        bail!(
-            "sweep interrupted: run the same command again to continue (finished runs are skipped, the others resume)"
-        );
+        // Exit status 3, as an interrupted run: resumable, not failed.
+        return Err(crate::train::Interrupted {
+            step: 0,
+            run_dir: sweep.out.clone(),
+            population: true,
+        }
+        .into());
     }
     if !failed.is_empty() {
         bail!("{} runs failed: {}", failed.len(), failed.join(", "));
     }
     let diverged = diverged.into_inner().unwrap();
     if !diverged.is_empty() {
-        eprintln!("{} runs diverged: {}", diverged.len(), diverged.join(", "));
+        crate::note!("{} runs diverged: {}", diverged.len(), diverged.join(", "));
     }
-    eprintln!(
+    crate::note!(
         "sweep done; plot it with `rac-train plot {}`",
         sweep.out.display()
     );
@@ -171,7 +175,7 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
     // The sweep owns its directories: a point with no checkpoint starts over.
     let start = match point.status() {
         Status::Done => {
-            eprintln!("{}: finished already, skipped", point.label());
+            crate::note!("{}: finished already, skipped", point.label());
             return Ok(());
         }
         Status::Resume => crate::train::Start::Resume,
@@ -183,7 +187,7 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
     // does not mark it failed) and the sweep skips it when it runs again.
     match (result, point.diverged()) {
         (Err(e), Some(step)) => {
-            eprintln!("{e:#}");
+            crate::note!("{e:#}");
             report_diverged(point, step, "see the error above");
             Ok(())
         }
@@ -193,7 +197,7 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
 
 /// The line a sweep prints for a run that diverged; `log` says where its diagnostic is.
 fn report_diverged(point: &Point, step: usize, log: &str) {
-    eprintln!(
+    crate::note!(
         "diverged {} after step {step} (a non-finite loss or weight; {log}; skipped when the sweep runs again)",
         point.label()
     );

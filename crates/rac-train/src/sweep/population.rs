@@ -53,7 +53,7 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
     let n = sweep.points.len();
     let configs: Vec<&RunConfig> = sweep.points.iter().map(|p| &p.config).collect();
     crate::train::check_population_memory(&configs, jobs)?;
-    eprintln!(
+    crate::note!(
         "population {}: {n} members, {} at a time in this process",
         sweep.file.display(),
         jobs.clamp(1, n.max(1))
@@ -78,13 +78,13 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
     for (i, result) in outcomes {
         let point = &sweep.points[i];
         match result {
-            Ok(()) => eprintln!("member {}: {}", point.label(), final_eval(&point.dir)),
+            Ok(()) => crate::note!("member {}: {}", point.label(), final_eval(&point.dir)),
             Err(e) if e.downcast_ref::<Interrupted>().is_some() => {
-                eprintln!("member {}: {e}", point.label());
+                crate::note!("member {}: {e}", point.label());
                 interrupted.get_or_insert(e);
             }
             Err(e) => {
-                eprintln!("member {} FAILED: {e:#}", point.label());
+                crate::note!("member {} FAILED: {e:#}", point.label());
                 failed.push(point.label());
             }
         }

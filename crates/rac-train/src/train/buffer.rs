@@ -10,7 +10,7 @@
 use rand::Rng;
 
 mod budget;
-pub use budget::{check_device_copy, check_population_memory};
+pub use budget::{check_device_copy, check_network_memory, check_population_memory};
 mod device;
 pub use device::DeviceRows;
 mod io;

@@ -39,6 +39,10 @@ pub struct LoopState {
     /// written: the resumed run does it before its first step.
     #[serde(default)]
     pub eval_due: bool,
+    /// The settings that define the run as it was saved ([`super::run_dir::defining_settings`]);
+    /// absent in checkpoints saved before it existed (then only `config.json` is checked).
+    #[serde(default)]
+    pub settings: Option<serde_json::Map<String, serde_json::Value>>,
 }
 
 /// What a checkpoint's networks were built for: the env id and its spaces. A resume into another
@@ -72,8 +76,10 @@ impl LoopState {
         identity: &RunIdentity,
         episode: &EpisodeLog,
         eval_due: bool,
+        settings: serde_json::Map<String, serde_json::Value>,
     ) -> Self {
         LoopState {
+            settings: Some(settings),
             identity: Some(identity.clone()),
             episode: Some(episode.clone()),
             eval_due,
@@ -144,13 +150,20 @@ pub fn save(
         std::fs::remove_dir_all(&tmp).with_context(|| format!("cannot clear {}", tmp.display()))?;
     }
     std::fs::create_dir_all(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-    learner.save(&tmp)?;
+    let cannot = || {
+        format!(
+            "cannot write the checkpoint into {} (is the disk full?)",
+            tmp.display()
+        )
+    };
+    learner.save(&tmp).with_context(cannot)?;
     if let Some(buffer) = buffer {
-        buffer.save(&tmp)?;
+        buffer.save(&tmp).with_context(cannot)?;
     }
     let state_path = tmp.join("state.json");
     std::fs::write(&state_path, serde_json::to_string_pretty(state)?)
         .with_context(|| format!("cannot write {}", state_path.display()))?;
+    write_manifest(&tmp)?;
     sync_tree(&tmp)?;
     if dst.exists() {
         if old.exists() {
@@ -195,23 +208,32 @@ pub fn recover(run_dir: &Path) -> Result<()> {
     let tmp = run_dir.join("checkpoint.tmp");
     let old = run_dir.join("checkpoint.old");
     let dst = checkpoint_dir(run_dir);
+    for p in [&tmp, &old, &dst] {
+        if p.exists() && !p.is_dir() {
+            anyhow::bail!(
+                "{} is not a checkpoint directory (a file is in its place): move it away, then \
+                 resume again",
+                p.display()
+            );
+        }
+    }
     if old.join("state.json").is_file() && !dst.join("state.json").is_file() {
         if dst.exists() {
             std::fs::remove_dir_all(&dst)?;
         }
         std::fs::rename(&old, &dst)
             .with_context(|| format!("cannot move {} back", old.display()))?;
-        eprintln!(
+        crate::note!(
             "note: a checkpoint save was interrupted; recovered the previous checkpoint from {}",
             old.display()
         );
     } else if old.exists() {
         std::fs::remove_dir_all(&old)?;
-        eprintln!("note: removed {}, left by a completed save", old.display());
+        crate::note!("note: removed {}, left by a completed save", old.display());
     }
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp)?;
-        eprintln!(
+        crate::note!(
             "note: removed {}, an unfinished checkpoint save",
             tmp.display()
         );
@@ -220,19 +242,141 @@ pub fn recover(run_dir: &Path) -> Result<()> {
 }
 
 /// Loads `RUN_DIR/checkpoint/` into `learner` (built with the run's config).
+/// The file of a checkpoint that lists its other files with their sizes and hashes.
+const MANIFEST: &str = "manifest.json";
+
+/// One file of a checkpoint as [`MANIFEST`] records it at save time.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+struct FileRecord {
+    bytes: u64,
+    /// FNV-1a 64 of its contents, in hex.
+    fnv1a: String,
+}
+
+/// The size and hash of `path`, read in bounded chunks.
+fn record_of(path: &Path) -> Result<FileRecord> {
+    use std::io::Read;
+    let mut file =
+        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let (mut hash, mut bytes, mut chunk) = (0xcbf2_9ce4_8422_2325u64, 0u64, vec![0u8; 1 << 20]);
+    loop {
+        let n = file
+            .read(&mut chunk)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        if n == 0 {
+            break;
+        }
+        bytes += n as u64;
+        for &b in &chunk[..n] {
+            hash = (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    Ok(FileRecord {
+        bytes,
+        fnv1a: format!("{hash:016x}"),
+    })
+}
+
+/// Writes `DIR/manifest.json`: every other file of the checkpoint with its size and hash.
+fn write_manifest(dir: &Path) -> Result<()> {
+    let mut files = std::collections::BTreeMap::new();
+    for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
+        let path = entry?.path();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
+        if path.is_file() && name != MANIFEST {
+            files.insert(name, record_of(&path)?);
+        }
+    }
+    let path = dir.join(MANIFEST);
+    std::fs::write(&path, serde_json::to_string_pretty(&files)?)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Checks every file [`MANIFEST`] lists against its recorded size and hash (a checkpoint saved
+/// before manifests existed has none and is not checked): a file missing, cut, edited or
+/// overwritten is named as corrupt before anything is loaded from it.
+fn check_manifest(dir: &Path) -> Result<()> {
+    let path = dir.join(MANIFEST);
+    if !path.exists() {
+        return Ok(());
+    }
+    let text = read_bounded(&path, 1 << 20)?;
+    let files: std::collections::BTreeMap<String, FileRecord> = serde_json::from_str(&text)
+        .with_context(|| format!("{} is corrupt (not a checkpoint manifest): restore the checkpoint from a copy, or start the run afresh with --overwrite", path.display()))?;
+    for (name, want) in &files {
+        let file = dir.join(name);
+        if !file.is_file() {
+            anyhow::bail!(
+                "the checkpoint in {} is corrupt: {name} is missing (the save wrote it): restore the checkpoint from a copy, or start the run afresh with --overwrite",
+                dir.display()
+            );
+        }
+        let got = record_of(&file)?;
+        if &got != want {
+            anyhow::bail!(
+                "the checkpoint in {} is corrupt: {name} is not what the save wrote ({} bytes, FNV-1a {}; saved {} bytes, {}): restore the checkpoint from a copy, or start the run afresh with --overwrite",
+                dir.display(),
+                got.bytes,
+                got.fnv1a,
+                want.bytes,
+                want.fnv1a
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The text of a small file, refused where it is not a regular file or larger than `limit`
+/// bytes (a symlink to a device, a directory put in its place).
+pub fn read_bounded(path: &Path, limit: u64) -> Result<String> {
+    use std::io::Read;
+    let meta =
+        std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
+    if !meta.is_file() {
+        anyhow::bail!(
+            "{} is not a regular file: a run's files must be plain files; move it away",
+            path.display()
+        );
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(limit + 1).read_to_string(&mut text))
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    if text.len() as u64 > limit {
+        anyhow::bail!(
+            "{} is larger than the {limit} bytes it can be: it is not a rac file",
+            path.display()
+        );
+    }
+    Ok(text)
+}
+
 pub fn load(run_dir: &Path, learner: Box<dyn Agent>) -> Result<(Box<dyn Agent>, LoopState)> {
     let dir = checkpoint_dir(run_dir);
+    check_manifest(&dir)?;
     let state_path = dir.join("state.json");
-    let text = std::fs::read_to_string(&state_path).with_context(|| {
-        format!(
-            "no checkpoint in {} (missing {}): was the run started with this --run-dir?",
+    if !state_path.exists() {
+        anyhow::bail!(
+            "no checkpoint in {} (missing {}): the run stopped before its first checkpoint (or this is not its --run-dir); start it afresh with --overwrite",
             run_dir.display(),
             state_path.display()
-        )
-    })?;
+        );
+    }
+    let text = read_bounded(&state_path, 64 << 20)?;
     let state: LoopState = serde_json::from_str(&text)
         .with_context(|| format!("{} is not a rac checkpoint state", state_path.display()))?;
-    Ok((learner.load(&dir)?, state))
+    let learner = learner.load(&dir)?;
+    if !learner.params_finite() {
+        anyhow::bail!(
+            "the checkpoint in {} is corrupt: a network weight is not finite (a save writes only finite weights): restore the checkpoint from a copy, or start the run afresh with --overwrite",
+            dir.display()
+        );
+    }
+    Ok((learner, state))
 }
 
 /// Fills `buffer` from the checkpoint if it holds one; returns whether it did.

@@ -216,17 +216,31 @@ pub fn eval_checkpoint(
     let env = envs[0].as_ref();
     let action_space = env.action_space().clone();
     let base = opts.device.device()?;
-    let fresh = make_agent(
-        env.observation_space(),
-        &action_space,
-        reg,
-        LambdaSetting::Fixed(1.0),
-        opts.rac_config(),
-        &base.clone().autodiff(),
-        seed,
-    );
-    // A fixed-lambda learner ignores the temperature files: acting needs only the networks.
-    let learner = checkpoint::load(&run_dir, fresh)?.0;
+    let fresh = || {
+        make_agent(
+            env.observation_space(),
+            &action_space,
+            reg.clone(),
+            LambdaSetting::Fixed(1.0),
+            opts.rac_config(),
+            &base.clone().autodiff(),
+            seed,
+        )
+    };
+    // A fixed-lambda learner ignores the temperature files: acting needs only the networks. A
+    // training run may be saving a new checkpoint in its place right now (its files move for
+    // a moment): a failed load is tried again, for up to 2 s, before it counts.
+    let mut tries = 0;
+    let learner = loop {
+        match checkpoint::load(&run_dir, fresh()) {
+            Ok((learner, _)) => break learner,
+            Err(_) if tries < 20 => {
+                tries += 1;
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            Err(e) => return Err(e),
+        }
+    };
     let returns = evaluate(
         learner.as_ref(),
         &mut envs,
@@ -237,10 +251,10 @@ pub fn eval_checkpoint(
     )?
     .returns;
     let (mean, std) = mean_std(&returns);
-    println!(
+    crate::say!(
         "{}",
         serde_json::json!({"mean_return": mean, "std_return": std, "episodes": episodes, "env": opts.env, "reg": opts.reg})
-    );
+    )?;
     Ok(())
 }
 

@@ -182,11 +182,11 @@ impl Drop for Logger {
     fn drop(&mut self) {
         for rows in [&mut self.metrics, &mut self.perf] {
             if let Err(err) = rows.flush() {
-                eprintln!("warning: {err:#}");
+                crate::note!("warning: {err:#}");
             }
         }
         if let Err(err) = self.tb.flush() {
-            eprintln!("warning: cannot write {}: {err}", self.tb_path.display());
+            crate::note!("warning: cannot write {}: {err}", self.tb_path.display());
         }
     }
 }

@@ -30,6 +30,7 @@ pub mod events;
 mod finished;
 mod lambda_arg;
 mod learner;
+mod lock;
 mod logger;
 pub mod numerics;
 mod placement_arg;

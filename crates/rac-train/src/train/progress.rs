@@ -57,7 +57,7 @@ impl Progress {
     /// Prints a status line above the bar (or plainly when there is no bar).
     pub fn println(&self, line: &str) {
         if self.bar.is_hidden() {
-            eprintln!("{line}");
+            crate::note!("{line}");
         } else {
             self.bar.println(line);
         }

@@ -83,6 +83,9 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
             opts.logit_decay
         );
     }
+    if opts.stop_return.is_some_and(|r| r.is_nan()) {
+        bail!("stop_return must be a number (got NaN), e.g. --stop-return 475");
+    }
     if !(opts.target_kappa > 0.0 && opts.target_kappa.is_finite()) {
         bail!(
             "target_kappa must be a finite number > 0 (got {})",
@@ -110,10 +113,12 @@ pub fn train(opts: &RunConfig, resume: bool) -> Result<()> {
 /// [`train_with`] with the way the run starts in its directory: fresh (refused where the
 /// directory holds a run), resumed, or overwriting.
 pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Result<()> {
+    // First, so that a signal while the run opens stops it at its first step with a
+    // checkpoint (and its lock released), instead of killing it with the lock left behind.
+    install_stop_handler();
     reg.validate()?;
     let fixed_lambda = validate(opts)?;
     let mut session = Session::open(opts, reg, fixed_lambda, start)?;
-    install_stop_handler();
     let outcome = run_steps(&mut session, opts.total_steps);
     session.finish(outcome)
 }

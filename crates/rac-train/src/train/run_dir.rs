@@ -1,10 +1,9 @@
 //! The run directory's guards: a fresh run never clobbers another ([`prepare_fresh`]), one
-//! process at a time holds a run ([`RunLock`]), and a resume may change only the settings that
+//! process at a time holds a run ([`super::lock::RunLock`]), and a resume may change only the settings that
 //! do not define the run ([`check_resume`]). Every refusal happens before anything is written.
 
 use super::settings::{RunConfig, SETTINGS};
 use anyhow::{bail, Context, Result};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// How a run starts in its directory.
@@ -78,90 +77,67 @@ pub fn prepare_fresh(dir: &Path, overwrite: bool) -> Result<()> {
     Ok(())
 }
 
-/// `RUN_DIR/rac.lock`: held by the process that trains in the directory (its pid inside),
-/// removed when the run ends. A lock whose process is gone (killed) is stale and taken over.
-#[derive(Debug)]
-pub struct RunLock {
-    path: PathBuf,
-    /// The directories `acquire` created, innermost first: removed again at the end if they are
-    /// empty, so that a run refused before it wrote anything (a bad device, an unknown env)
-    /// leaves no directory behind.
-    created: Vec<PathBuf>,
+/// The settings that define a run (`fixed_on_resume` in [`SETTINGS`]) with their values in `c`:
+/// what a checkpoint records of its run, so that a resume is checked against the checkpoint's
+/// own record and not only against `config.json`, which a user can edit.
+pub fn defining_settings(c: &RunConfig) -> serde_json::Map<String, serde_json::Value> {
+    let all = serde_json::to_value(c).unwrap_or_default();
+    SETTINGS
+        .iter()
+        .filter(|s| s.fixed_on_resume)
+        .map(|s| (s.key.to_string(), all[s.key].clone()))
+        .collect()
 }
 
-impl RunLock {
-    /// Takes the lock of `dir` (creating the directory), or says which process holds it.
-    pub fn acquire(dir: &Path) -> Result<Self> {
-        let created: Vec<PathBuf> = dir
-            .ancestors()
-            .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
-            .map(Path::to_path_buf)
-            .collect();
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create the run directory {}", dir.display()))?;
-        let path = dir.join("rac.lock");
-        for _ in 0..2 {
-            match std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&path)
-            {
-                Ok(mut file) => {
-                    writeln!(file, "{}", std::process::id())
-                        .and_then(|()| file.sync_all())
-                        .with_context(|| format!("cannot write {}", path.display()))?;
-                    return Ok(RunLock { path, created });
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
-                    let pid: Option<u32> = holder.trim().parse().ok();
-                    if pid.is_some_and(alive) {
-                        bail!(
-                            "another rac-train (pid {}) is training in {}: wait for it, or stop \
-                             it first (a lock it left behind when killed is taken over)",
-                            pid.unwrap_or_default(),
-                            dir.display()
-                        );
-                    }
-                    eprintln!(
-                        "note: {} was left by a process that is gone (pid {}); taking it over",
-                        path.display(),
-                        holder.trim()
-                    );
-                    let _ = std::fs::remove_file(&path);
-                }
-                Err(e) => {
-                    return Err(e).with_context(|| format!("cannot create {}", path.display()))
-                }
-            }
-        }
-        bail!("cannot take the lock {}", path.display())
+/// `wanted` against the settings a checkpoint recorded ([`defining_settings`]): a difference
+/// means `config.json` was edited after the run started, and is refused with both values.
+pub fn check_recorded(
+    recorded: &serde_json::Map<String, serde_json::Value>,
+    wanted: &RunConfig,
+) -> Result<()> {
+    let now = defining_settings(wanted);
+    let changed: Vec<String> = recorded
+        .iter()
+        .filter(|(k, v)| now.get(*k).is_some_and(|w| w != *v))
+        .map(|(k, v)| {
+            format!(
+                "{k}: the checkpoint was made with {v}, the run's config.json now says {}",
+                now[k]
+            )
+        })
+        .collect();
+    if !changed.is_empty() {
+        bail!(
+            "the run's config.json no longer matches its checkpoint ({}): was config.json edited? Put the values back, or start a new run with another --run-dir",
+            changed.join("; ")
+        );
     }
+    Ok(())
 }
 
-impl Drop for RunLock {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.path);
-        // `remove_dir` removes only empty directories: a run that wrote anything keeps its own.
-        for dir in &self.created {
-            if std::fs::remove_dir(dir).is_err() {
-                break;
-            }
+/// The run files in `dir` that are there but are not regular files (a directory or a symlink to
+/// a device in the place of `eval.csv`, ...): refused before a resume writes anything.
+pub fn check_run_files(dir: &Path) -> Result<()> {
+    for name in [
+        "config.json",
+        "eval.csv",
+        "metrics.csv",
+        "perf.csv",
+        "finished.json",
+        "numerics.json",
+    ] {
+        let path = dir.join(name);
+        match std::fs::metadata(&path) {
+            Ok(m) if !m.is_file() => bail!(
+                "{} is not a regular file (a directory, a device or a link to one): a run's files must be plain files; move it away, or start the run afresh with --overwrite",
+                path.display()
+            ),
+            Ok(_) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => bail!("cannot read {}: {e}", path.display()),
         }
     }
-}
-
-/// Whether process `pid` exists (Linux: `/proc/PID`; elsewhere every pid counts as alive, so a
-/// stale lock is removed by hand).
-fn alive(pid: u32) -> bool {
-    if pid == std::process::id() {
-        return false;
-    }
-    if cfg!(target_os = "linux") {
-        Path::new(&format!("/proc/{pid}")).exists()
-    } else {
-        true
-    }
+    Ok(())
 }
 
 /// Refuses a resume whose settings (`wanted`) differ from the run's saved ones (`saved`) in a
@@ -183,3 +159,5 @@ pub fn check_resume(saved: &RunConfig, wanted: &RunConfig) -> Result<()> {
     }
     Ok(())
 }
+
+pub use super::lock::RunLock;

@@ -5,7 +5,9 @@
 //! ([`Halt`]: a divergence, which still ends with `finished.json` and the last good checkpoint,
 //! or an I/O error).
 
-use super::buffer::{check_device_copy, DeviceRows, ReplayBuffer, Transition};
+use super::buffer::{
+    check_device_copy, check_network_memory, DeviceRows, ReplayBuffer, Transition,
+};
 use super::checkpoint::RunIdentity;
 use super::checkpoint::{self, LoopState};
 use super::config::RunConfig;
@@ -15,11 +17,11 @@ use super::env::make_env;
 use super::episode_log::EpisodeLog;
 use super::eval::{eval_envs, evaluate};
 use super::event_files::cut_event_files;
-use super::finished::{clear_finished, write_finished, Reason};
+use super::finished::{clear_finished, read_finished, write_finished, Reason};
 use super::learner::{env_action, host_batch, make_agent, random_action, stored_action_dim, Mode};
 use super::numerics;
 use super::progress::Progress;
-use super::run_dir::{prepare_fresh, RunLock, Start};
+use super::run_dir::{check_recorded, check_run_files, prepare_fresh, RunLock, Start};
 use super::save_buffer::SaveBuffer;
 use super::stop::{stop_requested, Interrupted};
 use super::Logger;
@@ -132,6 +134,11 @@ impl<'a> Session<'a> {
         let action_space = env.action_space().clone();
         let act_dim = stored_action_dim(&action_space);
         let identity = RunIdentity::of(env.id(), env.observation_space(), &action_space);
+        let n_actions = match &action_space {
+            Space::Discrete { n } => *n,
+            Space::Box(_) => act_dim,
+        };
+        check_network_memory(env.observation_space().flat_dim(), n_actions, &opts.hidden)?;
         let base = opts.device.device()?;
         let learner_dev = base.clone().autodiff();
         let lambda = lambda_setting(opts, &reg, fixed_lambda, &action_space);
@@ -162,12 +169,20 @@ impl<'a> Session<'a> {
         let provenance = numerics::Provenance::current(opts.device);
         if resume {
             numerics::check_resume(&run_dir, &provenance)?;
+            check_run_files(&run_dir)?;
+            check_finished(&run_dir, opts)?;
             checkpoint::recover(&run_dir)?;
             let (loaded, state) = checkpoint::load(&run_dir, learner)?;
             state.check_identity(&identity)?;
-            // A stop that cut the last step's evaluation short leaves only that evaluation.
+            if let Some(recorded) = &state.settings {
+                check_recorded(recorded, opts)?;
+            }
+            // A stop that cut the last step's evaluation short leaves only that evaluation; a
+            // stop after the last step's evaluation and checkpoint (no finished.json yet) leaves
+            // nothing but the finishing, which the loop then does with no step to run.
             let last_eval_due = state.eval_due && state.step == opts.total_steps;
-            if state.step >= opts.total_steps && !last_eval_due {
+            let only_finish = state.step == opts.total_steps && !state.eval_due;
+            if state.step >= opts.total_steps && !last_eval_due && !only_finish {
                 bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", state.step, opts.total_steps);
             }
             learner = loaded;
@@ -232,12 +247,12 @@ impl<'a> Session<'a> {
             Logger::new(&run_dir)?
         };
         if resume {
-            eprintln!(
+            crate::note!(
                 "resuming {} at step {first_step} ({refill})",
                 run_dir.display()
             );
         }
-        eprintln!(
+        crate::note!(
             "training {} with {} (lambda {:?}) on {:?} for {} steps -> {} (replay buffer {:.1} MB)",
             env.id(),
             opts.reg,
@@ -248,7 +263,7 @@ impl<'a> Session<'a> {
             buffer.bytes() as f64 / 1e6
         );
         if opts.save_buffer == SaveBuffer::Auto && !opts.save_buffer.saves(buffer.bytes()) {
-            eprintln!(
+            crate::note!(
                 "note: the replay buffer ({:.1} GB) is over the 2 GB of save_buffer = auto: \
                  checkpoints leave it out, so a resumed run refills it (--save-buffer always \
                  keeps it)",
@@ -521,8 +536,11 @@ impl<'a> Session<'a> {
     }
 
     /// Writes `RUN_DIR/checkpoint/` as of step `t`, and logs how long it took and its size
-    /// (`perf/checkpoint_seconds`, `perf/checkpoint_mb`).
+    /// (`perf/checkpoint_seconds`, `perf/checkpoint_mb`). The logs are flushed first, so that
+    /// the checkpoint covers every row written before it: a run killed right after a save
+    /// resumes with all its rows (a resume cuts only the rows after the checkpoint's step).
     fn save(&mut self, t: usize) -> Result<()> {
+        self.log.flush()?;
         let started = Instant::now();
         Snapshot {
             opts: self.opts,
@@ -604,7 +622,7 @@ impl<'a> Session<'a> {
                     self.save(t)?;
                     t
                 } else {
-                    eprintln!("a network weight is not finite: the last checkpoint is kept");
+                    crate::note!("a network weight is not finite: the last checkpoint is kept");
                     self.last_saved.unwrap_or(0)
                 };
                 self.log.flush()?;
@@ -656,6 +674,7 @@ impl Snapshot<'_> {
             self.identity,
             self.episode,
             self.eval_due,
+            super::run_dir::defining_settings(self.opts),
         );
         checkpoint::save(
             self.run_dir,
@@ -667,6 +686,28 @@ impl Snapshot<'_> {
                 .then_some(self.buffer),
         )
     }
+}
+
+/// A finished run (`finished.json`: its total steps, or `stop_return`) resumes only with a
+/// `--total-steps` larger than the one it was given (`config.json`'s); a run that stopped on a
+/// non-finite value resumes from its last good checkpoint as before.
+fn check_finished(run_dir: &std::path::Path, wanted: &RunConfig) -> Result<()> {
+    let Some(f) = read_finished(run_dir) else {
+        return Ok(());
+    };
+    if f.reason == Reason::NonFinite {
+        return Ok(());
+    }
+    let given = RunConfig::from_run_dir(run_dir).map_or(f.step, |c| c.total_steps);
+    if wanted.total_steps <= given {
+        bail!(
+            "{} is finished (step {}, {:?}): pass a --total-steps larger than its {given} to continue it",
+            run_dir.display(),
+            f.step,
+            f.reason
+        );
+    }
+    Ok(())
 }
 
 /// Lambda as the run uses it: `--lambda X` fixed, or `auto` with `--lambda-target` or the

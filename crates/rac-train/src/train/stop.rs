@@ -35,10 +35,26 @@ impl std::fmt::Display for Interrupted {
         }
         write!(
             f,
-            "interrupted at step {}: checkpoint saved; continue with `rac-train --resume {}`",
+            "interrupted at step {}: checkpoint saved; continue with `{} --resume {}`",
             self.step,
+            program(),
             self.run_dir.display()
         )
+    }
+}
+
+/// How the user started rac-train, for a command to repeat: `cargo run -p rac-train --` under
+/// `cargo run` (which sets `CARGO_PKG_NAME` for the program it runs; a user who ran it that way
+/// may have no `rac-train` on their PATH), else the program as it was invoked.
+pub(crate) fn program() -> String {
+    if std::env::var_os("CARGO").is_some()
+        && std::env::var("CARGO_PKG_NAME").as_deref() == Ok("rac-train")
+    {
+        return "cargo run -p rac-train --".into();
+    }
+    match std::env::args().next() {
+        Some(arg0) if arg0.contains('/') => arg0,
+        _ => "rac-train".into(),
     }
 }
 
@@ -56,7 +72,7 @@ pub(crate) fn install_stop_handler() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)) {
-            eprintln!("warning: Ctrl-C and SIGTERM will not save a checkpoint ({e})");
+            crate::note!("warning: Ctrl-C and SIGTERM will not save a checkpoint ({e})");
         }
         #[cfg(unix)]
         install_usr1();
@@ -80,6 +96,6 @@ fn install_usr1() {
         libc::sigaction(libc::SIGUSR1, &action, std::ptr::null_mut()) == 0
     };
     if !ok {
-        eprintln!("warning: SIGUSR1 will not save a checkpoint");
+        crate::note!("warning: SIGUSR1 will not save a checkpoint");
     }
 }

@@ -23,10 +23,15 @@ use std::collections::HashMap;
 /// takes ~0.2 s per load; the games load in parallel) and its four ids share its spaces.
 pub fn list(as_json: bool) -> Result<()> {
     if !as_json {
-        println!(
+        crate::say!(
             "{:<26} {:<22} {:<48} {:<28} {:>6} {:>9}",
-            "id", "name", "observation space", "action space", "limit", "threshold"
-        );
+            "id",
+            "name",
+            "observation space",
+            "action space",
+            "limit",
+            "threshold"
+        )?;
     }
     let atari_spaces: HashMap<&str, Result<(Space, Space), String>> = specs()
         .filter_map(|s| match s.kind {
@@ -61,13 +66,13 @@ pub fn list(as_json: bool) -> Result<()> {
             .reward_threshold
             .map_or("-".to_string(), |t| t.to_string());
         match (&spaces, as_json) {
-            (Ok((obs, act)), true) => println!(
+            (Ok((obs, act)), true) => crate::say!(
                 "{}",
                 json!({"id": spec.id, "name": spec.name, "observation_space": obs,
                        "action_space": act, "max_episode_steps": spec.max_episode_steps,
                        "reward_threshold": spec.reward_threshold})
-            ),
-            (Ok((obs, act)), false) => println!(
+            )?,
+            (Ok((obs, act)), false) => crate::say!(
                 "{:<26} {:<22} {:<48} {:<28} {:>6} {:>9}",
                 spec.id,
                 spec.name,
@@ -76,16 +81,16 @@ pub fn list(as_json: bool) -> Result<()> {
                 spec.max_episode_steps
                     .map_or("-".to_string(), |n| n.to_string()),
                 threshold
-            ),
-            (Err(e), true) => println!(
+            )?,
+            (Err(e), true) => crate::say!(
                 "{}",
                 json!({"id": spec.id, "name": spec.name, "unavailable": e})
-            ),
-            (Err(e), false) => println!("{:<26} {:<22} unavailable: {e}", spec.id, spec.name),
+            )?,
+            (Err(e), false) => crate::say!("{:<26} {:<22} unavailable: {e}", spec.id, spec.name)?,
         }
     }
     if available().count() < specs().count() && !as_json {
-        println!("(the MuJoCo envs need the `mujoco` cargo feature and the Atari games the `atari` feature: run `bash scripts/setup.sh`, then build with `--features atari`)");
+        crate::say!("(the MuJoCo envs need the `mujoco` cargo feature and the Atari games the `atari` feature: run `bash scripts/setup.sh`, then build with `--features atari`)")?;
     }
     Ok(())
 }

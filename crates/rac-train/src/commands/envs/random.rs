@@ -48,10 +48,10 @@ pub fn random_baseline(env: &str, episodes: usize, seed: u64) -> Result<()> {
     }
     let (mean_return, std_return) = mean_std(&returns);
     let (mean_length, std_length) = mean_std(&lengths);
-    println!(
+    crate::say!(
         "{}",
         json!({"mean_return": mean_return, "std_return": std_return, "mean_length": mean_length,
                "std_length": std_length, "episodes": episodes})
-    );
+    )?;
     Ok(())
 }

@@ -117,11 +117,11 @@ pub fn run(args: &FiguresArgs) -> Result<()> {
     let path = out.join("summary.json");
     std::fs::write(&path, serde_json::to_string_pretty(&summary)? + "\n")
         .with_context(|| format!("cannot write {}", path.display()))?;
-    println!(
+    crate::say!(
         "wrote figures to {} in {:.1} s",
         out.display(),
         started.elapsed().as_secs_f64()
-    );
+    )?;
     Ok(())
 }
 

@@ -22,7 +22,7 @@ pub fn greedy(spec: &str, lambda: f64, q: &[f64]) -> Result<()> {
     let reg = parse_regularizer(spec)?;
     let step = rac_core::greedy_step(reg.as_ref(), q, lambda)?;
     let out = json!({"policy": step.policy, "mu": step.mu, "value": step.value});
-    println!("{out}");
+    crate::say!("{out}")?;
     Ok(())
 }
 
@@ -45,7 +45,7 @@ pub fn solve(args: &SolveArgs) -> Result<()> {
     match &args.out {
         Some(path) => std::fs::write(path, text + "\n")
             .with_context(|| format!("cannot write {}", path.display()))?,
-        None => println!("{text}"),
+        None => crate::say!("{text}")?,
     }
     Ok(())
 }

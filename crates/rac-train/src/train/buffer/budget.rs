@@ -135,3 +135,32 @@ mod tests {
         );
     }
 }
+
+/// Refuses networks whose weights this machine cannot hold, before any is allocated (an
+/// oversized `--hidden` would otherwise allocate for a minute and then abort, leaving its lock).
+/// The estimate, in f32: the actor (an MLP `obs -> hidden -> 2 act`) with its two Adam moments,
+/// and the twin critics (`obs + act -> hidden -> 1`) with their targets and two moments each,
+/// `4 (3 P_actor + 8 P_critic)` bytes; refused above 90% of the available memory.
+pub fn check_network_memory(obs_dim: usize, act_dim: usize, hidden: &[usize]) -> Result<()> {
+    let mlp = |input: usize, output: usize| -> f64 {
+        let sizes: Vec<f64> = std::iter::once(input)
+            .chain(hidden.iter().copied())
+            .chain(std::iter::once(output))
+            .map(|s| s as f64)
+            .collect();
+        sizes.windows(2).map(|w| w[0] * w[1] + w[1]).sum()
+    };
+    let need = 4.0 * (3.0 * mlp(obs_dim, 2 * act_dim) + 8.0 * mlp(obs_dim + act_dim, 1));
+    if let Some(free) = available_memory() {
+        if need > 0.9 * free as f64 {
+            bail!(
+                "networks with hidden = {hidden:?} need about {:.1} GB for their weights, targets \
+                 and Adam moments and this machine has {:.1} GB available: use smaller layers, \
+                 e.g. --hidden 256,256",
+                need / 1e9,
+                free as f64 / 1e9
+            );
+        }
+    }
+    Ok(())
+}
