@@ -116,6 +116,14 @@ pub enum Command {
         /// `--index I`, the I-th group of K.
         #[arg(long, value_name = "K", conflicts_with = "list", value_parser = positive_count)]
         population: Option<usize>,
+        /// With `--emit slurm`: the partition (`#SBATCH --partition`; default: the cluster's
+        /// default partition, checked with `sinfo` where it runs).
+        #[arg(long, requires = "emit")]
+        partition: Option<String>,
+        /// With `--emit slurm`: each task's time limit (`#SBATCH --time`, Slurm's forms, e.g.
+        /// 04:00:00); a task is warned 2 minutes before it, checkpoints and requeues.
+        #[arg(long, requires = "emit")]
+        time: Option<String>,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -216,6 +224,8 @@ pub fn run(cli: Cli) -> Result<()> {
             list,
             set,
             population,
+            partition,
+            time,
         } => {
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
@@ -224,7 +234,8 @@ pub fn run(cli: Cli) -> Result<()> {
                 }
                 Ok(())
             } else if let Some(Emit::Slurm) = emit {
-                let path = crate::sweep::emit_slurm(&sweep, jobs, population)?;
+                let options = crate::sweep::slurm::SlurmOptions { partition, time };
+                let path = crate::sweep::emit_slurm(&sweep, jobs, population, &options)?;
                 crate::say!(
                     "wrote {} ({} runs): sbatch {}",
                     path.display(),

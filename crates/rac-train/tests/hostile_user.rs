@@ -496,10 +496,15 @@ fn a_sweep_stopped_by_sigterm_exits_3_and_resumes() {
         .spawn()
         .unwrap();
     let first = dir.join("out/Pendulum/shannon-l0.2-s0");
-    wait_for("the first run to train", 60, || first.join("numerics.json").exists());
+    wait_for("the first run to train", 60, || {
+        first.join("numerics.json").exists()
+    });
     std::thread::sleep(Duration::from_millis(2000));
     let (code, err) = cli::terminate(child);
     assert_eq!(code, Some(3), "{err}");
     assert!(err.contains("run the same command again"), "{err}");
-    assert!(first.join("checkpoint/state.json").exists(), "the running run saved a checkpoint");
+    assert!(
+        first.join("checkpoint/state.json").exists(),
+        "the running run saved a checkpoint"
+    );
 }

@@ -109,7 +109,7 @@ fn resume_refuses_to_change_what_defines_the_run_and_touches_nothing() {
         "seed: the run has 0, given 3",
     );
     // A finished run with no more steps: refused before finished.json is touched.
-    assert_one_line_error(&["--resume", d], "pass a larger --total-steps");
+    assert_one_line_error(&["--resume", d], "pass a --total-steps larger than");
     assert_eq!(
         snapshot(&dir),
         before,

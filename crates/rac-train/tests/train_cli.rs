@@ -262,7 +262,7 @@ fn a_run_resumes_from_its_checkpoint_and_its_policy_can_be_evaluated() {
     // Resuming at the end is refused with a hint; a larger --total-steps continues.
     let out = rac(&["--resume", d]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("larger --total-steps"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--total-steps larger than"));
     let out = rac(&["--resume", d, "--total-steps", "1200"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && err.contains("resuming"), "{err}");

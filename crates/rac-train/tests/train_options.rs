@@ -199,12 +199,12 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     let out = rac(&["plot", root.to_str().unwrap()]);
     ok(&out);
     let table = std::fs::read_to_string(root.join("summary.md")).unwrap();
-    // Finals 100 and 200: 150 +- 70.7 (sample std, 100 / sqrt(2)), bootstrap CI [100, 200]
-    // (the resampled means of two values are a, (a + b) / 2 or b), IQM 150; mean over
-    // training: 50 and 150.
+    // Finals 100 and 200: 150 +- 70.7 (sample std, 100 / sqrt(2)), the t-interval
+    // 150 -+ t_{0.975, 1} 50 = 150 -+ 635.3 (scipy: t.ppf(0.975, 1) = 12.7062), IQM 150; mean
+    // over training: 50 and 150, 100 -+ 635.3.
     assert!(
         table.contains(
-            "| Hopper | tsallis | 0.1 | 2 | 2000 | 150.0 ± 70.7 | [100.0, 200.0] | 150.0 | 100.0 ± 70.7 | [50.0, 150.0] | 100.0 | - | - |"
+            "| Hopper | tsallis | 0.1 | 2 | 2000 | 150.0 ± 70.7 | [-485.3, 785.3] | 150.0 | 100.0 ± 70.7 | [-535.3, 735.3] | 100.0 | - | - |"
         ),
         "{table}"
     );
@@ -213,13 +213,13 @@ fn plot_averages_seeds_and_writes_curves_and_a_table() {
     assert_eq!(&png[..4], b"\x89PNG");
     let svg = std::fs::read_to_string(root.join("curves.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("tsallis lambda=0.1"));
-    // --curve train: finals 20 and 48 (34 +- 19.8); over training (10+20)/2 and (30+48)/2
-    // (27 +- 17.0).
+    // --curve train: finals 20 and 48 (34 +- 19.8, t-interval 34 -+ 12.7062 * 14); over training
+    // (10+20)/2 and (30+48)/2 (27 +- 17.0, 27 -+ 12.7062 * 12).
     let out = rac(&["plot", root.to_str().unwrap(), "--curve", "train"]);
     ok(&out);
     let table = std::fs::read_to_string(root.join("summary-train.md")).unwrap();
     assert!(
-        table.contains("| Hopper | tsallis | 0.1 | 2 | 2000 | 34.0 ± 19.8 | [20.0, 48.0] | 34.0 | 27.0 ± 17.0 | [15.0, 39.0] | 27.0 | - |")
+        table.contains("| Hopper | tsallis | 0.1 | 2 | 2000 | 34.0 ± 19.8 | [-143.9, 211.9] | 34.0 | 27.0 ± 17.0 | [-125.5, 179.5] | 27.0 | - |")
             && table.contains("the last training episode return of a run"),
         "{table}"
     );

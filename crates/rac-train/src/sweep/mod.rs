@@ -24,7 +24,7 @@
 
 mod exec;
 pub mod population;
-mod slurm;
+pub mod slurm;
 
 pub use exec::{run_local, run_one};
 pub use population::{population_of, run_population};

@@ -35,6 +35,98 @@ fn check_path(p: &Path, in_directive: bool) -> Result<()> {
     Ok(())
 }
 
+/// The cluster settings of the emitted script (`sweep --emit slurm --partition P --time T`).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SlurmOptions {
+    /// `#SBATCH --partition`; none: the cluster's default partition, which must exist.
+    pub partition: Option<String>,
+    /// `#SBATCH --time` in one of Slurm's forms (`MM`, `MM:SS`, `HH:MM:SS`, `D-HH`,
+    /// `D-HH:MM`, `D-HH:MM:SS`); none: the partition's limit.
+    pub time: Option<String>,
+}
+
+/// Seconds before the time limit at which Slurm warns a task (`--signal=B:USR1@120`).
+const WARNING_SECONDS: u64 = 120;
+/// The least a task needs after the warning to save its checkpoint and requeue.
+const SAVE_SECONDS: u64 = 60;
+
+/// A Slurm time limit in seconds (see [`SlurmOptions::time`]).
+pub fn parse_time(text: &str) -> Result<u64> {
+    let bad = || {
+        anyhow::anyhow!(
+            "--time {text:?} is not a Slurm time limit: use MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS, e.g. --time 04:00:00"
+        )
+    };
+    let num = |s: &str| s.parse::<u64>().map_err(|_| bad());
+    let (days, rest) = match text.split_once('-') {
+        Some((d, r)) => (Some(num(d)?), r),
+        None => (None, text),
+    };
+    let parts: Vec<u64> = rest.split(':').map(num).collect::<Result<_>>()?;
+    let (h, m, s) = match (days.is_some(), parts.as_slice()) {
+        (false, [m]) => (0, *m, 0),
+        (false, [m, s]) => (0, *m, *s),
+        (false, [h, m, s]) | (true, [h, m, s]) => (*h, *m, *s),
+        (true, [h]) => (*h, 0, 0),
+        (true, [h, m]) => (*h, *m, 0),
+        _ => return Err(bad()),
+    };
+    Ok(days.unwrap_or(0) * 86_400 + h * 3600 + m * 60 + s)
+}
+
+/// The partitions `sinfo` lists here (the default one marked with a trailing `*`), or `None`
+/// where there is no `sinfo` (the script is written on a machine outside the cluster).
+fn partitions() -> Option<Vec<String>> {
+    let out = std::process::Command::new("sinfo")
+        .args(["-h", "-o", "%P"])
+        .output()
+        .ok()?;
+    out.status.success().then(|| {
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| l.trim().to_string())
+            .filter(|l| !l.is_empty())
+            .collect()
+    })
+}
+
+/// The options checked before anything is written (so before `sbatch`): a time limit that
+/// leaves a task time to save after the warning, a partition name sbatch can take and, where
+/// `sinfo` runs here, a partition that exists (or a default one when none is given).
+fn check_options(o: &SlurmOptions) -> Result<()> {
+    if let Some(t) = &o.time {
+        let secs = parse_time(t)?;
+        if secs <= WARNING_SECONDS + SAVE_SECONDS {
+            anyhow::bail!(
+                "--time {t} is {secs} s: a task is warned {WARNING_SECONDS} s before its limit and needs about {SAVE_SECONDS} s more to save its checkpoint; give at least 00:03:01"
+            );
+        }
+    }
+    if let Some(p) = &o.partition {
+        if p.is_empty()
+            || !p
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c))
+        {
+            anyhow::bail!("--partition {p:?} is not a partition name (letters, digits, _ . -)");
+        }
+    }
+    let Some(listed) = partitions() else {
+        return Ok(());
+    };
+    match &o.partition {
+        Some(p) if !listed.iter().any(|l| l.trim_end_matches('*') == p) => anyhow::bail!(
+            "--partition {p}: this cluster has no such partition (sinfo lists {})",
+            listed.join(", ")
+        ),
+        None if !listed.iter().any(|l| l.ends_with('*')) => anyhow::bail!(
+            "this cluster has no default partition: pass --partition NAME (sinfo lists {})",
+            listed.join(", ")
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// Writes `OUT/sweep.slurm` (and every run's `run.toml`); at most `jobs` tasks run at once.
 /// Returns the script's path. Slurm sends SIGUSR1 to the batch shell two minutes before a
 /// task's time limit (`--signal=B:USR1@120`), and SIGTERM on a preemption or `scancel`; the
@@ -42,7 +134,13 @@ fn check_path(p: &Path, in_directive: bool) -> Result<()> {
 /// task requeues itself, so the next start resumes it. With `population = Some(K)` each task
 /// trains K points as one population (`--population K --index I`: the I-th group of K), on
 /// 2K cores.
-pub fn emit_slurm(sweep: &Sweep, jobs: usize, population: Option<usize>) -> Result<PathBuf> {
+pub fn emit_slurm(
+    sweep: &Sweep,
+    jobs: usize,
+    population: Option<usize>,
+    options: &SlurmOptions,
+) -> Result<PathBuf> {
+    check_options(options)?;
     let k = population.unwrap_or(1).max(1);
     let tasks = sweep.points.len().div_ceil(k);
     let pack = match population {
@@ -60,6 +158,13 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize, population: Option<usize>) -> Resu
         check_path(p, false)?;
     }
     sweep.write_run_files()?;
+    let mut directives = String::new();
+    if let Some(p) = &options.partition {
+        directives.push_str(&format!("#SBATCH --partition={p}\n"));
+    }
+    if let Some(t) = &options.time {
+        directives.push_str(&format!("#SBATCH --time={t}\n"));
+    }
     let mut listing = String::new();
     for (i, p) in sweep.points.iter().enumerate() {
         listing.push_str(&format!("#   {}: {}\n", i / k, p.dir.display()));
@@ -76,7 +181,12 @@ pub fn emit_slurm(sweep: &Sweep, jobs: usize, population: Option<usize>) -> Resu
          #SBATCH --output={out}/slurm-%A_%a.log\n\
          #SBATCH --signal=B:USR1@120\n\
          #SBATCH --requeue\n\
+         {directives}\
          set -uo pipefail\n\
+         # The node must see this machine's paths (a shared file system): say so, do not requeue.\n\
+         for p in {exe} {cwd} {file}; do\n\
+         \x20 [ -e \"$p\" ] || {{ echo \"rac sweep: $p does not exist on $(hostname): the nodes must see the paths of the machine that wrote this script\" >&2; exit 2; }}\n\
+         done\n\
          cd {cwd} || exit 2\n\
          # The run stops with a checkpoint on SIGUSR1 or SIGTERM (exit status 3); then the task requeues.\n\
          {exe} sweep --config {file}{pack} --index \"$SLURM_ARRAY_TASK_ID\" &\n\
