@@ -124,6 +124,10 @@ pub enum Command {
         /// 04:00:00); a task is warned 2 minutes before it, checkpoints and requeues.
         #[arg(long, requires = "emit")]
         time: Option<String>,
+        /// With `--emit slurm`: CPUs per task (`#SBATCH --cpus-per-task`; default 2 per run of
+        /// a task, as one run keeps about 1.76 cores busy).
+        #[arg(long, requires = "emit")]
+        cpus_per_task: Option<usize>,
     },
     /// Environments: list them (no subcommand), the random baseline, action replays.
     Envs {
@@ -226,6 +230,7 @@ pub fn run(cli: Cli) -> Result<()> {
             population,
             partition,
             time,
+            cpus_per_task,
         } => {
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
@@ -234,7 +239,11 @@ pub fn run(cli: Cli) -> Result<()> {
                 }
                 Ok(())
             } else if let Some(Emit::Slurm) = emit {
-                let options = crate::sweep::slurm::SlurmOptions { partition, time };
+                let options = crate::sweep::slurm::SlurmOptions {
+                    partition,
+                    time,
+                    cpus_per_task,
+                };
                 let path = crate::sweep::emit_slurm(&sweep, jobs, population, &options)?;
                 crate::say!(
                     "wrote {} ({} runs): sbatch {}",

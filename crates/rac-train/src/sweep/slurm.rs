@@ -43,6 +43,8 @@ pub struct SlurmOptions {
     /// `#SBATCH --time` in one of Slurm's forms (`MM`, `MM:SS`, `HH:MM:SS`, `D-HH`,
     /// `D-HH:MM`, `D-HH:MM:SS`); none: the partition's limit.
     pub time: Option<String>,
+    /// `#SBATCH --cpus-per-task`; none: 2 per run of a task (a run keeps about 1.76 cores busy).
+    pub cpus_per_task: Option<usize>,
 }
 
 /// Seconds before the time limit at which Slurm warns a task (`--signal=B:USR1@120`).
@@ -90,10 +92,30 @@ fn partitions() -> Option<Vec<String>> {
     })
 }
 
+/// The most CPUs of a node `sinfo` lists here (`None` without `sinfo`).
+fn largest_node() -> Option<usize> {
+    let out = std::process::Command::new("sinfo")
+        .args(["-h", "-N", "-o", "%c"])
+        .output()
+        .ok()?;
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.trim().parse().ok())
+        .max()
+}
+
 /// The options checked before anything is written (so before `sbatch`): a time limit that
 /// leaves a task time to save after the warning, a partition name sbatch can take and, where
-/// `sinfo` runs here, a partition that exists (or a default one when none is given).
-fn check_options(o: &SlurmOptions) -> Result<()> {
+/// `sinfo` runs here, a partition that exists (or a default one when none is given) and a node
+/// with the CPUs a task asks for (`cpus`).
+fn check_options(o: &SlurmOptions, cpus: usize) -> Result<()> {
+    if let Some(most) = largest_node() {
+        if cpus > most {
+            anyhow::bail!(
+                "a task asks for {cpus} CPUs and the largest node here has {most}: no task would ever start; pass --cpus-per-task {most} (or a smaller --population)"
+            );
+        }
+    }
     if let Some(t) = &o.time {
         let secs = parse_time(t)?;
         if secs <= WARNING_SECONDS + SAVE_SECONDS {
@@ -140,8 +162,12 @@ pub fn emit_slurm(
     population: Option<usize>,
     options: &SlurmOptions,
 ) -> Result<PathBuf> {
-    check_options(options)?;
     let k = population.unwrap_or(1).max(1);
+    let cpus = options.cpus_per_task.unwrap_or(2 * k);
+    if cpus == 0 {
+        anyhow::bail!("--cpus-per-task must be at least 1");
+    }
+    check_options(options, cpus)?;
     let tasks = sweep.points.len().div_ceil(k);
     let pack = match population {
         Some(k) => format!(" --population {k}"),
@@ -203,7 +229,7 @@ pub fn emit_slurm(
         n = sweep.points.len(),
         script = quote(&out.join("sweep.slurm")),
         last = tasks.saturating_sub(1),
-        cpus = 2 * k,
+        cpus = cpus,
         jobs = jobs.max(1),
         out = out.display(),
         cwd = quote(&cwd),
