@@ -127,7 +127,7 @@ for how in requeue usr1 kill; do
   case $how in
     requeue) scontrol requeue "${job}_0" ;;                  # a preemption: SIGTERM, then requeue
     usr1) scancel --signal=USR1 --batch "${job}_0" ;;        # the time-limit warning, by hand
-    kill) scancel --signal=KILL --full "${job}_0"; sleep 3; scontrol requeue "${job}_0" ;;  # a hard kill, then requeued
+    kill) scancel --signal=KILL --full "${job}_0"; sleep 3; scontrol requeue "${job}_0" 2>/dev/null ;;  # a hard kill, then requeued (Slurm may have requeued it already)
   esac
   wait_job "$job" 900
   check "preempted by $how, resumed, byte-equal" same_runs "$work/long-local" "$work/long-$how"

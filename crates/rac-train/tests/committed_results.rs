@@ -135,6 +135,12 @@ fn every_study_is_indexed_with_the_facts_of_its_runs_and_no_links() {
             "{}: question and made_by",
             s.dir
         );
+        // A study whose runs did not record their numerics says what made them.
+        assert!(
+            !s.numerics.iter().any(|n| n == "unrecorded") || !s.notes.is_empty(),
+            "{}: unrecorded numerics and no notes on which binaries made the runs",
+            s.dir
+        );
         assert!(
             !s.dir.chars().any(|c| c == '#') && !s.dir.contains("issue"),
             "{}: a folder name says what is in it, not a work item",
