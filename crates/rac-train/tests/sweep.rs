@@ -166,14 +166,96 @@ fn a_sweep_runs_every_point_skips_finished_ones_and_resumes_with_more_steps() {
     assert!(list.lines().all(|l| l.ends_with("-s0")), "{list}");
 }
 
+/// A folder holding a stand-in `sinfo` that prints `partitions` for `-o %P` and `cpus` for
+/// `-o %c`, or fails (a machine outside any cluster) where `partitions` is `None`; put first on
+/// the PATH, so that the emit checks do not depend on a Slurm this machine may run.
+fn fake_sinfo(name: &str, partitions: Option<&str>, cpus: &str) -> PathBuf {
+    let dir = fresh_dir(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let body = match partitions {
+        None => "exit 1\n".to_string(),
+        Some(p) => format!("case \"$*\" in *%P*) echo '{p}';; *%c*) echo {cpus};; esac\n"),
+    };
+    let path = dir.join("sinfo");
+    std::fs::write(&path, format!("#!/bin/sh\n{body}")).unwrap();
+    let mut perms = std::fs::metadata(&path).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o755);
+    std::fs::set_permissions(&path, perms).unwrap();
+    dir
+}
+
+/// `rac-train ARGS` with `sinfo_dir` first on the PATH.
+fn rac_with_sinfo(sinfo_dir: &Path, args: &[&str]) -> std::process::Output {
+    let path = format!(
+        "{}:{}",
+        sinfo_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    std::process::Command::new(env!("CARGO_BIN_EXE_rac-train"))
+        .args(args)
+        .env("PATH", path)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn emit_slurm_checks_the_cluster_it_is_written_on() {
+    let root = fresh_dir("sweep_slurm_cluster");
+    let file = sweep_file(&root, 200);
+    let file = file.to_str().unwrap();
+    let emit = |sinfo: &Path, extra: &[&str]| {
+        let mut args = vec!["sweep", "--config", file, "--emit", "slurm"];
+        args.extend(extra);
+        rac_with_sinfo(sinfo, &args)
+    };
+    let refused = |out: std::process::Output, needle: &str| {
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "want {needle:?} in {err}");
+    };
+    // Nodes of 2 CPUs, a default partition `debug`.
+    let two = fake_sinfo("sinfo_two_cpus", Some("debug*"), "2");
+    refused(
+        emit(&two, &["--population", "2"]),
+        "the largest node here has 2",
+    );
+    ok(&emit(&two, &["--population", "2", "--cpus-per-task", "2"]));
+    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
+    assert!(script.contains("#SBATCH --cpus-per-task=2"), "{script}");
+    refused(
+        emit(&two, &["--partition", "gpu"]),
+        "no such partition (sinfo lists debug*)",
+    );
+    ok(&emit(&two, &["--partition", "debug", "--time", "1-00:00"]));
+    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
+    assert!(
+        script.contains("#SBATCH --partition=debug\n#SBATCH --time=1-00:00\n"),
+        "{script}"
+    );
+    refused(
+        emit(&two, &["--time", "00:03:00"]),
+        "warned 120 s before its limit",
+    );
+    refused(emit(&two, &["--time", "soon"]), "not a Slurm time limit");
+    // No default partition: one must be named.
+    let none = fake_sinfo("sinfo_no_default", Some("cpu"), "64");
+    refused(
+        emit(&none, &[]),
+        "no default partition: pass --partition NAME",
+    );
+    ok(&emit(&none, &["--partition", "cpu"]));
+}
+
 #[test]
 fn emit_slurm_writes_a_job_array_that_runs_one_point_per_task() {
     let root = fresh_dir("sweep_slurm");
     let file = sweep_file(&root, 200);
     let file = file.to_str().unwrap();
-    ok(&rac(&[
-        "sweep", "--config", file, "--emit", "slurm", "--jobs", "3",
-    ]));
+    let outside = fake_sinfo("sinfo_outside_array", None, "");
+    ok(&rac_with_sinfo(
+        &outside,
+        &["sweep", "--config", file, "--emit", "slurm", "--jobs", "3"],
+    ));
     let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
     assert!(script.starts_with("#!/bin/bash\n"), "{script}");
     assert!(script.contains("#SBATCH --array=0-3%3"), "{script}");
@@ -351,15 +433,20 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
     let root = fresh_dir("sweep_slurm_population");
     let file = sweep_file(&root, 200);
     let file = file.to_str().unwrap();
-    ok(&rac(&[
-        "sweep",
-        "--config",
-        file,
-        "--emit",
-        "slurm",
-        "--population",
-        "2",
-    ]));
+    // Written outside any cluster (this machine may run one whose nodes are small).
+    let outside = fake_sinfo("sinfo_outside", None, "");
+    ok(&rac_with_sinfo(
+        &outside,
+        &[
+            "sweep",
+            "--config",
+            file,
+            "--emit",
+            "slurm",
+            "--population",
+            "2",
+        ],
+    ));
     let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
     assert!(script.contains("#SBATCH --array=0-1%1"), "{script}");
     assert!(script.contains("#SBATCH --cpus-per-task=4"), "{script}");
@@ -388,15 +475,18 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
     let done_dir = list.lines().nth(2).unwrap().split('\t').nth(2).unwrap();
     let done_toml = Path::new(done_dir).join("run.toml");
     std::fs::write(&done_toml, "# the run as it was made\n").unwrap();
-    ok(&rac(&[
-        "sweep",
-        "--config",
-        file,
-        "--emit",
-        "slurm",
-        "--population",
-        "2",
-    ]));
+    ok(&rac_with_sinfo(
+        &outside,
+        &[
+            "sweep",
+            "--config",
+            file,
+            "--emit",
+            "slurm",
+            "--population",
+            "2",
+        ],
+    ));
     assert_eq!(
         std::fs::read_to_string(&done_toml).unwrap(),
         "# the run as it was made\n"

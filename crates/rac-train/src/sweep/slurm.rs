@@ -98,6 +98,9 @@ fn largest_node() -> Option<usize> {
         .args(["-h", "-N", "-o", "%c"])
         .output()
         .ok()?;
+    if !out.status.success() {
+        return None;
+    }
     String::from_utf8_lossy(&out.stdout)
         .lines()
         .filter_map(|l| l.trim().parse().ok())
