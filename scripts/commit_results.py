@@ -6,7 +6,10 @@
 With --collect, the finished runs (finished.json present) of a study trained elsewhere (an
 ignored runs/ folder, so that results/ only ever holds finished runs) are copied into
 results/STUDY first (config.json, eval.csv, finished.json, numerics.json, run.toml and the
-logs), keeping their paths below the study folder; runs still going are left out.
+logs), keeping their paths below the study folder; runs still going are left out; then the
+facts of the study's entry in results/index.toml (envs, regularizers, lambdas, seeds, steps,
+runs, numerics) are rewritten from its runs, which crates/rac-train/tests/committed_results.rs
+checks.
 
 For every run directory (config.json and eval.csv) under each folder given:
 - metrics.csv -> metrics.csv.gz and perf.csv -> perf.csv.gz: every `rollout/ep_return` and
@@ -99,6 +102,49 @@ def collect(src, dest):
     print(f"{dest}: {copied} finished run(s) copied from {src}")
 
 
+def label(v):
+    """A lambda as `rac-train plot` labels it (the shortest decimal; `auto` as it is)."""
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return str(v)
+    text = repr(x)
+    return text[:-2] if text.endswith(".0") else text
+
+
+def update_index(study):
+    """Rewrites the fact lines of `study`'s entry in results/index.toml from its runs."""
+    import json
+    runs = list(run_dirs(study))
+    facts = {"envs": set(), "regularizers": set(), "lambdas": set(), "seeds": set(),
+             "steps": set(), "numerics": set()}
+    for d in runs:
+        c = json.loads((d / "config.json").read_text())
+        facts["envs"].add(c["env"]); facts["regularizers"].add(c["reg"])
+        facts["lambdas"].add(label(c["lambda"])); facts["seeds"].add(int(c["seed"]))
+        if "total_steps" in c:
+            facts["steps"].add(int(c["total_steps"]))
+        n = d / "numerics.json"
+        facts["numerics"].add(json.loads(n.read_text())["numerics"] if n.is_file() else "unrecorded")
+    index = Path("results/index.toml")
+    lines = index.read_text().split("\n")
+    start = next((i for i, l in enumerate(lines) if l == f'dir = "{study.name}"'), None)
+    if start is None:
+        print(f"{study}: no entry in results/index.toml; add one (see the others)")
+        return
+    end = next((i for i in range(start + 1, len(lines)) if lines[i] == "[[study]]"), len(lines))
+    order = {"lambdas": lambda x: (len(x), x)}
+    for i in range(start, end):
+        key = lines[i].split(" = ", 1)[0]
+        if key in facts:
+            values = sorted(facts[key], key=order.get(key))
+            lines[i] = f"{key} = {json.dumps(values)}"
+        elif key == "runs":
+            lines[i] = f"runs = {len(runs)}"
+    index.write_text("\n".join(lines))
+    print(f"results/index.toml: {study.name} now {len(runs)} runs")
+
+
 def main():
     args = sys.argv[1:]
     if len(args) == 3 and args[0] == "--collect":
@@ -106,6 +152,7 @@ def main():
         if not src.is_dir():
             sys.exit(f"{src}: not a directory (the folder the sweep wrote)")
         collect(src, dest)
+        update_index(dest)
         args = [args[2]]
     if not args:
         sys.exit("usage: python3 scripts/commit_results.py results/STUDY [...] | --collect SRC DEST")

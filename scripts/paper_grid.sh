@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The paper's MuJoCo grid (configs/sweep-paper-mujoco.toml), one population of 4 (one env's four
+# regularizers) at a time, niced, in the slice order the study wants (lambda 0.1, then 0.01,
+# then 1; seeds 0-4; Hopper, Walker2d, HalfCheetah, Ant). It trains into runs/paper-mujoco-100k
+# (ignored), skips what is finished and resumes what was cut (bit for bit), and after each
+# population copies the finished runs into results/paper-mujoco-100k in their committed form
+# and updates the study's entry in results/index.toml: then commit them.
+#   nohup bash scripts/paper_grid.sh > runs/paper-grid.log 2>&1 &
+# RAC_TRAIN names the binary (default target/debug/rac-train; copy it elsewhere first if you
+# rebuild while the grid runs). Its numerics must be the grid's (results/index.toml).
+set -uo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+bin=${RAC_TRAIN:-$root/target/debug/rac-train}
+[ -x "$bin" ] || { echo "paper_grid.sh: no $bin: cargo build -p rac-train first" >&2; exit 2; }
+cfg=runs/paper-mujoco-100k.toml
+mkdir -p runs
+sed 's|^out = "results/paper-mujoco-100k"|out = "runs/paper-mujoco-100k"|; s|^base = "hopper.toml"|base = "'"$root"'/configs/hopper.toml"|' \
+  configs/sweep-paper-mujoco.toml > "$cfg"
+for lam in 0.1 0.01 1.0; do
+  for seed in 0 1 2 3 4; do
+    for idx in 0 1 2 3; do
+      echo "$(date -u +%FT%T) lambda=$lam seed=$seed group=$idx"
+      nice -n 19 "$bin" sweep --config "$cfg" --set "lambda=[$lam]" --set "seed=[$seed]" \
+        --population 4 --index "$idx" || exit $?
+      python3 scripts/commit_results.py --collect runs/paper-mujoco-100k results/paper-mujoco-100k
+    done
+  done
+done
