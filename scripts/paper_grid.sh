@@ -4,7 +4,8 @@
 # then 1; seeds 0-4; Hopper, Walker2d, HalfCheetah, Ant). It trains into runs/paper-mujoco-100k
 # (ignored), skips what is finished and resumes what was cut (bit for bit), and after each
 # population copies the finished runs into results/paper-mujoco-100k in their committed form
-# and updates the study's entry in results/index.toml: then commit them.
+# and updates the study's entry in results/index.toml, re-plots the study and regenerates the
+# tables of docs/results.md: then commit them.
 #   nohup bash scripts/paper_grid.sh > runs/paper-grid.log 2>&1 &
 # RAC_TRAIN names the binary (default target/debug/rac-train; copy it elsewhere first if you
 # rebuild while the grid runs). Its numerics must be the grid's (results/index.toml).
@@ -24,6 +25,8 @@ for lam in 0.1 0.01 1.0; do
       nice -n 19 "$bin" sweep --config "$cfg" --set "lambda=[$lam]" --set "seed=[$seed]" \
         --population 4 --index "$idx" || exit $?
       python3 scripts/commit_results.py --collect runs/paper-mujoco-100k results/paper-mujoco-100k
+      RAC_TRAIN="$bin" python3 scripts/replot_results.py paper-mujoco-100k
+      python3 scripts/results_doc.py docs/results.md README.md
     done
   done
 done
