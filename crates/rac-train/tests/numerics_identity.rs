@@ -16,7 +16,11 @@ use rac_train::train::numerics::{fnv1a, kernels, numerics, GOLDEN};
 use rac_train::train::DeviceArg;
 use std::path::Path;
 
-/// `(name, flags)`: small networks and few updates, so that all run in seconds.
+/// `(name, flags)`: small networks and few updates, so that all run in seconds. They are the
+/// refactors' reference runs too (a change of structure must leave them byte-equal): a learned
+/// lambda (Pendulum), the discrete sparse and softmax heads (CartPole tsallis and shannon), the
+/// MinAtar CNN, HalfCheetah exp, Hopper shannon, and the other branches of an update (the
+/// critic-first order, the device optimizer with its guard, the device replay).
 const RUNS: &[(&str, &[&str])] = &[
     (
         "pendulum-tsallis-auto",
@@ -114,6 +118,89 @@ const RUNS: &[(&str, &[&str])] = &[
             "16",
             "--seed",
             "2",
+        ],
+    ),
+    (
+        "cartpole-shannon-softmax",
+        &[
+            "--env",
+            "CartPole",
+            "--reg",
+            "shannon",
+            "--lambda",
+            "0.1",
+            "--total-steps",
+            "1500",
+            "--learning-starts",
+            "500",
+            "--eval-every",
+            "500",
+            "--eval-episodes",
+            "2",
+            "--hidden",
+            "32,32",
+            "--batch-size",
+            "32",
+            "--seed",
+            "4",
+        ],
+    ),
+    (
+        "halfcheetah-exp",
+        &[
+            "--env",
+            "HalfCheetah",
+            "--reg",
+            "exp",
+            "--lambda",
+            "0.1",
+            "--total-steps",
+            "800",
+            "--learning-starts",
+            "300",
+            "--eval-every",
+            "400",
+            "--eval-episodes",
+            "1",
+            "--hidden",
+            "32,32",
+            "--batch-size",
+            "32",
+            "--seed",
+            "0",
+        ],
+    ),
+    (
+        "pendulum-shannon-auto-critic-first-device",
+        &[
+            "--env",
+            "Pendulum",
+            "--reg",
+            "shannon",
+            "--lambda",
+            "auto",
+            "--total-steps",
+            "1500",
+            "--learning-starts",
+            "500",
+            "--eval-every",
+            "500",
+            "--eval-episodes",
+            "2",
+            "--hidden",
+            "32,32",
+            "--batch-size",
+            "32",
+            "--seed",
+            "5",
+            "--update-order",
+            "critic-first",
+            "--optimizer",
+            "device",
+            "--sync-every",
+            "7",
+            "--replay",
+            "device",
         ],
     ),
 ];

@@ -46,6 +46,17 @@ pub const GOLDEN: &[(&str, &str, u64)] = &[
         "minatar-breakout-cos",
         0x237b_4290_0437_a4a9,
     ),
+    (
+        "flex-x86-64-v4",
+        "cartpole-shannon-softmax",
+        0xd6a8_9831_6d1b_4882,
+    ),
+    ("flex-x86-64-v4", "halfcheetah-exp", 0xf5eb_5777_3896_bb5c),
+    (
+        "flex-x86-64-v4",
+        "pendulum-shannon-auto-critic-first-device",
+        0x3ab6_d3ef_f6bb_55bc,
+    ),
 ];
 
 /// The file's name in a run directory.
