@@ -15,24 +15,20 @@
 
 use crate::adam::AdamConstants;
 use crate::config::{Placement, RacConfig, UpdateOrder};
-use crate::diagnostics::{grad_norm, Diagnostics};
+use crate::diagnostics::Diagnostics;
 use crate::guard::{non_finite, Check, Guard};
-use crate::losses::{critic_loss, Lambda};
+use crate::halves::{take, Numbers};
+pub(crate) use crate::halves::{ActorHalf, CriticHalf};
+use crate::losses::Lambda;
 use crate::optimizer::Optimizer;
-use crate::polyak::polyak_update;
+use crate::steps::{actor_step, critic_step, steps_side_by_side};
 use crate::temperature::{LambdaSetting, Temperature};
 use crate::threads::side_by_side;
 pub use crate::update::NonFinite;
-use crate::update::{finite, scalar, values, UpdateCounter, UpdateMetrics};
+use crate::update::{finite, scalar, UpdateCounter, UpdateMetrics};
 use burn::module::Module;
-use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
 use rac_core::SharedRegularizer;
-
-/// `grads`, leaving empty gradients in their place (the half's other fields are still read).
-fn take(grads: &mut GradientsParams) -> GradientsParams {
-    std::mem::replace(grads, GradientsParams::new())
-}
 
 /// A RAC learner: actor `A`, twin critics `C` and their target copy.
 pub struct Rac<A, C> {
@@ -68,151 +64,6 @@ struct Snapshot<A, C> {
     critic_opt: Optimizer,
     temperature: Temperature,
     updates: UpdateCounter,
-}
-
-/// The critic half of an update: the gradients of `L_Q`, its value and the batch's mean Q
-/// (`[1]` tensors on the plain device, read back by the caller when it needs them) and, when
-/// asked, the critics' diagnostics.
-pub(crate) struct CriticHalf {
-    pub grads: GradientsParams,
-    pub loss: Tensor<1>,
-    pub q_mean: Tensor<1>,
-    pub diag: Diagnostics,
-}
-
-/// The actor half: the gradients of `J_pi`, its value, `H_phi` on the batch (for a learned
-/// lambda) and, for discrete actions, the fraction of zero-probability actions (`[1]` tensors
-/// on the plain device).
-pub(crate) struct ActorHalf {
-    pub grads: GradientsParams,
-    pub loss: Tensor<1>,
-    pub h_phi: Tensor<1>,
-    pub sparsity: Option<Tensor<1>>,
-    pub diag: Diagnostics,
-}
-
-impl CriticHalf {
-    /// From the twin heads `q1`, `q2` (`[batch]`, autodiff) and the target `y` (a constant):
-    /// `L_Q` ([`crate::losses::critic_loss`]), the mean Q and the critics' gradients; with
-    /// `diagnose`, also the twin gap, the mean target, the TD error and the gradient norm.
-    pub(crate) fn new<C: Module>(
-        q1: Tensor<1>,
-        q2: Tensor<1>,
-        y: Tensor<1>,
-        critic: &C,
-        diagnose: bool,
-    ) -> Self {
-        let q_mean = (q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner();
-        let mut diag = Diagnostics::default();
-        if diagnose {
-            let (a, b) = (q1.clone().inner(), q2.clone().inner());
-            let mean_abs = |d: Tensor<1>| scalar(d.abs().mean());
-            diag.twin_gap = Some(mean_abs(a.clone() - b.clone()));
-            diag.target_mean = Some(scalar(y.clone().mean()));
-            diag.td_error = Some(0.5 * (mean_abs(a - y.clone()) + mean_abs(b - y.clone())));
-        }
-        let loss_q = critic_loss(q1, q2, y.autodiff());
-        let loss = loss_q.clone().inner();
-        let grads = GradientsParams::from_grads(loss_q.backward(), critic);
-        if diagnose {
-            diag.critic_grad_norm = Some(grad_norm(critic, &grads));
-        }
-        CriticHalf {
-            grads,
-            loss,
-            q_mean,
-            diag,
-        }
-    }
-}
-
-impl ActorHalf {
-    /// From the policy loss `loss_pi` (autodiff, through constant critics): the actor's
-    /// gradients, with `H_phi` and the sparsity measured by the caller. `diag` is `Some` (the
-    /// policy's diagnostics, measured by the caller) when diagnostics are asked for; the
-    /// gradient norm is added to it.
-    pub(crate) fn new<A: Module>(
-        loss_pi: Tensor<1>,
-        actor: &A,
-        h_phi: Tensor<1>,
-        sparsity: Option<Tensor<1>>,
-        diag: Option<Diagnostics>,
-    ) -> Self {
-        let loss = loss_pi.clone().inner();
-        let grads = GradientsParams::from_grads(loss_pi.backward(), actor);
-        let diag = diag.map_or_else(Diagnostics::default, |d| Diagnostics {
-            actor_grad_norm: Some(grad_norm(actor, &grads)),
-            ..d
-        });
-        ActorHalf {
-            grads,
-            loss,
-            h_phi,
-            sparsity,
-            diag,
-        }
-    }
-}
-
-/// An update's numbers, read back from the device in one read.
-struct Numbers {
-    critic_loss: f64,
-    q_mean: f64,
-    actor_loss: f64,
-    h_phi: f64,
-    sparsity: Option<f64>,
-    lambda: f64,
-}
-
-impl Numbers {
-    /// `L_Q`, the mean Q, `J_pi`, `H_phi`, the sparsity and lambda (from the tensor when it is
-    /// one), in one read of their concatenation.
-    fn read(c: &CriticHalf, a: &ActorHalf, lambda: &Lambda) -> Self {
-        let mut parts = vec![
-            c.loss.clone(),
-            c.q_mean.clone(),
-            a.loss.clone(),
-            a.h_phi.clone(),
-        ];
-        if let Lambda::Tensor(l) = lambda {
-            parts.push(l.clone());
-        }
-        parts.extend(a.sparsity.clone());
-        let v = values(Tensor::cat(parts, 0));
-        let at = |i: usize| v.get(i).copied().unwrap_or(f64::NAN);
-        let (lambda, next) = match lambda {
-            Lambda::Value(l) => (*l, 4),
-            Lambda::Tensor(_) => (at(4), 5),
-        };
-        Numbers {
-            critic_loss: at(0),
-            q_mean: at(1),
-            actor_loss: at(2),
-            h_phi: at(3),
-            sparsity: a.sparsity.as_ref().map(|_| at(next)),
-            lambda,
-        }
-    }
-
-    /// The host check: the critic loss, then the actor loss, must be finite.
-    fn check(&self) -> Result<(), NonFinite> {
-        finite("critic loss", self.critic_loss)?;
-        finite("actor loss", self.actor_loss)?;
-        Ok(())
-    }
-
-    /// The metrics of an update that measured these numbers.
-    fn metrics(&self, diagnostics: Diagnostics) -> UpdateMetrics {
-        UpdateMetrics {
-            critic_loss: self.critic_loss,
-            actor_loss: self.actor_loss,
-            q_mean: self.q_mean,
-            lambda: self.lambda,
-            sparsity: self.sparsity,
-            diagnostics,
-            measured: true,
-        }
-    }
 }
 
 /// The [`crate::agent::Agent`] methods both learners answer from the state they share (save,
@@ -253,41 +104,6 @@ macro_rules! agent_state_methods {
     };
 }
 pub(crate) use agent_state_methods;
-
-/// One Adam step of the critics on `L_Q`'s gradients, then, when `tau` is given, the Polyak
-/// update of the target critics.
-fn critic_step<C: Module>(
-    critic: &mut C,
-    target: &mut C,
-    opt: &mut Optimizer,
-    grads: GradientsParams,
-    lr: f64,
-    tau: Option<f64>,
-) {
-    *critic = opt.step(lr, critic.clone(), grads);
-    if let Some(tau) = tau {
-        *target = polyak_update(target.clone(), critic, tau);
-    }
-}
-
-/// One Adam step of the actor on `J_pi`'s gradients.
-fn actor_step<A: Module>(actor: &mut A, opt: &mut Optimizer, grads: GradientsParams, lr: f64) {
-    *actor = opt.step(lr, actor.clone(), grads);
-}
-
-/// Both steps of an update side by side: the critics' ([`critic_step`], with Polyak when `tau`
-/// is given) on one thread and the actor's ([`actor_step`]) on the other.
-pub(crate) fn steps_side_by_side<A: Module, C: Module>(
-    (actor, actor_opt, actor_grads): (&mut A, &mut Optimizer, GradientsParams),
-    (critic, target, critic_opt, critic_grads): (&mut C, &mut C, &mut Optimizer, GradientsParams),
-    lr: f64,
-    tau: Option<f64>,
-) {
-    side_by_side(
-        || critic_step(critic, target, critic_opt, critic_grads, lr, tau),
-        || actor_step(actor, actor_opt, actor_grads, lr),
-    );
-}
 
 impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     /// A learner from freshly built networks (the target critics start as a copy).
@@ -382,7 +198,8 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
 
     /// One update from the two halves, in the configured [`UpdateOrder`] (see the module doc):
     /// `critic_half(critic, target, actor)` gives `L_Q`'s gradients, `actor_half(actor, critic)`
-    /// `J_pi`'s. `lambda` is the one the halves used.
+    /// `J_pi`'s. `lambda` is the one the halves used. After both network steps comes the lambda
+    /// step ([`Self::lambda_step`]).
     ///
     /// On the host path ([`Placement::Host`]) the losses are read back and checked before any
     /// step. On the device path nothing is read back unless the update was asked to measure
@@ -398,87 +215,123 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         FC: FnOnce(&C, &C, &A) -> CriticHalf + Send,
         FA: FnOnce(&A, &C) -> ActorHalf + Send,
     {
-        let lr = self.config.lr;
-        let host = self.guard.is_none();
         let diagnose = std::mem::take(&mut self.diagnose);
-        // Polyak theta_bar <- tau theta + (1 - tau) theta_bar, every target_update_interval.
-        let (tau, interval) = (self.config.tau, self.config.target_update_interval);
         let (c, a, read) = match self.config.update_order {
-            UpdateOrder::SideBySide => {
-                let (critic, critic_target, actor) =
-                    (&self.critic, &self.critic_target, &self.actor);
-                let (mut c, mut a) = side_by_side(
-                    || critic_half(critic, critic_target, actor),
-                    || actor_half(actor, critic),
-                );
-                // The host path reads and checks both losses before any step.
-                let read = host.then(|| Numbers::read(&c, &a, lambda));
-                if let Some(n) = &read {
-                    n.check()?;
-                }
-                let tau = self.updates.tick(interval).then_some(tau);
-                let (critic_grads, actor_grads) = (take(&mut c.grads), take(&mut a.grads));
-                steps_side_by_side(
-                    (&mut self.actor, &mut self.actor_opt, actor_grads),
-                    (
-                        &mut self.critic,
-                        &mut self.critic_target,
-                        &mut self.critic_opt,
-                        critic_grads,
-                    ),
-                    lr,
-                    tau,
-                );
-                (c, a, read)
-            }
-            UpdateOrder::CriticFirst => {
-                let mut c = critic_half(&self.critic, &self.critic_target, &self.actor);
-                if host {
-                    finite("critic loss", scalar(c.loss.clone()))?;
-                }
-                let tau = self.updates.tick(interval).then_some(tau);
-                let grads = take(&mut c.grads);
-                let (critic, target) = (&mut self.critic, &mut self.critic_target);
-                critic_step(critic, target, &mut self.critic_opt, grads, lr, tau);
-                let mut a = actor_half(&self.actor, &self.critic);
-                let read = host.then(|| Numbers::read(&c, &a, lambda));
-                if let Some(n) = &read {
-                    n.check()?;
-                }
-                let grads = take(&mut a.grads);
-                actor_step(&mut self.actor, &mut self.actor_opt, grads, lr);
-                (c, a, read)
-            }
+            UpdateOrder::SideBySide => self.side_by_side(lambda, critic_half, actor_half)?,
+            UpdateOrder::CriticFirst => self.critic_first(lambda, critic_half, actor_half)?,
         };
-        let diagnostics = c.diag.merge(a.diag);
-        // The lambda step on J(lambda) = lambda (H_phi - target) (crate::temperature).
-        let read = match (read, self.guard.as_mut()) {
-            (Some(n), _) => {
-                self.temperature.update_tensor(a.h_phi.clone(), lr);
-                Some(n)
-            }
-            (None, Some(guard)) => {
-                // The device path: this update's flags, then its lambda step, nothing read.
-                guard.record(Tensor::cat(
-                    vec![non_finite(c.loss.clone()), non_finite(a.loss.clone())],
-                    0,
-                ));
-                self.temperature.update_tensor(a.h_phi.clone(), lr);
-                let read = diagnose.then(|| Numbers::read(&c, &a, lambda));
-                if diagnose || self.guard.as_ref().is_some_and(Guard::due) {
-                    self.sync()?;
-                }
-                read
-            }
-            (None, None) => unreachable!("the host path always reads its numbers"),
-        };
+        let read = self.lambda_step(&c, &a, lambda, read, diagnose)?;
         Ok(match read {
-            Some(n) => n.metrics(diagnostics.merge(Diagnostics {
+            Some(n) => n.metrics(c.diag.merge(a.diag).merge(Diagnostics {
                 h_phi: diagnose.then_some(n.h_phi),
                 ..Diagnostics::default()
             })),
             None => UpdateMetrics::unmeasured(),
         })
+    }
+
+    /// The Polyak rate for this update: `tau` every `target_update_interval`-th update, else
+    /// none (counts the update).
+    fn tick_tau(&mut self) -> Option<f64> {
+        let (tau, interval) = (self.config.tau, self.config.target_update_interval);
+        self.updates.tick(interval).then_some(tau)
+    }
+
+    /// `side-by-side`: both halves on the networks before the update, on two threads; on the host
+    /// path both losses read and checked; then both Adam steps (and Polyak), again side by side.
+    fn side_by_side<FC, FA>(
+        &mut self,
+        lambda: &Lambda,
+        critic_half: FC,
+        actor_half: FA,
+    ) -> Result<(CriticHalf, ActorHalf, Option<Numbers>), NonFinite>
+    where
+        FC: FnOnce(&C, &C, &A) -> CriticHalf + Send,
+        FA: FnOnce(&A, &C) -> ActorHalf + Send,
+    {
+        let (critic, critic_target, actor) = (&self.critic, &self.critic_target, &self.actor);
+        let (mut c, mut a) = side_by_side(
+            || critic_half(critic, critic_target, actor),
+            || actor_half(actor, critic),
+        );
+        let read = self.guard.is_none().then(|| Numbers::read(&c, &a, lambda));
+        if let Some(n) = &read {
+            n.check()?;
+        }
+        let tau = self.tick_tau();
+        let (critic_grads, actor_grads) = (take(&mut c.grads), take(&mut a.grads));
+        steps_side_by_side(
+            (&mut self.actor, &mut self.actor_opt, actor_grads),
+            (
+                &mut self.critic,
+                &mut self.critic_target,
+                &mut self.critic_opt,
+                critic_grads,
+            ),
+            self.config.lr,
+            tau,
+        );
+        Ok((c, a, read))
+    }
+
+    /// `critic-first`: the critic half, its check (host path) and its Adam step (and Polyak),
+    /// then the actor half on the stepped critics, its check and its step.
+    fn critic_first<FC, FA>(
+        &mut self,
+        lambda: &Lambda,
+        critic_half: FC,
+        actor_half: FA,
+    ) -> Result<(CriticHalf, ActorHalf, Option<Numbers>), NonFinite>
+    where
+        FC: FnOnce(&C, &C, &A) -> CriticHalf,
+        FA: FnOnce(&A, &C) -> ActorHalf,
+    {
+        let (lr, host) = (self.config.lr, self.guard.is_none());
+        let mut c = critic_half(&self.critic, &self.critic_target, &self.actor);
+        if host {
+            finite("critic loss", scalar(c.loss.clone()))?;
+        }
+        let tau = self.tick_tau();
+        let grads = take(&mut c.grads);
+        let (critic, target) = (&mut self.critic, &mut self.critic_target);
+        critic_step(critic, target, &mut self.critic_opt, grads, lr, tau);
+        let mut a = actor_half(&self.actor, &self.critic);
+        let read = host.then(|| Numbers::read(&c, &a, lambda));
+        if let Some(n) = &read {
+            n.check()?;
+        }
+        let grads = take(&mut a.grads);
+        actor_step(&mut self.actor, &mut self.actor_opt, grads, lr);
+        Ok((c, a, read))
+    }
+
+    /// The lambda step on `J(lambda) = lambda (H_phi - target)` ([`crate::temperature`]) after
+    /// both network steps. On the device path it first records this update's finiteness flags
+    /// with the guard and, when measuring or due, runs the guard's check; returns the numbers
+    /// read (the host path's `read`, or the device path's when measuring).
+    fn lambda_step(
+        &mut self,
+        c: &CriticHalf,
+        a: &ActorHalf,
+        lambda: &Lambda,
+        read: Option<Numbers>,
+        diagnose: bool,
+    ) -> Result<Option<Numbers>, NonFinite> {
+        let lr = self.config.lr;
+        let Some(guard) = self.guard.as_mut().filter(|_| read.is_none()) else {
+            self.temperature.update_tensor(a.h_phi.clone(), lr);
+            return Ok(read);
+        };
+        guard.record(Tensor::cat(
+            vec![non_finite(c.loss.clone()), non_finite(a.loss.clone())],
+            0,
+        ));
+        self.temperature.update_tensor(a.h_phi.clone(), lr);
+        let read = diagnose.then(|| Numbers::read(c, a, lambda));
+        if diagnose || self.guard.as_ref().is_some_and(Guard::due) {
+            self.sync()?;
+        }
+        Ok(read)
     }
 
     /// True if the actor, the critics and the target critics hold only finite parameters.

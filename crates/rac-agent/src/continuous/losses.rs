@@ -8,6 +8,7 @@ use burn::tensor::Tensor;
 use rac_core::DensityPhi;
 
 pub use crate::losses::{critic_loss, discount, Lambda};
+use crate::losses::{policy_loss, soft_target};
 
 /// The critic target (Section 4):
 /// `y = r + discount (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`, `a' ~ pi(.|s')`, with
@@ -24,7 +25,7 @@ pub fn critic_target(
     lambda: impl Into<Lambda>,
 ) -> Tensor<1> {
     let bonus = lambda.into().scale(phi.phi_from_log_prob_t(next_log_prob));
-    (reward + discount * (next_q_min + bonus)).detach()
+    soft_target(reward, discount, next_q_min + bonus)
 }
 
 /// The policy loss `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]` with `a` the
@@ -36,5 +37,6 @@ pub fn actor_loss(
     phi: &DensityPhi,
     lambda: impl Into<Lambda>,
 ) -> Tensor<1> {
-    (lambda.into().scale_neg(phi.phi_from_log_prob_t(log_prob)) - q_min).mean()
+    let neg_bonus = lambda.into().scale_neg(phi.phi_from_log_prob_t(log_prob));
+    policy_loss(neg_bonus, q_min, Tensor::mean)
 }

@@ -6,7 +6,7 @@
 
 use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
-use self::losses::{actor_loss, critic_target, discount};
+use self::losses::{actor_loss, critic_loss, critic_target, discount};
 use crate::agent::{
     f32_row, normal, normal_values, obs_row, obs_rows, Act, Agent, Minibatch, Mode,
 };
@@ -66,6 +66,23 @@ impl ContinuousRac {
     /// `eps_pi` for `a ~ pi(.|s)` in the actor loss. A caller that draws them from its own
     /// generator owns every random number of the update (rac-train does, so that a checkpoint
     /// holds the generator and a resumed run continues bit for bit).
+    ///
+    /// The whole update, in order: Algorithm 1's inner loop (Section 4 of the paper), which is
+    /// SAC's (Haarnoja et al. 2018, Algorithm 1) with `alpha = lambda` and `-log pi` replaced by
+    /// `phi(pi)`:
+    /// 1. the critic half, eq. (9): `a' ~ pi(.|s')`; the target
+    ///    `y = r + gamma (1 - d) (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`; the loss
+    ///    `L_Q = E[(Q_1(s, a) - y)^2] + E[(Q_2(s, a) - y)^2]`;
+    /// 2. the actor half, eq. (10) with Appendix H.3's reparameterization:
+    ///    `a = tanh(mu(s) + sigma(s) eps)`; `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]`;
+    /// 3. both losses finite: `theta_Q <- Adam(grad L_Q)`, `theta_pi <- Adam(grad J_pi)` and the
+    ///    Polyak step `theta_bar <- tau theta_Q + (1 - tau) theta_bar` ([`crate::steps`]);
+    /// 4. a learned lambda: one Adam step on `J(lambda) = lambda (H_phi - target)`
+    ///    ([`crate::temperature`]).
+    ///
+    /// Steps 1 and 2 are written here; [`Rac::update_with`] runs them (side by side on two
+    /// threads, or critic first), checks them and takes steps 3 and 4, the same for every
+    /// learner.
     pub fn update_with_noise(
         &mut self,
         batch: &Batch,
@@ -76,7 +93,7 @@ impl ContinuousRac {
         let (diagnose, lambda_ref) = (self.diagnose, &lambda);
         let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
         let phi = &phi;
-        // The critic half (Section 4, eq. (9)).
+        // Step 1, the critic half (Section 4, eq. (9)).
         let critic_half = |critic: &TwinQ, target: &TwinQ, actor: &TanhGaussianActor| {
             // a' = tanh(mu(s') + sigma(s') eps_next) ~ pi(.|s'), without gradients.
             let next_obs = batch.next_obs.clone().inner();
@@ -90,11 +107,12 @@ impl ContinuousRac {
                 phi,
                 lambda_ref.clone(),
             );
-            // L_Q = sum_i E[(Q_i(s, a) - y)^2] and its gradients.
+            // L_Q = E[(Q_1(s, a) - y)^2] + E[(Q_2(s, a) - y)^2] and its gradients.
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
-            CriticHalf::new(q1, q2, y, critic, diagnose)
+            let loss_q = critic_loss(q1.clone(), q2.clone(), y.clone().autodiff());
+            CriticHalf::new(loss_q, [q1, q2], y, critic, diagnose)
         };
-        // The actor half (Section 4, eq. (10); Appendix H.3).
+        // Step 2, the actor half (Section 4, eq. (10); Appendix H.3).
         let actor_half = |actor: &TanhGaussianActor, critic: &TwinQ| {
             // a = tanh(mu(s) + sigma(s) eps_pi), reparameterized: gradients reach the actor.
             let sample = actor.sample_with(batch.obs.clone(), eps_pi.autodiff());
@@ -115,8 +133,9 @@ impl ContinuousRac {
             let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda_ref.clone());
             ActorHalf::new(loss_pi, actor, h_phi, None, diag)
         };
-        // Both halves in the configured order, then (both finite) the Adam steps, Polyak
-        // theta_bar <- tau theta + (1 - tau) theta_bar and the lambda step (crate::rac).
+        // Steps 3 and 4 (crate::rac, crate::steps): both halves in the configured order; both
+        // finite, the Adam steps, Polyak theta_bar <- tau theta + (1 - tau) theta_bar and the
+        // lambda step.
         self.update_with(&lambda, critic_half, actor_half)
     }
 }

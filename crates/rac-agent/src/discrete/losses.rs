@@ -6,6 +6,7 @@ use burn::tensor::Tensor;
 use rac_core::{Regularizer, RegularizerExt};
 
 pub use crate::losses::{critic_loss, discount, Lambda};
+use crate::losses::{policy_loss, soft_target};
 
 /// The discrete critic target with the exact expectation over `a'`:
 /// `y = r + discount sum_a' pi(a'|s') (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`
@@ -23,7 +24,7 @@ pub fn discrete_critic_target(
     let bonus = lambda
         .into()
         .scale(reg.f_t(next_probs).sum_dim(1).squeeze_dim(1));
-    (reward + discount * (expected_q + bonus)).detach()
+    soft_target(reward, discount, expected_q + bonus)
 }
 
 /// The discrete policy loss, exact over actions:
@@ -37,5 +38,5 @@ pub fn discrete_actor_loss(
 ) -> Tensor<1> {
     let expected_q = (probs.clone() * q_min).sum_dim(1);
     let bonus = lambda.into().scale(reg.f_t(probs).sum_dim(1));
-    (bonus.neg() - expected_q).mean()
+    policy_loss(bonus.neg(), expected_q, Tensor::mean)
 }

@@ -5,7 +5,7 @@
 use crate::agent::{f32_row, obs_row, obs_rows, Act, Agent, Minibatch, Mode};
 use crate::config::RacConfig;
 use crate::diagnostics::Diagnostics;
-use crate::losses::discount;
+use crate::losses::{critic_loss, discount};
 use crate::rac::NonFinite;
 use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::temperature::LambdaSetting;
@@ -64,15 +64,27 @@ impl DiscreteRac {
         Rac::assemble(actor, critic, reg, lambda.into(), config, device)
     }
 
-    /// One gradient step of the critics and the actor, then the target update; the metrics
-    /// hold the policy's sparsity on the batch.
+    /// One update; the metrics hold the policy's sparsity on the batch. In order (Algorithm 1
+    /// of the paper with Appendix H.2's exact expectations over actions; SAC's Algorithm 1,
+    /// Haarnoja et al. 2018, with `alpha = lambda` and `-log pi` replaced by `phi(pi)`):
+    /// 1. the critic half, eq. (9):
+    ///    `y = r + gamma (1 - d) sum_a' pi(a'|s') (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`,
+    ///    `L_Q = E[(Q_1(s, a) - y)^2] + E[(Q_2(s, a) - y)^2]` at the stored actions;
+    /// 2. the actor half, eq. (10): `J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i]`
+    ///    (`f(x) = x phi(x)`), plus the sparse head's logit decay;
+    /// 3. both losses finite: the Adam steps of both networks and the Polyak step of the target
+    ///    critics ([`crate::steps`]);
+    /// 4. a learned lambda: one Adam step on `J(lambda) = lambda (H_phi - target)`.
+    ///
+    /// Steps 1 and 2 are written here; [`Rac::update_with`] runs them (side by side on two
+    /// threads, or critic first), checks them and takes steps 3 and 4.
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
         let (gamma, lambda) = (self.config.gamma, self.temperature.lambda());
         let lambda_ref = &lambda;
         let (diagnose, logit_decay) = (self.diagnose, self.config.logit_decay);
         let reg = self.reg.clone();
         let reg = reg.as_ref();
-        // The critic half (Appendix H.2: the target's expectation over a' is exact).
+        // Step 1, the critic half (Appendix H.2: the target's expectation over a' is exact).
         let critic_half =
             |critic: &DiscreteTwinQ, target: &DiscreteTwinQ, actor: &DiscreteActor| {
                 let next_obs = batch.next_obs.clone().inner();
@@ -91,9 +103,10 @@ impl DiscreteRac {
                 let idx = batch.action.clone().reshape([b as i32, 1]);
                 let q1 = q1_all.gather(1, idx.clone()).squeeze_dim(1);
                 let q2 = q2_all.gather(1, idx).squeeze_dim(1);
-                CriticHalf::new(q1, q2, y, critic, diagnose)
+                let loss_q = critic_loss(q1.clone(), q2.clone(), y.clone().autodiff());
+                CriticHalf::new(loss_q, [q1, q2], y, critic, diagnose)
             };
-        // The actor half (Appendix H.2: exact over actions, with f(x) = x phi(x)).
+        // Step 2, the actor half (Appendix H.2: exact over actions, with f(x) = x phi(x)).
         let actor_half = |actor: &DiscreteActor, critic: &DiscreteTwinQ| {
             let (probs, logits) = actor.probs_and_logits(batch.obs.clone());
             // The fraction of actions switched off (pi = 0) on the batch.
@@ -114,7 +127,8 @@ impl DiscreteRac {
             }
             ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity), diag)
         };
-        // Both halves in the configured order, then the steps (crate::rac).
+        // Steps 3 and 4 (crate::rac, crate::steps): both halves in the configured order; both
+        // finite, the Adam and Polyak steps and the lambda step.
         self.update_with(&lambda, critic_half, actor_half)
     }
 }

@@ -30,9 +30,9 @@ use crate::continuous::actor::TanhGaussianActor;
 use crate::continuous::critic::TwinQ;
 use crate::continuous::{Batch, ContinuousRac};
 use crate::guard::{non_finite, Check, Guard};
-use crate::losses::discount;
+use crate::losses::{discount, policy_loss, soft_target, twin_critic_loss};
 use crate::optimizer::Optimizer;
-use crate::rac::steps_side_by_side;
+use crate::steps::steps_side_by_side;
 use crate::threads::side_by_side;
 use crate::update::UpdateCounter;
 use burn::module::Module;
@@ -243,13 +243,10 @@ impl StackedRac {
             let disc = discount(terminated, gamma).reshape([k, b]);
             // y = r + gamma (1 - d) (min_i Qbar_i(s', a') + lambda phi(pi(a'|s'))).
             let soft = target.min_q(next_obs, next.action) + phis.lambda_phi(next.log_prob);
-            let y = (batch.reward.clone().inner() + disc * soft)
-                .detach()
-                .autodiff();
+            let y = soft_target(batch.reward.clone().inner(), disc, soft).autodiff();
             // L_Q^k = E[(Q_1 - y)^2] + E[(Q_2 - y)^2], per member.
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
-            let per = ((q1 - y.clone()).square().mean_dim(1) + (q2 - y).square().mean_dim(1))
-                .reshape([k]);
+            let per = twin_critic_loss(q1, q2, y, |t| t.mean_dim(1)).reshape([k]);
             let grads = GradientsParams::from_grads(per.clone().sum().backward(), critic);
             (grads, per.inner())
         };
@@ -260,9 +257,8 @@ impl StackedRac {
                 .valid()
                 .min_q(batch.obs.clone().inner(), sample.action);
             // J_pi^k = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)], per member.
-            let per = (phis.lambda_phi(sample.log_prob).neg() - q_min)
-                .mean_dim(1)
-                .reshape([k]);
+            let neg_bonus = phis.lambda_phi(sample.log_prob).neg();
+            let per = policy_loss(neg_bonus, q_min, |t| t.mean_dim(1)).reshape([k]);
             let grads = GradientsParams::from_grads(per.clone().sum().backward(), actor);
             (grads, per.inner())
         };
