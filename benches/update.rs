@@ -105,8 +105,8 @@ fn critic_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
     Box::new(move || {
         let (gamma, lr) = (rac.config.gamma, rac.config.lr);
         let next_obs = data.next_obs.clone().inner();
-        let next = rac.actor.valid().sample(next_obs.clone());
-        let next_q_min = rac.critic_target.min_q(next_obs, next.action);
+        let next = rac.state.actor.valid().sample(next_obs.clone());
+        let next_q_min = rac.state.critic_target.min_q(next_obs, next.action);
         let y = critic_target(
             data.reward.clone().inner(),
             discount(data.terminated.clone().inner(), gamma),
@@ -115,13 +115,16 @@ fn critic_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
             &DensityPhi::from(rac.reg.clone()),
             LAMBDA,
         );
-        let (q1, q2) = rac.critic.forward(data.obs.clone(), data.action.clone());
+        let (q1, q2) = rac
+            .state
+            .critic
+            .forward(data.obs.clone(), data.action.clone());
         let q_mean = first((q1.clone() + q2.clone()).mean().mul_scalar(0.5).inner());
         let loss = critic_loss(q1, q2, y.autodiff());
         let value = first(loss.clone().inner());
         assert!(value.is_finite() && q_mean.is_finite());
-        let grads = GradientsParams::from_grads(loss.backward(), &rac.critic);
-        rac.critic = opt.step(lr, rac.critic.clone(), grads);
+        let grads = GradientsParams::from_grads(loss.backward(), &rac.state.critic);
+        rac.state.critic = opt.step(lr, rac.state.critic.clone(), grads);
     })
 }
 
@@ -130,8 +133,9 @@ fn actor_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
     let mut rac = learner("shannon", dev);
     let mut opt: ModuleOptimizer = AdamConfig::new().init();
     Box::new(move || {
-        let sample = rac.actor.sample(data.obs.clone());
+        let sample = rac.state.actor.sample(data.obs.clone());
         let q_min = rac
+            .state
             .critic
             .valid()
             .min_q(data.obs.clone().inner(), sample.action.clone());
@@ -142,8 +146,8 @@ fn actor_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
             LAMBDA,
         );
         assert!(first(loss.clone().inner()).is_finite());
-        let grads = GradientsParams::from_grads(loss.backward(), &rac.actor);
-        rac.actor = opt.step(rac.config.lr, rac.actor.clone(), grads);
+        let grads = GradientsParams::from_grads(loss.backward(), &rac.state.actor);
+        rac.state.actor = opt.step(rac.config.lr, rac.state.actor.clone(), grads);
     })
 }
 
@@ -151,7 +155,11 @@ fn actor_step<'a>(dev: &Device, data: &'a Batch) -> Step<'a> {
 fn polyak_step<'a>(dev: &Device) -> Step<'a> {
     let mut rac = learner("shannon", dev);
     Box::new(move || {
-        rac.critic_target = polyak_update(rac.critic_target.clone(), &rac.critic, rac.config.tau);
+        rac.state.critic_target = polyak_update(
+            rac.state.critic_target.clone(),
+            &rac.state.critic,
+            rac.config.tau,
+        );
     })
 }
 

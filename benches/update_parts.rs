@@ -68,8 +68,8 @@ impl Member {
         let rac = ContinuousRac::new(OBS, ACT, reg.clone(), LAMBDA, RacConfig::default(), dev);
         let adam = AdamConstants::new(1e-8);
         Member {
-            critic_opt: FusedAdam::new(&rac.critic, adam),
-            actor_opt: FusedAdam::new(&rac.actor, adam),
+            critic_opt: FusedAdam::new(&rac.state.critic, adam),
+            actor_opt: FusedAdam::new(&rac.state.actor, adam),
             data: batch(dev),
             phi: DensityPhi::from(reg),
             rac,
@@ -79,28 +79,35 @@ impl Member {
     fn critic_grads(&self) -> GradientsParams {
         let (rac, data) = (&self.rac, &self.data);
         let next_obs = data.next_obs.clone().inner();
-        let next = rac.actor.valid().sample(next_obs.clone());
+        let next = rac.state.actor.valid().sample(next_obs.clone());
         let y = critic_target(
             data.reward.clone().inner(),
             discount(data.terminated.clone().inner(), rac.config.gamma),
-            rac.critic_target.min_q(next_obs, next.action),
+            rac.state.critic_target.min_q(next_obs, next.action),
             next.log_prob,
             &self.phi,
             LAMBDA,
         );
-        let (q1, q2) = rac.critic.forward(data.obs.clone(), data.action.clone());
-        GradientsParams::from_grads(critic_loss(q1, q2, y.autodiff()).backward(), &rac.critic)
+        let (q1, q2) = rac
+            .state
+            .critic
+            .forward(data.obs.clone(), data.action.clone());
+        GradientsParams::from_grads(
+            critic_loss(q1, q2, y.autodiff()).backward(),
+            &rac.state.critic,
+        )
     }
 
     fn actor_grads(&self) -> GradientsParams {
         let (rac, data) = (&self.rac, &self.data);
-        let sample = rac.actor.sample(data.obs.clone());
+        let sample = rac.state.actor.sample(data.obs.clone());
         let q_min = rac
+            .state
             .critic
             .valid()
             .min_q(data.obs.clone().inner(), sample.action.clone());
         let loss = actor_loss(sample.log_prob, q_min, &self.phi, LAMBDA);
-        GradientsParams::from_grads(loss.backward(), &rac.actor)
+        GradientsParams::from_grads(loss.backward(), &rac.state.actor)
     }
 
     /// Runs part `i` once and returns its time in ms (work outside the timer excluded).
@@ -119,17 +126,27 @@ impl Member {
             2 => clock(&mut || drop(self.actor_grads())),
             3 => {
                 let grads = self.critic_grads();
-                adam_step(&mut self.critic_opt, &mut self.rac.critic, grads, &clock)
+                adam_step(
+                    &mut self.critic_opt,
+                    &mut self.rac.state.critic,
+                    grads,
+                    &clock,
+                )
             }
             4 => {
                 let grads = self.actor_grads();
-                adam_step(&mut self.actor_opt, &mut self.rac.actor, grads, &clock)
+                adam_step(
+                    &mut self.actor_opt,
+                    &mut self.rac.state.actor,
+                    grads,
+                    &clock,
+                )
             }
             5 => {
                 let rac = &mut self.rac;
                 clock(&mut || {
-                    rac.critic_target =
-                        polyak_update(rac.critic_target.clone(), &rac.critic, 0.005);
+                    rac.state.critic_target =
+                        polyak_update(rac.state.critic_target.clone(), &rac.state.critic, 0.005);
                 })
             }
             6 => {

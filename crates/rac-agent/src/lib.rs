@@ -45,6 +45,7 @@ pub mod polyak;
 pub mod population;
 pub mod rac;
 pub mod stacked;
+pub mod state;
 mod steps;
 pub mod temperature;
 pub mod threads;

@@ -21,6 +21,7 @@ use crate::halves::{take, Numbers};
 pub(crate) use crate::halves::{ActorHalf, CriticHalf};
 use crate::losses::Lambda;
 use crate::optimizer::Optimizer;
+use crate::state::LearnerState;
 use crate::steps::{actor_step, critic_step, steps_side_by_side};
 use crate::temperature::{LambdaSetting, Temperature};
 use crate::threads::side_by_side;
@@ -30,40 +31,18 @@ use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use rac_core::SharedRegularizer;
 
-/// A RAC learner: actor `A`, twin critics `C` and their target copy.
+/// A RAC learner: actor `A`, twin critics `C` and their target copy, in one training state.
 pub struct Rac<A, C> {
-    /// The policy network `pi`.
-    pub actor: A,
-    /// The twin critics `Q_1`, `Q_2`.
-    pub critic: C,
-    /// The target critics (Polyak averages of `critic`).
-    pub critic_target: C,
-    pub(crate) actor_opt: Optimizer,
-    pub(crate) critic_opt: Optimizer,
+    /// The networks, their optimizers, lambda and the update count ([`LearnerState`]).
+    pub state: LearnerState<A, C>,
     /// The regularizer `phi`.
     pub reg: SharedRegularizer,
-    /// Lambda, fixed or learned.
-    pub temperature: Temperature,
     /// Hyperparameters.
     pub config: RacConfig,
-    /// Updates done (restored from the loop state on resume).
-    pub updates: UpdateCounter,
     /// Whether the next update measures its [`Diagnostics`] (cleared by that update).
     pub(crate) diagnose: bool,
     /// With [`Placement::Device`]: the periodic divergence check and the state that passed it.
-    guard: Option<Guard<Snapshot<A, C>>>,
-}
-
-/// Everything an update changes: what the device guard keeps and puts back.
-#[derive(Clone)]
-struct Snapshot<A, C> {
-    actor: A,
-    critic: C,
-    critic_target: C,
-    actor_opt: Optimizer,
-    critic_opt: Optimizer,
-    temperature: Temperature,
-    updates: UpdateCounter,
+    guard: Option<Guard<LearnerState<A, C>>>,
 }
 
 /// The [`crate::agent::Agent`] methods both learners answer from the state they share (save,
@@ -82,11 +61,11 @@ macro_rules! agent_state_methods {
         }
 
         fn updates(&self) -> u64 {
-            self.updates.done
+            self.state.updates.done
         }
 
         fn set_updates(&mut self, done: u64) {
-            self.updates.done = done;
+            self.state.updates.done = done;
             self.reset_guard();
         }
 
@@ -117,16 +96,19 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     ) -> Self {
         let adam = AdamConstants::new(config.adam_eps);
         let place = config.optimizer;
-        let mut rac = Rac {
+        let state = LearnerState {
             actor_opt: Optimizer::new(&actor, adam, place, device),
             critic_opt: Optimizer::new(&critic, adam, place, device),
             critic_target: critic.valid(),
             actor,
             critic,
-            reg,
             temperature: Temperature::with_placement(lambda, device, place),
-            config,
             updates: UpdateCounter::default(),
+        };
+        let mut rac = Rac {
+            state,
+            reg,
+            config,
             diagnose: false,
             guard: None,
         };
@@ -134,34 +116,12 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         rac
     }
 
-    fn snapshot(&self) -> Snapshot<A, C> {
-        Snapshot {
-            actor: self.actor.clone(),
-            critic: self.critic.clone(),
-            critic_target: self.critic_target.clone(),
-            actor_opt: self.actor_opt.clone(),
-            critic_opt: self.critic_opt.clone(),
-            temperature: self.temperature.clone(),
-            updates: self.updates,
-        }
-    }
-
-    fn restore(&mut self, s: Snapshot<A, C>) {
-        self.actor = s.actor;
-        self.critic = s.critic;
-        self.critic_target = s.critic_target;
-        self.actor_opt = s.actor_opt;
-        self.critic_opt = s.critic_opt;
-        self.temperature = s.temperature;
-        self.updates = s.updates;
-    }
-
     /// With [`Placement::Device`]: a fresh guard whose last good state is the present one
     /// (after building, loading or setting the update count).
     pub(crate) fn reset_guard(&mut self) {
         self.guard = match self.config.optimizer {
             Placement::Host => None,
-            Placement::Device => Some(Guard::new(self.config.sync_every, self.snapshot())),
+            Placement::Device => Some(Guard::new(self.config.sync_every, self.state.clone())),
         };
     }
 
@@ -172,7 +132,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         let Some(mut guard) = self.guard.take() else {
             return Ok(());
         };
-        let check = guard.check(|| self.snapshot());
+        let check = guard.check(|| self.state.clone());
         self.guard = Some(guard);
         match check {
             Check::Good => Ok(()),
@@ -181,7 +141,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
                 undone,
                 counts,
             } => {
-                self.restore(last_good);
+                self.state = last_good;
                 let what = if counts.first().is_some_and(|&c| c != 0.0) {
                     "the critic loss of an update since the last check"
                 } else {
@@ -234,7 +194,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     /// none (counts the update).
     fn tick_tau(&mut self) -> Option<f64> {
         let (tau, interval) = (self.config.tau, self.config.target_update_interval);
-        self.updates.tick(interval).then_some(tau)
+        self.state.updates.tick(interval).then_some(tau)
     }
 
     /// `side-by-side`: both halves on the networks before the update, on two threads; on the host
@@ -249,7 +209,11 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         FC: FnOnce(&C, &C, &A) -> CriticHalf + Send,
         FA: FnOnce(&A, &C) -> ActorHalf + Send,
     {
-        let (critic, critic_target, actor) = (&self.critic, &self.critic_target, &self.actor);
+        let (critic, critic_target, actor) = (
+            &self.state.critic,
+            &self.state.critic_target,
+            &self.state.actor,
+        );
         let (mut c, mut a) = side_by_side(
             || critic_half(critic, critic_target, actor),
             || actor_half(actor, critic),
@@ -261,11 +225,15 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         let tau = self.tick_tau();
         let (critic_grads, actor_grads) = (take(&mut c.grads), take(&mut a.grads));
         steps_side_by_side(
-            (&mut self.actor, &mut self.actor_opt, actor_grads),
             (
-                &mut self.critic,
-                &mut self.critic_target,
-                &mut self.critic_opt,
+                &mut self.state.actor,
+                &mut self.state.actor_opt,
+                actor_grads,
+            ),
+            (
+                &mut self.state.critic,
+                &mut self.state.critic_target,
+                &mut self.state.critic_opt,
                 critic_grads,
             ),
             self.config.lr,
@@ -287,21 +255,25 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         FA: FnOnce(&A, &C) -> ActorHalf,
     {
         let (lr, host) = (self.config.lr, self.guard.is_none());
-        let mut c = critic_half(&self.critic, &self.critic_target, &self.actor);
+        let mut c = critic_half(
+            &self.state.critic,
+            &self.state.critic_target,
+            &self.state.actor,
+        );
         if host {
             finite("critic loss", scalar(c.loss.clone()))?;
         }
         let tau = self.tick_tau();
         let grads = take(&mut c.grads);
-        let (critic, target) = (&mut self.critic, &mut self.critic_target);
-        critic_step(critic, target, &mut self.critic_opt, grads, lr, tau);
-        let mut a = actor_half(&self.actor, &self.critic);
+        let (critic, target) = (&mut self.state.critic, &mut self.state.critic_target);
+        critic_step(critic, target, &mut self.state.critic_opt, grads, lr, tau);
+        let mut a = actor_half(&self.state.actor, &self.state.critic);
         let read = host.then(|| Numbers::read(&c, &a, lambda));
         if let Some(n) = &read {
             n.check()?;
         }
         let grads = take(&mut a.grads);
-        actor_step(&mut self.actor, &mut self.actor_opt, grads, lr);
+        actor_step(&mut self.state.actor, &mut self.state.actor_opt, grads, lr);
         Ok((c, a, read))
     }
 
@@ -319,14 +291,14 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     ) -> Result<Option<Numbers>, NonFinite> {
         let lr = self.config.lr;
         let Some(guard) = self.guard.as_mut().filter(|_| read.is_none()) else {
-            self.temperature.update_tensor(a.h_phi.clone(), lr);
+            self.state.temperature.update_tensor(a.h_phi.clone(), lr);
             return Ok(read);
         };
         guard.record(Tensor::cat(
             vec![non_finite(c.loss.clone()), non_finite(a.loss.clone())],
             0,
         ));
-        self.temperature.update_tensor(a.h_phi.clone(), lr);
+        self.state.temperature.update_tensor(a.h_phi.clone(), lr);
         let read = diagnose.then(|| Numbers::read(c, a, lambda));
         if diagnose || self.guard.as_ref().is_some_and(Guard::due) {
             self.sync()?;
@@ -337,18 +309,14 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     /// True if the actor, the critics and the target critics hold only finite parameters.
     pub fn params_finite(&self) -> bool {
         use crate::finite_params::all_finite;
-        all_finite(&self.actor) && all_finite(&self.critic) && all_finite(&self.critic_target)
+        all_finite(&self.state.actor)
+            && all_finite(&self.state.critic)
+            && all_finite(&self.state.critic_target)
     }
 
-    /// Writes networks, target critics, optimizer states and the temperature into `dir`.
+    /// Writes the training state into `dir` ([`LearnerState::save`]).
     pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::save_module;
-        save_module(&self.actor, dir, "actor")?;
-        save_module(&self.critic, dir, "critic")?;
-        save_module(&self.critic_target, dir, "critic_target")?;
-        self.actor_opt.save(dir, "actor_opt")?;
-        self.critic_opt.save(dir, "critic_opt")?;
-        self.temperature.save(dir)
+        self.state.save(dir)
     }
 
     /// Loads what [`Self::save`] wrote (the learner must have the same architecture).
@@ -356,13 +324,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         mut self,
         dir: &std::path::Path,
     ) -> Result<Self, crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::load_module;
-        self.actor = load_module(self.actor, dir, "actor")?;
-        self.critic = load_module(self.critic, dir, "critic")?;
-        self.critic_target = load_module(self.critic_target, dir, "critic_target")?;
-        self.actor_opt.load(dir, "actor_opt")?;
-        self.critic_opt.load(dir, "critic_opt")?;
-        self.temperature = self.temperature.load(dir)?;
+        self.state = self.state.load(dir)?;
         // The loaded state is the device guard's last good one (it was checked before saving).
         self.reset_guard();
         Ok(self)

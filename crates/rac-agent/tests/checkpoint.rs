@@ -56,17 +56,17 @@ fn a_loaded_learner_continues_exactly() {
     std::fs::remove_dir_all(&dir).unwrap();
     let probe = Tensor::<2>::random([4, 3], Distribution::Uniform(-1.0, 1.0), &dev).inner();
     assert_eq!(
-        values(a.actor.valid_deterministic(probe.clone())),
-        values(b2.actor.valid_deterministic(probe.clone()))
+        values(a.state.actor.valid_deterministic(probe.clone())),
+        values(b2.state.actor.valid_deterministic(probe.clone()))
     );
-    assert_eq!(a.temperature.value(), b2.temperature.value());
+    assert_eq!(a.state.temperature.value(), b2.state.temperature.value());
     // The same noise for both next updates: identical results need the Adam states back.
     let ma = seeded(&dev, 7, || a.update(&batch).unwrap());
     let mb = seeded(&dev, 7, || b2.update(&batch).unwrap());
     assert_eq!(ma.critic_loss, mb.critic_loss);
     let (pa, pb) = (
-        values(a.actor.valid_deterministic(probe.clone())),
-        values(b2.actor.valid_deterministic(probe)),
+        values(a.state.actor.valid_deterministic(probe.clone())),
+        values(b2.state.actor.valid_deterministic(probe)),
     );
     for (x, y) in pa.iter().zip(&pb) {
         assert!(
@@ -74,7 +74,7 @@ fn a_loaded_learner_continues_exactly() {
             "after one more update: {x} vs {y} (tol 1e-6)"
         );
     }
-    assert!((a.temperature.value() - b2.temperature.value()).abs() < 1e-6);
+    assert!((a.state.temperature.value() - b2.state.temperature.value()).abs() < 1e-6);
     // A missing file is an error naming it, not a panic.
     let missing = make()
         .load(&dir.join("nope"))

@@ -57,21 +57,21 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
         assert!(last.actor_loss.is_finite());
 
         let probe = Tensor::<2>::zeros([1, 3], &dev).inner();
-        let before = values(rac.actor.valid_deterministic(probe.clone()));
+        let before = values(rac.state.actor.valid_deterministic(probe.clone()));
         let q = |rac: &ContinuousRac| {
             let (obs, action) = (data.obs.clone().inner(), data.action.clone().inner());
-            let target = rac.critic_target.min_q(obs.clone(), action.clone());
+            let target = rac.state.critic_target.min_q(obs.clone(), action.clone());
             (
-                values(rac.critic.valid().min_q(obs, action)),
+                values(rac.state.critic.valid().min_q(obs, action)),
                 values(target),
             )
         };
-        let (q_before, updates_before) = (q(&rac), rac.updates.done);
+        let (q_before, updates_before) = (q(&rac), rac.state.updates.done);
         // The critic loss is NaN, the actor loss finite: nothing may step, the actor included.
         let err = rac.update(&batch(&dev, f32::NAN)).unwrap_err();
         assert_eq!(err.what, "critic loss", "{spec}");
         assert_eq!(
-            values(rac.actor.valid_deterministic(probe)),
+            values(rac.state.actor.valid_deterministic(probe)),
             before,
             "{spec}: the actor changed after a NaN loss"
         );
@@ -81,7 +81,7 @@ fn the_critic_fits_terminal_rewards_and_nan_stops_the_update() {
             "{spec}: the critics changed after a NaN loss"
         );
         assert_eq!(
-            rac.updates.done, updates_before,
+            rac.state.updates.done, updates_before,
             "{spec}: a refused update was counted"
         );
     }
@@ -103,13 +103,15 @@ fn the_target_critics_move_only_every_target_update_interval_updates() {
     let data = batch(&dev, 1.0);
     let probe = |rac: &ContinuousRac| {
         values(
-            rac.critic_target
+            rac.state
+                .critic_target
                 .min_q(data.obs.clone().inner(), data.action.clone().inner()),
         )
     };
     let online = |rac: &ContinuousRac| {
         values(
-            rac.critic
+            rac.state
+                .critic
                 .valid()
                 .min_q(data.obs.clone().inner(), data.action.clone().inner()),
         )
@@ -128,5 +130,5 @@ fn the_target_critics_move_only_every_target_update_interval_updates() {
             );
         }
     }
-    assert_eq!(rac.updates.done, 6);
+    assert_eq!(rac.state.updates.done, 6);
 }

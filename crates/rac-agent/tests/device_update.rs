@@ -66,7 +66,7 @@ fn the_device_update_gives_the_host_update_s_numbers_on_flex() {
     ] {
         let mut host = continuous(spec, lambda, config(Placement::Host, 100), &dev);
         let mut device = continuous(spec, lambda, config(Placement::Device, 100), &dev);
-        assert_eq!(flat(&host.actor), flat(&device.actor));
+        assert_eq!(flat(&host.state.actor), flat(&device.state.actor));
         dev.seed(11);
         for step in 0..30 {
             let (b, e1, e2) = (batch(&dev, 1.0), noise(&dev), noise(&dev));
@@ -89,16 +89,19 @@ fn the_device_update_gives_the_host_update_s_numbers_on_flex() {
             }
         }
         let pairs = [
-            (flat(&host.actor), flat(&device.actor)),
-            (flat(&host.critic), flat(&device.critic)),
-            (flat(&host.critic_target), flat(&device.critic_target)),
+            (flat(&host.state.actor), flat(&device.state.actor)),
+            (flat(&host.state.critic), flat(&device.state.critic)),
+            (
+                flat(&host.state.critic_target),
+                flat(&device.state.critic_target),
+            ),
         ];
         for (h, d) in pairs {
             assert_eq!(h, d, "{spec}: not bit for bit");
         }
         assert_eq!(
-            host.temperature.value(),
-            device.temperature.value(),
+            host.state.temperature.value(),
+            device.state.temperature.value(),
             "{spec}"
         );
     }
@@ -136,8 +139,12 @@ fn the_discrete_device_update_is_the_host_update_bit_for_bit() {
             host.update(&batch).unwrap();
             device.update(&batch).unwrap();
         }
-        assert_eq!(flat(&host.actor), flat(&device.actor), "{spec}");
-        assert_eq!(flat(&host.critic), flat(&device.critic), "{spec}");
+        assert_eq!(flat(&host.state.actor), flat(&device.state.actor), "{spec}");
+        assert_eq!(
+            flat(&host.state.critic),
+            flat(&device.state.critic),
+            "{spec}"
+        );
     }
 }
 
@@ -157,11 +164,11 @@ fn a_non_finite_loss_is_found_at_the_next_check_and_the_last_good_state_comes_ba
         step(&mut rac, 1.0).unwrap();
     }
     let good = (
-        flat(&rac.actor),
-        flat(&rac.critic),
-        flat(&rac.critic_target),
+        flat(&rac.state.actor),
+        flat(&rac.state.critic),
+        flat(&rac.state.critic_target),
     );
-    assert_eq!(rac.updates.done, 3);
+    assert_eq!(rac.state.updates.done, 3);
     // Update 4 is finite, update 5 has a NaN reward: neither reads anything, so both pass...
     step(&mut rac, 1.0).unwrap();
     step(&mut rac, f32::NAN).unwrap();
@@ -175,11 +182,11 @@ fn a_non_finite_loss_is_found_at_the_next_check_and_the_last_good_state_comes_ba
     assert_eq!(err.undone, 3);
     assert!(err.to_string().contains("went back 3 updates"), "{err}");
     assert!(rac.params_finite());
-    assert_eq!(rac.updates.done, 3);
+    assert_eq!(rac.state.updates.done, 3);
     let back = (
-        flat(&rac.actor),
-        flat(&rac.critic),
-        flat(&rac.critic_target),
+        flat(&rac.state.actor),
+        flat(&rac.state.critic),
+        flat(&rac.state.critic_target),
     );
     assert!(back == good, "not the state of the last good check");
     // The flags were read: training could go on from here.
@@ -198,10 +205,10 @@ fn a_non_finite_loss_is_found_at_the_next_check_and_the_last_good_state_comes_ba
     assert_eq!(err.undone, 1);
     // The host path refuses the update itself and changes nothing.
     let mut host = continuous("tsallis", fixed, config(Placement::Host, 3), &dev);
-    let before = flat(&host.actor);
+    let before = flat(&host.state.actor);
     let err = step(&mut host, f32::NAN).unwrap_err();
     assert_eq!((err.what, err.undone), ("critic loss", 0));
-    assert_eq!(flat(&host.actor), before);
+    assert_eq!(flat(&host.state.actor), before);
 }
 
 #[test]
@@ -229,7 +236,10 @@ fn a_checkpoint_moves_between_the_host_and_the_device_optimizer() {
     let mut host = host.load(&dir).unwrap();
     let fresh = continuous("shannon", auto, config(Placement::Device, 100), &dev);
     let mut reloaded = fresh.load(&dir).unwrap();
-    assert_eq!(host.temperature.value(), device.temperature.value());
+    assert_eq!(
+        host.state.temperature.value(),
+        device.state.temperature.value()
+    );
     for (b, e1, e2) in &fixed_batches[3..] {
         device.update_with_noise(b, e1.clone(), e2.clone()).unwrap();
         host.update_with_noise(b, e1.clone(), e2.clone()).unwrap();
@@ -241,14 +251,17 @@ fn a_checkpoint_moves_between_the_host_and_the_device_optimizer() {
     let mut again = continuous("shannon", auto, config(Placement::Device, 100), &dev)
         .load(&dir)
         .unwrap();
-    let loaded = flat(&again.actor);
+    let loaded = flat(&again.state.actor);
     let (b, e1, e2) = (batch(&dev, f32::NAN), noise(&dev), noise(&dev));
     again.update_with_noise(&b, e1, e2).unwrap();
     assert_eq!(again.sync().unwrap_err().undone, 1);
-    assert_eq!(flat(&again.actor), loaded);
+    assert_eq!(flat(&again.state.actor), loaded);
     for other in [&host, &reloaded] {
-        assert_eq!(flat(&other.actor), flat(&device.actor));
-        assert_eq!(flat(&other.critic), flat(&device.critic));
-        assert_eq!(other.temperature.value(), device.temperature.value());
+        assert_eq!(flat(&other.state.actor), flat(&device.state.actor));
+        assert_eq!(flat(&other.state.critic), flat(&device.state.critic));
+        assert_eq!(
+            other.state.temperature.value(),
+            device.state.temperature.value()
+        );
     }
 }

@@ -44,9 +44,9 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
         let obs = Tensor::<1>::from_floats(data.obs.as_slice(), &plain).reshape([b as i32, 4]);
         let next =
             Tensor::<1>::from_floats(data.next_obs.as_slice(), &plain).reshape([b as i32, 4]);
-        let p = values(rac.actor.valid_probs(obs.clone()));
-        let q = values(rac.critic.valid().min_q(obs.clone()));
-        let (q1, q2) = rac.critic.valid().forward(obs);
+        let p = values(rac.state.actor.valid_probs(obs.clone()));
+        let q = values(rac.state.critic.valid().min_q(obs.clone()));
+        let (q1, q2) = rac.state.critic.valid().forward(obs);
         let (q1, q2) = (values(q1), values(q2));
         let y = values(discrete_critic_target(
             Tensor::from_floats(data.reward.as_slice(), &plain),
@@ -54,8 +54,8 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
                 Tensor::from_floats(data.terminated.as_slice(), &plain),
                 0.99,
             ),
-            rac.actor.valid_probs(next.clone()),
-            rac.critic_target.min_q(next),
+            rac.state.actor.valid_probs(next.clone()),
+            rac.state.critic_target.min_q(next),
             rac.reg.as_ref(),
             0.1,
         ));
@@ -135,8 +135,8 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
             }
             Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         }
-        let q = values(rac.critic.valid().min_q(probe.clone()));
-        finals.push((values(rac.actor.valid_probs(probe.clone())), q));
+        let q = values(rac.state.critic.valid().min_q(probe.clone()));
+        finals.push((values(rac.state.actor.valid_probs(probe.clone())), q));
     }
     assert_eq!(
         finals[0], finals[1],
@@ -168,7 +168,7 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
         assert_eq!(d.entropy.is_some(), diagnose);
         assert_eq!(d.critic_grad_norm.is_some(), diagnose);
         let a = Tensor::<1>::from_floats(&continuous.action[..64], &plain).reshape([32, 2]);
-        finals.push(values(rac.critic.valid().min_q(probe.clone(), a)));
+        finals.push(values(rac.state.critic.valid().min_q(probe.clone(), a)));
     }
     assert_eq!(
         finals[0], finals[1],

@@ -204,7 +204,7 @@ fn the_discrete_learner_on_minatar_sized_grids_uses_the_cnn_and_fits_a_target() 
         next_obs: grid(),
         terminated: Tensor::ones([b], &dev),
     };
-    let probs = values(rac.actor.probs(batch.obs.clone()).inner());
+    let probs = values(rac.state.actor.probs(batch.obs.clone()).inner());
     assert_eq!(probs.len(), b * 6);
     let mut last = rac.update(&batch).unwrap();
     for _ in 0..150 {
@@ -254,7 +254,7 @@ fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
         })
     };
     let square = |rac: &DiscreteRac| {
-        let (_, z_1) = rac.actor.probs_and_logits(batch.obs.clone());
+        let (_, z_1) = rac.state.actor.probs_and_logits(batch.obs.clone());
         let z_1 = values(z_1.expect("the sparse head reports its logits").inner());
         z_1.iter().map(|z| z * z).sum::<f64>() / z_1.len() as f64
     };
@@ -279,9 +279,14 @@ fn the_logit_decay_adds_its_term_to_the_sparse_policy_loss_only() {
         "mean z_1^2 {pulled} with the decay, {free} without"
     );
 
-    let probe = |rac: &DiscreteRac| values(rac.actor.probs(batch.obs.clone()).inner());
+    let probe = |rac: &DiscreteRac| values(rac.state.actor.probs(batch.obs.clone()).inner());
     let (mut a, mut b) = (build("shannon", 0.0), build("shannon", c));
-    assert!(a.actor.probs_and_logits(batch.obs.clone()).1.is_none());
+    assert!(a
+        .state
+        .actor
+        .probs_and_logits(batch.obs.clone())
+        .1
+        .is_none());
     for _ in 0..5 {
         a.update(&batch).unwrap();
         b.update(&batch).unwrap();

@@ -126,9 +126,9 @@ fn each_stacked_member_trains_as_its_own_learner_does() {
         for (k, m) in separate.iter().enumerate() {
             let (actor, critic, target) = stacked.member(k);
             for (name, own, theirs) in [
-                ("actor", flat(&actor), flat(&m.actor)),
-                ("critic", flat(&critic), flat(&m.critic)),
-                ("target critic", flat(&target), flat(&m.critic_target)),
+                ("actor", flat(&actor), flat(&m.state.actor)),
+                ("critic", flat(&critic), flat(&m.state.critic)),
+                ("target critic", flat(&target), flat(&m.state.critic_target)),
             ] {
                 let d = relative_difference(&own, &theirs);
                 worst = worst.max(d);
@@ -145,7 +145,7 @@ fn each_stacked_member_trains_as_its_own_learner_does() {
                 cfg.clone(),
                 &dev,
             );
-            assert!(relative_difference(&flat(&actor), &flat(&fresh.actor)) > 1e-3);
+            assert!(relative_difference(&flat(&actor), &flat(&fresh.state.actor)) > 1e-3);
         }
         println!("{placement}: largest relative weight difference {worst:e} (tolerance 1e-5)");
     }

@@ -89,7 +89,7 @@ impl ContinuousRac {
         eps_next: Tensor<2>,
         eps_pi: Tensor<2>,
     ) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda) = (self.config.gamma, self.temperature.lambda());
+        let (gamma, lambda) = (self.config.gamma, self.state.temperature.lambda());
         let (diagnose, lambda_ref) = (self.diagnose, &lambda);
         let phi = DensityPhi::new(self.reg.clone(), self.config.density_extension);
         let phi = &phi;
@@ -150,8 +150,9 @@ impl Agent for ContinuousRac {
     ) -> Result<Act, NonFinite> {
         match mode {
             Mode::Explore => {
-                let eps = normal(rng, 1, self.actor.act_dim(), dev);
+                let eps = normal(rng, 1, self.state.actor.act_dim(), dev);
                 let action = self
+                    .state
                     .actor
                     .valid()
                     .sample_with(obs_row(obs, dev), eps)
@@ -163,9 +164,13 @@ impl Agent for ContinuousRac {
     }
 
     fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite> {
-        let action = values(self.actor.valid_deterministic(obs_rows(obs, rows, dev)));
+        let action = values(
+            self.state
+                .actor
+                .valid_deterministic(obs_rows(obs, rows, dev)),
+        );
         Ok(action
-            .chunks(self.actor.act_dim())
+            .chunks(self.state.actor.act_dim())
             .map(|row| Act::Continuous(row.to_vec()))
             .collect())
     }
@@ -177,7 +182,7 @@ impl Agent for ContinuousRac {
         rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite> {
         // Both noises are drawn in a fixed order and go up with the batch, in one transfer.
-        let n = batch.len() * self.actor.act_dim();
+        let n = batch.len() * self.state.actor.act_dim();
         let (eps_next, eps_pi) = (normal_values(rng, n), normal_values(rng, n));
         let up = batch.on_device(&[&eps_next, &eps_pi], dev);
         let mut noise = up.extra.into_iter().map(Tensor::inner);
@@ -186,13 +191,16 @@ impl Agent for ContinuousRac {
     }
 
     fn q_values(&self, obs: &[f32], actions: &[f32], dev: &Device) -> Vec<f64> {
-        let (act_dim, rows) = (self.actor.act_dim(), actions.len() / self.actor.act_dim());
+        let (act_dim, rows) = (
+            self.state.actor.act_dim(),
+            actions.len() / self.state.actor.act_dim(),
+        );
         if rows == 0 {
             return Vec::new();
         }
         let x = Tensor::<1>::from_floats(obs, dev).reshape([rows as i32, -1]);
         let a = Tensor::<1>::from_floats(actions, dev).reshape([rows as i32, act_dim as i32]);
-        values(self.critic.valid().min_q(x, a))
+        values(self.state.critic.valid().min_q(x, a))
     }
 
     agent_state_methods!();

@@ -79,7 +79,7 @@ impl DiscreteRac {
     /// Steps 1 and 2 are written here; [`Rac::update_with`] runs them (side by side on two
     /// threads, or critic first), checks them and takes steps 3 and 4.
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
-        let (gamma, lambda) = (self.config.gamma, self.temperature.lambda());
+        let (gamma, lambda) = (self.config.gamma, self.state.temperature.lambda());
         let lambda_ref = &lambda;
         let (diagnose, logit_decay) = (self.diagnose, self.config.logit_decay);
         let reg = self.reg.clone();
@@ -164,7 +164,7 @@ impl DiscreteRac {
     /// `pi(.|s)` of each row of `x` (`[rows, obs_dim]`), `|A|` values per row; a non-finite
     /// probability is an error (a divergence, not action 0).
     fn checked_probs(&self, x: Tensor<2>) -> Result<Vec<f64>, NonFinite> {
-        let probs = values(self.actor.valid_probs(x));
+        let probs = values(self.state.actor.valid_probs(x));
         match probs.iter().find(|p| !p.is_finite()) {
             Some(&bad) => Err(NonFinite::refused(
                 "an action probability of the policy",
@@ -203,7 +203,7 @@ impl Agent for DiscreteRac {
     fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite> {
         let probs = self.checked_probs(obs_rows(obs, rows, dev))?;
         Ok(probs
-            .chunks(self.actor.n_actions())
+            .chunks(self.state.actor.n_actions())
             .map(|row| Act::Discrete(argmax(row)))
             .collect())
     }
@@ -236,7 +236,8 @@ impl Agent for DiscreteRac {
         let idx: Vec<i64> = actions.iter().map(|&a| a as i64).collect();
         let idx = Tensor::<1, Int>::from_ints(idx.as_slice(), dev).reshape([rows as i32, 1]);
         values(
-            self.critic
+            self.state
+                .critic
                 .valid()
                 .min_q(x)
                 .gather(1, idx)

@@ -32,6 +32,7 @@ use crate::continuous::{Batch, ContinuousRac};
 use crate::guard::{non_finite, Check, Guard};
 use crate::losses::{discount, policy_loss, soft_target, twin_critic_loss};
 use crate::optimizer::Optimizer;
+use crate::state::LearnerState;
 use crate::steps::steps_side_by_side;
 use crate::threads::side_by_side;
 use crate::update::UpdateCounter;
@@ -103,16 +104,9 @@ impl std::fmt::Display for PopulationError {
 
 impl std::error::Error for PopulationError {}
 
-/// Everything an update changes: what the guard keeps and puts back.
-#[derive(Clone)]
-struct State {
-    actor: StackedActor,
-    critic: StackedTwinQ,
-    critic_target: StackedTwinQ,
-    actor_opt: Optimizer,
-    critic_opt: Optimizer,
-    updates: UpdateCounter,
-}
+/// Everything an update changes, what the guard keeps and puts back: a learner's training state
+/// with stacked networks and no temperature (the members' fixed lambdas are in [`MemberPhis`]).
+type State = LearnerState<StackedActor, StackedTwinQ, ()>;
 
 /// K continuous RAC learners updated as one (see the module doc).
 pub struct StackedRac {
@@ -134,44 +128,46 @@ impl StackedRac {
         let Some(first) = members.first() else {
             return unstackable("a population has at least one member".into());
         };
-        let first_layer = |m: &ContinuousRac| m.actor.net().layers()[0].weight.dims();
+        let first_layer = |m: &ContinuousRac| m.state.actor.net().layers()[0].weight.dims();
         let mut lambdas = Vec::with_capacity(members.len());
         for (k, m) in members.iter().enumerate() {
             if m.config != first.config {
                 return unstackable(format!("member {k}'s settings differ from member 0's"));
             }
-            if first_layer(m) != first_layer(first) || m.actor.act_dim() != first.actor.act_dim() {
+            if first_layer(m) != first_layer(first)
+                || m.state.actor.act_dim() != first.state.actor.act_dim()
+            {
                 return unstackable(format!(
                     "member {k}'s networks differ in shape from member 0's"
                 ));
             }
-            if m.updates.done != 0 {
+            if m.state.updates.done != 0 {
                 return unstackable(format!(
                     "member {k} has been updated ({} updates): stack fresh learners",
-                    m.updates.done
+                    m.state.updates.done
                 ));
             }
-            if m.temperature.target().is_some() {
+            if m.state.temperature.target().is_some() {
                 return unstackable(format!(
                     "member {k} learns lambda: a population stack takes fixed lambdas"
                 ));
             }
-            lambdas.push(m.temperature.value());
+            lambdas.push(m.state.temperature.value());
         }
         if first.config.update_order != UpdateOrder::SideBySide {
             return unstackable(
                 "a population stack updates side by side (the default order)".into(),
             );
         }
-        let device = first.actor.net().layers()[0].weight.val().device();
+        let device = first.state.actor.net().layers()[0].weight.val().device();
         let config = first.config.clone();
         let phis = members
             .iter()
             .map(|m| DensityPhi::new(m.reg.clone(), config.density_extension))
             .collect();
-        let actors: Vec<&TanhGaussianActor> = members.iter().map(|m| &m.actor).collect();
-        let critics: Vec<&TwinQ> = members.iter().map(|m| &m.critic).collect();
-        let targets: Vec<&TwinQ> = members.iter().map(|m| &m.critic_target).collect();
+        let actors: Vec<&TanhGaussianActor> = members.iter().map(|m| &m.state.actor).collect();
+        let critics: Vec<&TwinQ> = members.iter().map(|m| &m.state.critic).collect();
+        let targets: Vec<&TwinQ> = members.iter().map(|m| &m.state.critic_target).collect();
         let actor = StackedActor::stack(&actors);
         let critic = StackedTwinQ::stack(&critics);
         let adam = AdamConstants::new(config.adam_eps);
@@ -182,6 +178,7 @@ impl StackedRac {
             critic_target: StackedTwinQ::stack(&targets),
             actor,
             critic,
+            temperature: (),
             updates: UpdateCounter::default(),
         };
         Ok(StackedRac {
