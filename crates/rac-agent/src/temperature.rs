@@ -88,15 +88,13 @@ impl Temperature {
         }
     }
 
-    /// Writes `dir/temperature.json` (lambda and target) and, if learned, `log_lambda.bpk` and
+    /// Writes `dir/temperature.json` (lambda and target, `null` for a fixed lambda; informative,
+    /// not read back) and, if learned, `log_lambda.bpk` and
     /// `lambda_opt.bpk`.
     pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
         let path = dir.join("temperature.json");
-        let text = format!(
-            "{{\"lambda\": {:?}, \"target\": {:?}}}\n",
-            self.value(),
-            self.target()
-        );
+        let text = serde_json::json!({"lambda": self.value(), "target": self.target()});
+        let text = format!("{text}\n");
         std::fs::write(&path, text).map_err(|e| crate::checkpoint::CheckpointError {
             path: path.display().to_string(),
             reason: e.to_string(),

@@ -178,17 +178,26 @@ fn setting_of(dir: &Path, key: &str) -> Result<String> {
         .with_context(|| format!("cannot read {}", path.display()))?;
     let saved: serde_json::Value =
         serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
+    let format = match saved.as_object() {
+        Some(map) => {
+            crate::train::saved_config_format(map).with_context(|| format!("{}", path.display()))?
+        }
+        None => 1,
+    };
     let value = match saved.get(key) {
         Some(v) => v.clone(),
-        None => serde_json::to_value(crate::train::RunConfig::default())?
-            .get(key)
-            .cloned()
-            .with_context(|| {
-                format!(
-                    "--split {key}: {} has no `{key}` and it is not a rac setting",
-                    path.display()
-                )
-            })?,
+        None => match crate::train::absent_config_value(format, key) {
+            Some(v) => v,
+            None => serde_json::to_value(crate::train::RunConfig::default())?
+                .get(key)
+                .cloned()
+                .with_context(|| {
+                    format!(
+                        "--split {key}: {} has no `{key}` and it is not a rac setting",
+                        path.display()
+                    )
+                })?,
+        },
     };
     Ok(match value {
         serde_json::Value::String(s) => s,

@@ -15,9 +15,26 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The format of the checkpoints this binary writes, `state.json`'s `format`; it decides how a
+/// checkpoint is read ([`LoopState::check_format`]):
+/// - 1 (no `format` key): every checkpoint before the key existed. Fields added over time
+///   (`identity`, `episode`, `settings`, `updates`) may be absent and read as their defaults
+///   (no identity or settings check, a new episode, 0 updates); `temperature.json` is not
+///   JSON (it is not read: lambda comes from `log_lambda.bpk` or the config).
+/// - 2: `format` recorded; every field is present (a checkpoint lacking one is refused);
+///   `temperature.json` is JSON.
+pub const CHECKPOINT_FORMAT: u32 = 2;
+
+fn format_1() -> u32 {
+    1
+}
+
 /// The loop's counters and generator.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LoopState {
+    /// The checkpoint's format ([`CHECKPOINT_FORMAT`]).
+    #[serde(default = "format_1")]
+    pub format: u32,
     /// The last completed env step.
     pub step: usize,
     /// Gradient steps done (schedules the target updates).
@@ -79,6 +96,7 @@ impl LoopState {
         settings: serde_json::Map<String, serde_json::Value>,
     ) -> Self {
         LoopState {
+            format: CHECKPOINT_FORMAT,
             settings: Some(settings),
             identity: Some(identity.clone()),
             episode: Some(episode.clone()),
@@ -89,6 +107,34 @@ impl LoopState {
             rng_stream: rng.get_stream(),
             rng_word_pos: rng.get_word_pos().to_string(),
         }
+    }
+
+    /// Reads `state.json`'s text by its format: a newer format than this binary's is refused,
+    /// and a format-2 state must have every field (`updates`, `identity`, `episode`,
+    /// `settings`), which format 1 may lack.
+    pub fn from_json(text: &str) -> Result<Self> {
+        let value: serde_json::Value = serde_json::from_str(text)?;
+        let state: LoopState = serde_json::from_value(value.clone())?;
+        if state.format > CHECKPOINT_FORMAT {
+            anyhow::bail!(
+                "the checkpoint has format {}, newer than this binary's ({CHECKPOINT_FORMAT}): resume it with the rac-train that wrote it, or a newer one",
+                state.format
+            );
+        }
+        if state.format >= 2 {
+            let missing: Vec<&str> = ["updates", "identity", "episode", "settings"]
+                .into_iter()
+                .filter(|k| value.get(k).is_none_or(serde_json::Value::is_null))
+                .collect();
+            if !missing.is_empty() {
+                anyhow::bail!(
+                    "the checkpoint (format {}) lacks {}: it is damaged; restore it from a copy, or start the run afresh with --overwrite",
+                    state.format,
+                    missing.join(", ")
+                );
+            }
+        }
+        Ok(state)
     }
 
     /// Refuses a checkpoint made for another env or other spaces, naming both.
@@ -367,7 +413,7 @@ pub fn load(run_dir: &Path, learner: Box<dyn Agent>) -> Result<(Box<dyn Agent>, 
         );
     }
     let text = read_bounded(&state_path, 64 << 20)?;
-    let state: LoopState = serde_json::from_str(&text)
+    let state = LoopState::from_json(&text)
         .with_context(|| format!("{} is not a rac checkpoint state", state_path.display()))?;
     let learner = learner.load(&dir)?;
     if !learner.params_finite() {
@@ -387,4 +433,54 @@ pub fn load_buffer(run_dir: &Path, buffer: &mut ReplayBuffer) -> Result<bool> {
     }
     buffer.load(&dir)?;
     Ok(true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A format-2 state as this binary writes it, as JSON.
+    fn written() -> serde_json::Value {
+        let state = LoopState {
+            format: CHECKPOINT_FORMAT,
+            step: 7,
+            updates: 3,
+            rng_seed: [1; 32],
+            rng_stream: 0,
+            rng_word_pos: "12".into(),
+            identity: Some(RunIdentity {
+                env_id: "Pendulum-v1".into(),
+                observation_space: "o".into(),
+                action_space: "a".into(),
+            }),
+            episode: Some(EpisodeLog::new(5)),
+            eval_due: false,
+            settings: Some(serde_json::Map::new()),
+        };
+        serde_json::to_value(state).unwrap()
+    }
+
+    fn read(v: &serde_json::Value) -> Result<LoopState> {
+        LoopState::from_json(&v.to_string())
+    }
+
+    #[test]
+    fn the_format_decides_which_fields_a_checkpoint_must_have() {
+        let full = written();
+        assert_eq!(read(&full).unwrap().format, CHECKPOINT_FORMAT);
+        for key in ["updates", "identity", "episode", "settings"] {
+            let mut v = full.clone();
+            v.as_object_mut().unwrap().remove(key);
+            let msg = format!("{:#}", read(&v).unwrap_err());
+            assert!(msg.contains(key) && msg.contains("damaged"), "{msg}");
+            // The same state of format 1 (no `format`) may lack it.
+            v.as_object_mut().unwrap().remove("format");
+            let old = read(&v).unwrap();
+            assert_eq!(old.format, 1);
+        }
+        let mut newer = full.clone();
+        newer["format"] = (CHECKPOINT_FORMAT + 1).into();
+        let msg = format!("{:#}", read(&newer).unwrap_err());
+        assert!(msg.contains("newer than this binary's"), "{msg}");
+    }
 }

@@ -7,6 +7,41 @@ pub use super::settings::RunConfig;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
+/// The format of the `config.json` this binary writes, in its `format` key:
+/// - 1 (no `format` key): every file before the key existed. A setting it lacks was added
+///   later, and reads as the value the run had before the setting existed ([`absent_value`]);
+/// - 2: every setting is recorded; a file that lacks one was edited and is refused.
+pub const CONFIG_FORMAT: u64 = 2;
+
+/// The key of `config.json` that holds its format.
+pub const FORMAT_KEY: &str = "format";
+
+/// The format of a saved config (1 where it has no `format` key); a format newer than this
+/// binary's is refused.
+pub fn saved_format(saved: &serde_json::Map<String, serde_json::Value>) -> Result<u64> {
+    let Some(v) = saved.get(FORMAT_KEY) else {
+        return Ok(1);
+    };
+    match v.as_u64() {
+        Some(f @ 1..=CONFIG_FORMAT) => Ok(f),
+        _ => anyhow::bail!(
+            "config.json has format {v}, which this binary (format {CONFIG_FORMAT}) cannot read: use the rac-train that wrote it, or a newer one"
+        ),
+    }
+}
+
+/// The value of `key` in a config of `format` that lacks it, where the format says what the run
+/// had (format 1): `density_extension` is `raw` (written before the continuous face was
+/// extended) and `logit_decay` is 0 (before the sparse head's logit decay existed). `None`: the
+/// default applies (format 1) or the key must be there (format 2).
+pub fn absent_value(format: u64, key: &str) -> Option<serde_json::Value> {
+    match (format, key) {
+        (1, "density_extension") => Some("raw".into()),
+        (1, "logit_decay") => Some(0.0.into()),
+        _ => None,
+    }
+}
+
 impl RunConfig {
     /// The learner's part of the config.
     pub fn rac_config(&self) -> rac_agent::config::RacConfig {
@@ -37,7 +72,8 @@ impl RunConfig {
             })
     }
 
-    /// The saved config of a run (`RUN_DIR/config.json`), to resume or evaluate it.
+    /// The saved config of a run (`RUN_DIR/config.json`), to resume or evaluate it, read by
+    /// its format ([`saved_value`]).
     pub fn from_run_dir(run_dir: &Path) -> Result<Self> {
         let path = run_dir.join("config.json");
         let text = std::fs::read_to_string(&path).with_context(|| {
@@ -46,18 +82,39 @@ impl RunConfig {
                 run_dir.display()
             )
         })?;
-        let mut c: RunConfig = serde_json::from_str(&text)
-            .with_context(|| format!("{} is not a rac run config", path.display()))?;
-        if !text.contains("\"density_extension\"") {
-            // Written before the continuous face was extended: the run used the raw face.
-            c.density_extension = rac_core::DensityExtension::Raw;
+        let not_config = || format!("{} is not a rac run config", path.display());
+        let serde_json::Value::Object(mut saved) =
+            serde_json::from_str(&text).with_context(not_config)?
+        else {
+            anyhow::bail!("{}: want a JSON object", not_config());
+        };
+        let format = saved_format(&saved).with_context(not_config)?;
+        saved.remove(FORMAT_KEY);
+        for key in super::settings::SETTINGS.iter().map(|s| s.key) {
+            if !saved.contains_key(key) {
+                if let Some(v) = absent_value(format, key) {
+                    saved.insert(key.to_string(), v);
+                } else if format >= 2 {
+                    anyhow::bail!(
+                        "{} (format {format}) has no `{key}`: every setting is recorded there, so the file was edited; put the key back",
+                        path.display()
+                    );
+                }
+            }
         }
-        if !text.contains("\"logit_decay\"") {
-            // Written before the sparse head's logit decay existed: the run had none.
-            c.logit_decay = 0.0;
-        }
+        let mut c: RunConfig =
+            serde_json::from_value(serde_json::Value::Object(saved)).with_context(not_config)?;
         c.run_dir = Some(run_dir.to_path_buf());
         Ok(c)
+    }
+
+    /// `config.json`'s text: every setting and the format ([`CONFIG_FORMAT`]).
+    pub fn saved_json(&self) -> Result<String> {
+        let mut v = serde_json::to_value(self)?;
+        if let serde_json::Value::Object(m) = &mut v {
+            m.insert(FORMAT_KEY.to_string(), CONFIG_FORMAT.into());
+        }
+        Ok(serde_json::to_string_pretty(&v)?)
     }
 
     /// The transitions the buffer must hold before updates start: the smaller of
@@ -125,35 +182,64 @@ mod tests {
         );
     }
 
-    #[test]
-    fn a_saved_config_without_density_extension_reads_as_raw() {
-        let dir = crate::scratch::Scratch::new("config_density");
-        let mut saved = serde_json::to_value(RunConfig {
-            env: "Hopper".into(),
-            ..RunConfig::default()
-        })
+    /// `config.json` of `c` as this binary writes it, as a JSON map.
+    fn saved_map(c: &RunConfig) -> serde_json::Map<String, serde_json::Value> {
+        serde_json::from_str(&c.saved_json().unwrap()).unwrap()
+    }
+
+    fn read(dir: &Path, saved: &serde_json::Map<String, serde_json::Value>) -> Result<RunConfig> {
+        std::fs::write(
+            dir.join("config.json"),
+            serde_json::to_string(saved).unwrap(),
+        )
         .unwrap();
-        assert_eq!(saved["density_extension"], "tangent", "new runs record it");
-        std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
-        let now = RunConfig::from_run_dir(&dir).unwrap();
-        assert_eq!(now.density_extension, rac_core::DensityExtension::Tangent);
-        saved.as_object_mut().unwrap().remove("density_extension");
-        std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
-        let old = RunConfig::from_run_dir(&dir).unwrap();
-        assert_eq!(old.density_extension, rac_core::DensityExtension::Raw);
+        RunConfig::from_run_dir(dir)
     }
 
     #[test]
-    fn a_saved_config_without_logit_decay_reads_as_none() {
-        let dir = crate::scratch::Scratch::new("config_logit_decay");
-        let mut saved = serde_json::to_value(RunConfig {
+    fn the_format_decides_what_a_missing_setting_means() {
+        let dir = crate::scratch::Scratch::new("config_format");
+        let c = RunConfig {
             env: "CartPole".into(),
             ..RunConfig::default()
-        })
-        .unwrap();
-        assert_eq!(saved["logit_decay"], 0.01, "new runs record it");
-        saved.as_object_mut().unwrap().remove("logit_decay");
-        std::fs::write(dir.join("config.json"), saved.to_string()).unwrap();
-        assert_eq!(RunConfig::from_run_dir(&dir).unwrap().logit_decay, 0.0);
+        };
+        let mut saved = saved_map(&c);
+        assert_eq!(
+            saved[FORMAT_KEY], CONFIG_FORMAT,
+            "new runs record the format"
+        );
+        assert_eq!(saved["logit_decay"], 0.01, "and every setting");
+        let back = read(&dir, &saved).unwrap();
+        assert_eq!(
+            back,
+            RunConfig {
+                run_dir: back.run_dir.clone(),
+                ..c.clone()
+            }
+        );
+        // Format 2 without a setting: edited, refused with the key named.
+        saved.remove("logit_decay");
+        let msg = format!("{:#}", read(&dir, &saved).unwrap_err());
+        assert!(
+            msg.contains("has no `logit_decay`") && msg.contains("format 2"),
+            "{msg}"
+        );
+        // Format 1 (no `format` key): the settings added since read as the runs had them.
+        saved.remove(FORMAT_KEY);
+        saved.remove("density_extension");
+        let old = read(&dir, &saved).unwrap();
+        assert_eq!(old.logit_decay, 0.0, "before the logit decay existed");
+        assert_eq!(old.density_extension, rac_core::DensityExtension::Raw);
+        // A setting a format-1 file has is read as it is.
+        saved.insert("logit_decay".into(), 0.5.into());
+        assert_eq!(read(&dir, &saved).unwrap().logit_decay, 0.5);
+        // A newer format is refused with the fix.
+        let mut newer = saved_map(&c);
+        newer.insert(FORMAT_KEY.into(), (CONFIG_FORMAT + 1).into());
+        let msg = format!("{:#}", read(&dir, &newer).unwrap_err());
+        assert!(
+            msg.contains("cannot read") && msg.contains("newer"),
+            "{msg}"
+        );
     }
 }

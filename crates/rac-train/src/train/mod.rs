@@ -45,6 +45,10 @@ mod session;
 pub mod settings;
 pub mod stop;
 
+pub use checkpoint::CHECKPOINT_FORMAT;
+pub use config::{
+    absent_value as absent_config_value, saved_format as saved_config_format, CONFIG_FORMAT,
+};
 pub use device::DeviceArg;
 pub use eval::eval_checkpoint;
 pub use finished::{read_finished, Finished, Reason};

@@ -295,10 +295,7 @@ fn write_start(
         run_dir: Some(run_dir.to_path_buf()),
         ..opts.clone()
     };
-    std::fs::write(
-        run_dir.join("config.json"),
-        serde_json::to_string_pretty(&resolved)?,
-    )?;
+    std::fs::write(run_dir.join("config.json"), resolved.saved_json()?)?;
     let eval_csv = Csv::open(
         run_dir.join("eval.csv"),
         "step,mean_return,std_return",
