@@ -3,9 +3,11 @@
 use rac_core::DensityExtension;
 use serde::{Deserialize, Serialize};
 
-/// Hyperparameters of the learner (SAC's published defaults).
+/// Hyperparameters of the learner (SAC's published defaults). Its `Default` is the one default of
+/// these settings: rac-train's settings table takes its learner rows' defaults from it. A key
+/// missing where it is read from a file takes the same default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct RacConfig {
     /// Discount `gamma`.
     pub gamma: f64,
@@ -23,27 +25,18 @@ pub struct RacConfig {
     /// How `phi` is evaluated on densities above 1 (continuous actions only; see
     /// `rac_core::regularizer::density`): the tangent extension (default) or the paper's
     /// functions as they are.
-    #[serde(default)]
     pub density_extension: DensityExtension,
     /// The order of the two halves of an update (see [`UpdateOrder`]).
-    #[serde(default)]
     pub update_order: UpdateOrder,
     /// The discrete sparse head's logit decay `c` (see `crate::discrete::actor`): the policy
     /// loss gets `c E_s[mean_a z_1(s, a)^2]`; 0 turns it off (the default, 0.01, was measured
     /// on CartPole). Ignored by the softmax head and by continuous actions.
-    #[serde(default)]
     pub logit_decay: f64,
     /// Where the optimizer, Polyak and the lambda step run (see [`Placement`]).
-    #[serde(default)]
     pub optimizer: Placement,
     /// With [`Placement::Device`]: the divergence guard reads its flag once every this many
     /// updates (`crate::guard`); 0 is read as 1.
-    #[serde(default = "default_sync_every")]
     pub sync_every: u64,
-}
-
-fn default_sync_every() -> u64 {
-    100
 }
 
 /// Where an update's optimizer step, Polyak average and lambda step run, and how often it
@@ -145,7 +138,7 @@ impl Default for RacConfig {
             update_order: UpdateOrder::SideBySide,
             logit_decay: 0.01,
             optimizer: Placement::Host,
-            sync_every: default_sync_every(),
+            sync_every: 100,
         }
     }
 }

@@ -1,13 +1,13 @@
 //! configs/README.md's settings table is the one the settings table generates
 //! (`rac_train::train::settings::markdown_table`): a setting added, renamed or given another
-//! default in crates/rac-train/src/train/settings.rs fails here until the README says the same.
+//! default in crates/rac-train/src/train/settings/mod.rs fails here until the README says the same.
 //! `RAC_BLESS=1 cargo test -p rac-train --test settings_table` rewrites the table.
 
 use rac_train::train::settings::markdown_table;
 use std::path::Path;
 
 const BEGIN: &str =
-    "<!-- settings table: generated from crates/rac-train/src/train/settings.rs -->\n";
+    "<!-- settings table: generated from crates/rac-train/src/train/settings/mod.rs -->\n";
 const END: &str = "<!-- end of the settings table -->\n";
 
 #[test]

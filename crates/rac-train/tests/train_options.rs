@@ -117,7 +117,7 @@ fn bad_options_and_missing_backends_are_one_line_errors() {
         ),
         (
             &["--env", "CartPole", "--adam-eps", "0"],
-            "adam_eps must be > 0",
+            "adam_eps must be a finite number > 0",
         ),
         (
             &["--env", "CartPole", "--device", "wgpu"],

@@ -43,23 +43,6 @@ pub fn absent_value(format: u64, key: &str) -> Option<serde_json::Value> {
 }
 
 impl RunConfig {
-    /// The learner's part of the config.
-    pub fn rac_config(&self) -> rac_agent::config::RacConfig {
-        rac_agent::config::RacConfig {
-            gamma: self.gamma,
-            tau: self.tau,
-            lr: self.lr,
-            hidden: self.hidden.clone(),
-            adam_eps: self.adam_eps,
-            target_update_interval: self.target_update_interval,
-            density_extension: self.density_extension,
-            update_order: self.update_order,
-            logit_decay: self.logit_decay,
-            optimizer: self.optimizer.optimizer(self.device),
-            sync_every: self.sync_every,
-        }
-    }
-
     /// Reads a TOML file; a misspelled key is an error that lists the valid ones.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)

@@ -10,33 +10,14 @@ use crate::spec::{check_lambda, parse_regularizer};
 use anyhow::{bail, Result};
 use rac_core::{RegularizerExt, SharedRegularizer};
 
-/// Settings that must be positive, at least 1 or in range, checked before anything is built.
+/// The settings checked before anything is built: every row of the settings table against its
+/// rule ([`RunConfig::check_rows`]), then what ties rows together: a fixed lambda, and a buffer
+/// that can hold what updates wait for. Returns the fixed lambda (`None`: learned).
 fn validate(opts: &RunConfig) -> Result<Option<f64>> {
+    opts.check_rows()?;
     let fixed_lambda = opts.lambda.fixed()?;
     if let Some(lambda) = fixed_lambda {
         check_lambda(lambda)?;
-    }
-    if fixed_lambda.is_none() && !(opts.lambda_init > 0.0 && opts.lambda_init.is_finite()) {
-        bail!("lambda_init must be > 0 (got {})", opts.lambda_init);
-    }
-    let counts = [
-        ("total_steps", opts.total_steps),
-        ("eval_every", opts.eval_every),
-        ("eval_episodes", opts.eval_episodes),
-        ("eval_batch", opts.eval_batch),
-        ("batch_size", opts.batch_size),
-        ("buffer_size", opts.buffer_size),
-        ("checkpoint_every", opts.checkpoint_every),
-        ("train_freq", opts.train_freq),
-        ("gradient_steps", opts.gradient_steps),
-        (
-            "target_update_interval",
-            opts.target_update_interval as usize,
-        ),
-        ("sync_every", opts.sync_every as usize),
-    ];
-    if let Some((name, _)) = counts.iter().find(|(_, v)| *v == 0) {
-        bail!("{name} must be at least 1 (--{})", name.replace('_', "-"));
     }
     // A buffer smaller than what updates wait for never holds it: the run would only ever act
     // at random.
@@ -45,51 +26,6 @@ fn validate(opts: &RunConfig) -> Result<Option<f64>> {
         bail!(
             "buffer_size {} is smaller than the {min_fill} transitions updates wait for (the smaller of batch_size and learning_starts): no update would ever run; raise --buffer-size",
             opts.buffer_size
-        );
-    }
-    if !(opts.adam_eps > 0.0 && opts.adam_eps.is_finite()) {
-        bail!("adam_eps must be > 0 (got {})", opts.adam_eps);
-    }
-    if !(opts.tau > 0.0 && opts.tau <= 1.0) {
-        bail!("tau must be in (0, 1] (got {})", opts.tau);
-    }
-    if !(0.0..=1.0).contains(&opts.gamma) {
-        bail!(
-            "gamma must be in [0, 1] (got {}; SAC's is 0.99)",
-            opts.gamma
-        );
-    }
-    if !(opts.lr > 0.0 && opts.lr.is_finite()) {
-        bail!(
-            "lr must be a finite number > 0 (got {}; SAC's is 3e-4)",
-            opts.lr
-        );
-    }
-    if opts.hidden.is_empty() || opts.hidden.contains(&0) {
-        bail!(
-            "hidden must be one or more layer sizes >= 1 (got {:?}), e.g. --hidden 256,256",
-            opts.hidden
-        );
-    }
-    if opts.lambda_target.is_some_and(|t| !t.is_finite()) {
-        bail!(
-            "lambda_target must be a finite number (got {:?})",
-            opts.lambda_target
-        );
-    }
-    if !(opts.logit_decay >= 0.0 && opts.logit_decay.is_finite()) {
-        bail!(
-            "logit_decay must be a finite number >= 0 (got {}; the default is 0.01, 0 turns it off)",
-            opts.logit_decay
-        );
-    }
-    if opts.stop_return.is_some_and(|r| r.is_nan()) {
-        bail!("stop_return must be a number (got NaN), e.g. --stop-return 475");
-    }
-    if !(opts.target_kappa > 0.0 && opts.target_kappa.is_finite()) {
-        bail!(
-            "target_kappa must be a finite number > 0 (got {})",
-            opts.target_kappa
         );
     }
     Ok(fixed_lambda)

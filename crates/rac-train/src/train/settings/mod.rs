@@ -2,16 +2,22 @@
 //! show it, and its doc line. From this one table come the [`RunConfig`] struct (TOML keys,
 //! `config.json`, unknown keys rejected), its `Default`, the training flags of the command line
 //! ([`SettingFlags`]: `--KEY` with the doc line as its help and the default in brackets), the
-//! `--set KEY=VALUE` overrides, which settings `--resume` may change, and the table of configs/README.md ([`markdown_table`], checked
-//! by a test). The learner's part is handed to the agent as `rac_agent::config::RacConfig`
-//! ([`RunConfig::rac_config`]; a test checks that the two defaults agree).
+//! `--set KEY=VALUE` overrides, which settings `--resume` may change, each setting's validation
+//! (a [`Rule`] per row, [`RunConfig::check_rows`]) and the table of configs/README.md
+//! ([`markdown_table`], checked by a test). The rows marked `learner` are the learner's
+//! settings: their defaults are `rac_agent::config::RacConfig`'s own, and
+//! [`RunConfig::rac_config`] hands them to the agent (generated from the rows; a test checks
+//! that they are exactly RacConfig's fields).
 
 use super::device::DeviceArg;
 use super::lambda_arg::LambdaArg;
 use super::placement_arg::PlacementArg;
 use super::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
-use rac_agent::config::UpdateOrder;
+use rac_agent::config::{RacConfig, UpdateOrder};
+pub use rules::{Checked, Rule};
+
+mod rules;
 use rac_core::DensityExtension;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -60,6 +66,11 @@ impl<T> Setting for Option<T> {
 /// One row of the settings table, for documentation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SettingDoc {
+    /// What its value must be (checked by [`RunConfig::check_rows`]).
+    pub rule: Rule,
+    /// Whether the learner takes it (`rac_agent::config::RacConfig` has a field of its name,
+    /// whose default is the row's).
+    pub learner: bool,
     /// The TOML key (the flag is `--` with dashes for underscores).
     pub key: &'static str,
     /// The default as the docs show it.
@@ -81,11 +92,20 @@ macro_rules! on_resume {
     };
 }
 
+/// A row of the learner (its last word `learner`): `config.KEY` set from `run.KEY`; other rows:
+/// nothing.
+macro_rules! learner_row {
+    ($run:ident, $config:ident, $name:ident) => {};
+    ($run:ident, $config:ident, $name:ident, learner) => {
+        $config.$name = ToLearner::to_learner(&$run.$name, $run);
+    };
+}
+
 macro_rules! settings {
     ($(
         $(#[doc = $doc:literal])+
         $(#[arg($($arg:tt)*)])?
-        $name:ident: $ty:ty = $default:expr, $shown:literal, $resume:ident;
+        $name:ident: $ty:ty = $default:expr, $shown:literal, $resume:ident, $rule:ident $(, $learner:ident)?;
     )*) => {
         /// Every setting of a training run (see [`SETTINGS`] for the table). In a TOML file every
         /// key is optional; an unknown key is an error.
@@ -98,6 +118,24 @@ macro_rules! settings {
         impl Default for RunConfig {
             fn default() -> Self {
                 RunConfig { $( $name: $default, )* }
+            }
+        }
+
+        impl RunConfig {
+            /// Every row's rule ([`Rule`]): the first setting whose value breaks it, as an error
+            /// that names the key, the value and the flag.
+            pub fn check_rows(&self) -> Result<()> {
+                $( check_row(stringify!($name), $shown, &self.$name, Rule::$rule)?; )*
+                Ok(())
+            }
+
+            /// The learner's part of the settings, its rows (those marked `learner`) as the
+            /// agent takes them.
+            pub fn rac_config(&self) -> RacConfig {
+                let run = self;
+                let mut config = RacConfig::default();
+                $( learner_row!(run, config, $name $(, $learner)?); )*
+                config
             }
         }
 
@@ -126,109 +164,168 @@ macro_rules! settings {
                 default: $shown,
                 doc: concat!($($doc),+),
                 fixed_on_resume: on_resume!($resume),
+                rule: Rule::$rule,
+                learner: is_learner!($($learner)?),
             }, )*
         ];
     };
 }
 
+/// Whether a row's optional last word is `learner`.
+macro_rules! is_learner {
+    () => {
+        false
+    };
+    (learner) => {
+        true
+    };
+}
+
+/// `value` of setting `key` against its row's `rule`: an error naming the key, what it must be,
+/// the value and the flag (with the default, `shown`).
+fn check_row<T: Checked + std::fmt::Debug>(
+    key: &str,
+    shown: &str,
+    value: &T,
+    rule: Rule,
+) -> Result<()> {
+    match value.keeps(rule) {
+        Some(true) => Ok(()),
+        Some(false) => bail!(
+            "{key} must be {} (got {value:?}): set --{} (the default is {shown})",
+            rule.text(),
+            key.replace('_', "-")
+        ),
+        None => bail!("the settings table gives {key} a rule its type cannot keep ({rule:?})"),
+    }
+}
+
+/// A learner row's value as `RacConfig` takes it: the same, except the optimizer's placement,
+/// resolved for the run's device.
+trait ToLearner {
+    type Learner;
+    fn to_learner(&self, run: &RunConfig) -> Self::Learner;
+}
+
+macro_rules! same_for_learner {
+    ($($t:ty),*) => {$(
+        impl ToLearner for $t {
+            type Learner = $t;
+            fn to_learner(&self, _: &RunConfig) -> $t {
+                self.clone()
+            }
+        }
+    )*};
+}
+same_for_learner!(f64, u64, Vec<usize>, DensityExtension, UpdateOrder);
+
+impl ToLearner for PlacementArg {
+    type Learner = rac_agent::config::Placement;
+    fn to_learner(&self, run: &RunConfig) -> Self::Learner {
+        self.optimizer(run.device)
+    }
+}
+
+// The table. A row: its doc lines (the help, the docs), optional clap arguments, then
+// `key: type = default, "default as shown", on resume (fixed | may_change), rule[, learner]`.
 settings! {
     /// Environment name (`rac-train envs` lists them), e.g. Hopper, Pendulum, CartPole.
-    env: String = String::new(), "(required)", fixed;
+    env: String = String::new(), "(required)", fixed, Any;
     /// Regularizer spec, e.g. shannon (= SAC), tsallis, cos, exp, `0.5*tsallis + shannon`.
-    reg: String = "shannon".into(), "shannon", fixed;
+    reg: String = "shannon".into(), "shannon", fixed, Any;
     /// Regularization coefficient lambda > 0 (SAC's temperature alpha for shannon), or `auto`
     /// to learn it (SAC's automatic temperature, generalized).
     #[arg(allow_negative_numbers = true, value_parser = LambdaArg::parse)]
-    lambda: LambdaArg = LambdaArg::Value(0.2), "0.2", fixed;
+    lambda: LambdaArg = LambdaArg::Value(0.2), "0.2", fixed, Any;
     /// With lambda auto: the initial lambda.
-    lambda_init: f64 = 1.0, "1.0", fixed;
+    lambda_init: f64 = 1.0, "1.0", fixed, Positive;
     /// With lambda auto: the target of E[phi(pi)]; by default SAC's -dim(A) carried to phi
     /// (continuous actions) or `target_kappa * phi(1/|A|)` (discrete; docs/regularizers.md).
     #[arg(allow_negative_numbers = true)]
-    lambda_target: Option<f64> = None, "(per action space)", fixed;
+    lambda_target: Option<f64> = None, "(per action space)", fixed, Finite;
     /// With lambda auto and discrete actions: the target as a fraction of the uniform policy's
     /// `phi(1/|A|)`.
-    target_kappa: f64 = 0.5, "0.5", fixed;
+    target_kappa: f64 = 0.5, "0.5", fixed, Positive;
     /// Continuous actions: phi on densities above 1, `tangent` (the C^1 extension that keeps
     /// Assumption 1 on all densities; shannon is unchanged) or `raw` (the paper's functions as
     /// they are). A saved config.json without this key was written before the extension
     /// existed and reads as `raw`.
-    density_extension: DensityExtension = DensityExtension::Tangent, "tangent", fixed;
+    density_extension: DensityExtension = RacConfig::default().density_extension, "tangent", fixed, Any, learner;
     /// Environment steps.
-    total_steps: usize = 1_000_000, "1000000", may_change;
+    total_steps: usize = 1_000_000, "1000000", may_change, AtLeast1;
     /// Seed of the env, the networks and the sampling.
-    seed: u64 = 0, "0", fixed;
+    seed: u64 = 0, "0", fixed, Any;
     /// Where everything of the run goes.
-    run_dir: Option<PathBuf> = None, "runs/<env>-<reg>-s<seed>", may_change;
+    run_dir: Option<PathBuf> = None, "runs/<env>-<reg>-s<seed>", may_change, Any;
     /// Evaluate the greedy policy every N steps (and at the last step).
-    eval_every: usize = 5000, "5000", may_change;
+    eval_every: usize = 5000, "5000", may_change, AtLeast1;
     /// Evaluation episodes played side by side, one batched forward pass per step for all
     /// of them: faster where greedy episodes are long (MinAtar, Atari). 1 plays them one after
     /// another; with more, an action can differ in the last bit from the one-by-one evaluation
     /// on layers wider than 256 (docs/design.md), so keep one value within a comparison.
-    eval_batch: usize = 1, "1", may_change;
+    eval_batch: usize = 1, "1", may_change, AtLeast1;
     /// Episodes per evaluation.
-    eval_episodes: usize = 10, "10", may_change;
+    eval_episodes: usize = 10, "10", may_change, AtLeast1;
     /// Save RUN_DIR/checkpoint/ every N steps (also at the end, on Ctrl-C and on a NaN).
-    checkpoint_every: usize = 50_000, "50000", may_change;
+    checkpoint_every: usize = 50_000, "50000", may_change, AtLeast1;
     /// Uniform-random steps before learning starts.
-    learning_starts: usize = 5000, "5000", fixed;
+    learning_starts: usize = 5000, "5000", fixed, Any;
     /// Minibatch size.
-    batch_size: usize = 256, "256", fixed;
+    batch_size: usize = 256, "256", fixed, AtLeast1;
     /// Replay buffer capacity (transitions).
-    buffer_size: usize = 1_000_000, "1000000", fixed;
+    buffer_size: usize = 1_000_000, "1000000", fixed, AtLeast1;
     /// Discount gamma.
-    gamma: f64 = 0.99, "0.99", fixed;
+    gamma: f64 = RacConfig::default().gamma, "0.99", fixed, Unit, learner;
     /// Polyak coefficient tau of the target critics.
-    tau: f64 = 0.005, "0.005", fixed;
+    tau: f64 = RacConfig::default().tau, "0.005", fixed, OpenUnit, learner;
     /// Adam learning rate of actor and critics.
-    lr: f64 = 3e-4, "3e-4", fixed;
+    lr: f64 = RacConfig::default().lr, "3e-4", fixed, Positive, learner;
     /// Hidden layer sizes of actor and critics (comma separated on the command line).
     #[arg(value_parser = parse_hidden)]
-    hidden: Vec<usize> = vec![256, 256], "256,256", fixed;
+    hidden: Vec<usize> = RacConfig::default().hidden, "256,256", fixed, Layers, learner;
     /// Adam's epsilon (PyTorch's and SAC's; the paper's Atari runs: 1.5e-3).
-    adam_eps: f64 = 1e-8, "1e-8", fixed;
+    adam_eps: f64 = RacConfig::default().adam_eps, "1e-8", fixed, Positive, learner;
     /// Update the target critics (with tau) every N gradient steps (the paper's Atari runs:
     /// tau = 1 every 10000).
-    target_update_interval: u64 = 1, "1", fixed;
+    target_update_interval: u64 = RacConfig::default().target_update_interval, "1", fixed, AtLeast1, learner;
     /// Discrete sparse head only: the weight c of `c E_s[mean_a z_1(s, a)^2]`, a decay of the
     /// softmax branch's logits added to the policy loss, so that a saturated softmax cannot
     /// freeze the policy (0 turns it off; see `rac_agent::discrete::actor`). A saved
     /// config.json without this key was written before it existed and reads as 0.
-    logit_decay: f64 = 0.01, "0.01", fixed;
+    logit_decay: f64 = RacConfig::default().logit_decay, "0.01", fixed, NonNegative, learner;
     /// Env steps between rounds of updates (SB3's train_freq; the paper's Atari runs: 4).
-    train_freq: usize = 1, "1", fixed;
+    train_freq: usize = 1, "1", fixed, AtLeast1;
     /// Gradient steps per round.
-    gradient_steps: usize = 1, "1", fixed;
+    gradient_steps: usize = 1, "1", fixed, AtLeast1;
     /// The order of an update's halves: side-by-side (the actor on the critics before their
     /// step; both halves at once on two threads) or critic-first (the actor on the stepped
     /// critics, as SB3 and CleanRL do).
-    update_order: UpdateOrder = UpdateOrder::SideBySide, "side-by-side", fixed;
+    update_order: UpdateOrder = RacConfig::default().update_order, "side-by-side", fixed, Any, learner;
     /// Put the replay buffer in checkpoints, so that --resume continues the run bit for bit:
     /// auto (when its storage is at most 2 GB: ~108 MB for a full 1e6 Hopper buffer), always
     /// or never (--resume then refills it).
     #[arg(num_args = 0..=1, default_missing_value = "always")]
-    save_buffer: SaveBuffer = SaveBuffer::Auto, "auto", may_change;
+    save_buffer: SaveBuffer = SaveBuffer::Auto, "auto", may_change, Any;
     /// Burn backend: flex (CPU), ndarray, wgpu or cuda (cuda:N for GPU N); each of the last
     /// three needs the cargo feature of its name.
-    device: DeviceArg = DeviceArg::Flex, "flex", may_change;
+    device: DeviceArg = DeviceArg::Flex, "flex", may_change, Any;
     /// Where the update's Adam, Polyak and lambda steps run: auto (host on the CPU backends,
     /// device on wgpu and cuda), host (the fused host Adam; every update's losses read back and
     /// checked) or device (tensor ops on the device; nothing read back inside an update, a
     /// divergence check every sync_every updates). The same numbers either way on flex.
-    optimizer: PlacementArg = PlacementArg::Auto, "auto", may_change;
+    optimizer: PlacementArg = PlacementArg::Auto, "auto", may_change, Any, learner;
     /// With the device optimizer: updates between divergence checks (one read each); a failed
     /// check puts the learner back to its state at the last good one.
-    sync_every: u64 = 100, "100", may_change;
+    sync_every: u64 = RacConfig::default().sync_every, "100", may_change, AtLeast1, learner;
     /// Where minibatches are drawn: auto (host on every backend, as measured so far), host (a
     /// sample of the host buffer, uploaded with the update's noise) or device (a copy of the
     /// buffer on the learner's device, all f32, one gather per minibatch: on the CPU backends
     /// a second buffer in memory, 4x for byte observations). The same draws and the same
     /// numbers either way.
-    replay: PlacementArg = PlacementArg::Auto, "auto", may_change;
+    replay: PlacementArg = PlacementArg::Auto, "auto", may_change, Any;
     /// Stop once a greedy evaluation's mean return reaches this (a checkpoint is saved).
     #[arg(allow_negative_numbers = true)]
-    stop_return: Option<f64> = None, "never", may_change;
+    stop_return: Option<f64> = None, "never", may_change, NotNan;
 }
 
 /// `--hidden 256,256`.
@@ -286,7 +383,9 @@ impl RunConfig {
 
 /// The settings table of configs/README.md, generated from [`SETTINGS`].
 pub fn markdown_table() -> String {
-    let mut out = String::from("| key | default | on `--resume` | meaning |\n|---|---|---|---|\n");
+    let mut out = String::from(
+        "| key | default | valid | on `--resume` | meaning |\n|---|---|---|---|---|\n",
+    );
     for s in SETTINGS {
         let doc = s
             .doc
@@ -299,8 +398,12 @@ pub fn markdown_table() -> String {
         } else {
             "may change"
         };
+        let valid = match s.rule {
+            Rule::Any => "any",
+            rule => rule.text(),
+        };
         out.push_str(&format!(
-            "| `{}` | `{}` | {resume} | {doc} |\n",
+            "| `{}` | `{}` | {valid} | {resume} | {doc} |\n",
             s.key, s.default
         ));
     }
@@ -313,10 +416,157 @@ mod tests {
 
     #[test]
     fn the_agent_defaults_are_the_run_defaults() {
+        assert_eq!(RunConfig::default().rac_config(), RacConfig::default());
+    }
+
+    #[test]
+    fn the_learner_rows_are_the_learners_settings() {
+        let learner = serde_json::to_value(RacConfig::default()).unwrap();
+        let mut fields: Vec<&str> = learner
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let mut rows: Vec<&str> = SETTINGS
+            .iter()
+            .filter(|s| s.learner)
+            .map(|s| s.key)
+            .collect();
+        fields.sort_unstable();
+        rows.sort_unstable();
         assert_eq!(
-            RunConfig::default().rac_config(),
-            rac_agent::config::RacConfig::default()
+            fields, rows,
+            "every RacConfig field is set by one learner row"
         );
+        // Each learner row reaches the learner: a changed value changes its RacConfig.
+        let mut run = RunConfig {
+            gamma: 0.5,
+            tau: 0.25,
+            lr: 0.125,
+            hidden: vec![3],
+            adam_eps: 0.75,
+            target_update_interval: 9,
+            density_extension: DensityExtension::Raw,
+            update_order: UpdateOrder::CriticFirst,
+            logit_decay: 0.0625,
+            optimizer: PlacementArg::Device,
+            sync_every: 11,
+            ..RunConfig::default()
+        };
+        let c = run.rac_config();
+        assert_eq!(
+            (
+                c.gamma,
+                c.tau,
+                c.lr,
+                c.hidden.clone(),
+                c.adam_eps,
+                c.target_update_interval
+            ),
+            (0.5, 0.25, 0.125, vec![3], 0.75, 9)
+        );
+        assert_eq!(c.density_extension, DensityExtension::Raw);
+        assert_eq!(c.update_order, UpdateOrder::CriticFirst);
+        assert_eq!((c.logit_decay, c.sync_every), (0.0625, 11));
+        assert_eq!(c.optimizer, rac_agent::config::Placement::Device);
+        run.optimizer = PlacementArg::Auto;
+        assert_eq!(
+            run.rac_config().optimizer,
+            rac_agent::config::Placement::Host,
+            "auto is host on flex"
+        );
+    }
+
+    #[test]
+    fn every_default_keeps_its_rule_and_the_docs_show_it() {
+        let d = RunConfig::default();
+        d.check_rows().expect("the defaults keep their rows' rules");
+        let json = serde_json::to_value(&d).unwrap();
+        for s in SETTINGS {
+            // The shown default is the default, where it is a number or a word.
+            match &json[s.key] {
+                serde_json::Value::Number(n) => {
+                    let shown: f64 = s.default.parse().unwrap_or(f64::NAN);
+                    assert_eq!(shown, n.as_f64().unwrap(), "{}: shown {}", s.key, s.default);
+                }
+                serde_json::Value::String(v) if !v.is_empty() => {
+                    assert_eq!(s.default, v, "{}", s.key)
+                }
+                _ => {}
+            }
+        }
+    }
+
+    #[test]
+    fn a_value_that_breaks_its_rule_is_named_with_its_flag() {
+        let cases: Vec<(RunConfig, &str)> = vec![
+            (
+                RunConfig {
+                    tau: 0.0,
+                    ..RunConfig::default()
+                },
+                "tau must be in (0, 1] (got 0.0): set --tau",
+            ),
+            (
+                RunConfig {
+                    gamma: 1.5,
+                    ..RunConfig::default()
+                },
+                "gamma must be in [0, 1]",
+            ),
+            (
+                RunConfig {
+                    lr: f64::NAN,
+                    ..RunConfig::default()
+                },
+                "lr must be a finite number > 0 (got NaN)",
+            ),
+            (
+                RunConfig {
+                    hidden: vec![],
+                    ..RunConfig::default()
+                },
+                "hidden must be one or more layer sizes >= 1",
+            ),
+            (
+                RunConfig {
+                    train_freq: 0,
+                    ..RunConfig::default()
+                },
+                "train_freq must be at least 1 (got 0): set --train-freq",
+            ),
+            (
+                RunConfig {
+                    lambda_target: Some(f64::INFINITY),
+                    ..RunConfig::default()
+                },
+                "lambda_target must be a finite number",
+            ),
+            (
+                RunConfig {
+                    stop_return: Some(f64::NAN),
+                    ..RunConfig::default()
+                },
+                "stop_return must be a number (not NaN)",
+            ),
+            (
+                RunConfig {
+                    logit_decay: -1.0,
+                    ..RunConfig::default()
+                },
+                "logit_decay must be a finite number >= 0",
+            ),
+        ];
+        for (c, want) in cases {
+            let msg = c.check_rows().unwrap_err().to_string();
+            assert!(msg.contains(want), "want {want:?} in {msg}");
+        }
+        let fine = RunConfig {
+            stop_return: Some(f64::INFINITY),
+            ..RunConfig::default()
+        };
+        fine.check_rows().unwrap();
     }
 
     #[test]
