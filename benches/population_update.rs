@@ -20,9 +20,9 @@
 #[path = "support.rs"]
 mod support;
 use burn::tensor::{Distribution, Tensor};
-use rac_agent::config::Placement;
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::init::seeded;
+use rac_agent::learner::config::Placement;
+use rac_agent::nets::init::seeded;
 use rac_agent::population::{StackedBatch, StackedRac};
 use rac_core::parse_spec;
 use std::time::Instant;

@@ -132,7 +132,7 @@ def make_env(name):
 
 
 class Network(nn.Module):
-    """rac's `Network` (crates/rac-agent/src/encoder.rs): an MLP for vectors; for H x W x C grids
+    """rac's `Network` (crates/rac-agent/src/nets/encoder.rs): an MLP for vectors; for H x W x C grids
     one 3x3 convolution (16 channels, stride 1, no padding, ReLU) first."""
 
     def __init__(self, obs_shape, hidden, out):

@@ -27,7 +27,7 @@ arguments). Numbers are written as rac writes them (Rust's shortest round-trip f
 What cannot be matched (see the header of benches/sb3_learning.sh): the random streams (SB3 uses
 NumPy/PyTorch generators, rac ChaCha8 and Burn's), so the same seeds give other initial states,
 warm-up actions, minibatches and network weights; SB3's actor step uses the critics after this
-update's critic step (rac's uses them from before it, as crates/rac-agent/src/rac.rs says SAC's
+update's critic step (rac's uses them from before it, as crates/rac-agent/src/learner/rac.rs says SAC's
 reference code does); SB3's squashed log-density adds 1e-6 inside log(1 - tanh(u)^2); SB3's
 critic loss is half of rac's (the same Adam step up to eps; metrics.csv's train/critic_loss is
 SB3's value times 2, rac's definition).

@@ -22,7 +22,7 @@
 # policy noise; rac: ChaCha8 and Burn's), so the same seed and the same evaluation seeds give
 # other initial states, actions and weights, and seeds are paired by number only; SB3's actor
 # step uses the critics after this update's critic step (rac's uses them from before it, as
-# crates/rac-agent/src/rac.rs says SAC's reference code does); SB3's squashed log-density adds 1e-6 inside log(1 - tanh(u)^2) (rac
+# crates/rac-agent/src/learner/rac.rs says SAC's reference code does); SB3's squashed log-density adds 1e-6 inside log(1 - tanh(u)^2) (rac
 # computes it exactly); SB3's critic loss is half of rac's (the same Adam step up to eps);
 # SB3 stores observations as float64 and feeds float32 (rac stores float32); the physics are
 # Gymnasium's Hopper-v5 on MuJoCo 3.17.0 (rac re-implements the v5 task on the same libmujoco).

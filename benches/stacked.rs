@@ -22,9 +22,9 @@ mod support;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Distribution, Tensor};
-use rac_agent::adam::{AdamConstants, FusedAdam};
-use rac_agent::mlp::{Mlp, MlpConfig};
-use rac_agent::stacked::StackedMlp;
+use rac_agent::nets::mlp::{Mlp, MlpConfig};
+use rac_agent::nets::stacked::StackedMlp;
+use rac_agent::optim::adam::{AdamConstants, FusedAdam};
 use std::time::Instant;
 use support::{bench_device, env_usize, median};
 

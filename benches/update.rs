@@ -32,10 +32,10 @@ use support::{env_usize, hopper_batch, ACT, OBS};
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
-use rac_agent::config::Placement;
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::polyak::polyak_update;
+use rac_agent::learner::config::Placement;
+use rac_agent::optim::polyak::polyak_update;
 use rac_core::{parse_spec, DensityExtension, DensityPhi, SharedRegularizer};
 
 const BATCH: usize = 256;

@@ -15,7 +15,7 @@
 //! - `host read`: reading one scalar back (the update reads its numbers once).
 //!
 //! The parts run inside a one-thread rayon pool, as the update's halves do
-//! (`rac_agent::threads`); the full update runs its two halves on two threads. Each of the K
+//! (`rac_agent::learner::threads`); the full update runs its two halves on two threads. Each of the K
 //! threads times `TIMED` rounds of every case, round-robin, after `WARMUP` untimed ones; the
 //! table gives the median over all threads' samples, in ms, and the members' throughput
 //! `K / median(full update)`.
@@ -28,10 +28,10 @@ mod support;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Distribution, Tensor};
-use rac_agent::adam::{AdamConstants, FusedAdam};
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::polyak::polyak_update;
+use rac_agent::optim::adam::{AdamConstants, FusedAdam};
+use rac_agent::optim::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi};
 use std::time::Instant;
 use support::{env_usize, hopper_batch, ACT, OBS};

@@ -4,7 +4,7 @@
 //! face for comparison), for d = 1, 3, 6, 8 (Pendulum, Hopper, HalfCheetah/Walker2d, Ant).
 //!
 //!   cargo run -p rac-agent --example lambda_targets
-use rac_agent::temperature::continuous_target;
+use rac_agent::learner::temperature::continuous_target;
 use rac_core::{parse_spec, DensityExtension, DensityPhi};
 
 fn main() {

@@ -10,9 +10,9 @@
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Distribution, Tensor};
-use rac_agent::adam::{AdamConstants, FusedAdam};
-use rac_agent::init::hold;
-use rac_agent::mlp::{Mlp, MlpConfig};
+use rac_agent::nets::init::hold;
+use rac_agent::nets::mlp::{Mlp, MlpConfig};
+use rac_agent::optim::adam::{AdamConstants, FusedAdam};
 
 struct Flat(Vec<f64>);
 

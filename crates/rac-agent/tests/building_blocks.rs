@@ -7,8 +7,8 @@ use burn::tensor::{Device, Tensor};
 use rac_agent::continuous::actor::{tanh_gaussian_log_prob, TanhGaussianActor};
 use rac_agent::continuous::critic::TwinQ;
 use rac_agent::continuous::losses::{actor_loss, critic_loss, critic_target, discount};
-use rac_agent::init::hold;
-use rac_agent::polyak::polyak_update;
+use rac_agent::nets::init::hold;
+use rac_agent::optim::polyak::polyak_update;
 use rac_core::{parse_spec, DensityPhi};
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {

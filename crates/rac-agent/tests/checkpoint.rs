@@ -3,8 +3,8 @@
 
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::init::{hold, seeded};
-use rac_agent::temperature::LambdaSetting;
+use rac_agent::learner::temperature::LambdaSetting;
+use rac_agent::nets::init::{hold, seeded};
 use rac_core::parse_spec;
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {

@@ -5,7 +5,7 @@
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::init::hold;
+use rac_agent::nets::init::hold;
 use rac_core::parse_spec;
 
 fn batch(dev: &Device, reward_value: f32) -> Batch {

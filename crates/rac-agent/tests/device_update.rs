@@ -3,12 +3,12 @@
 //! and the periodic divergence check that puts the learner back to its last good state.
 
 use burn::tensor::{Device, Distribution, Int, Tensor};
-use rac_agent::agent::Agent;
-use rac_agent::config::Placement;
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::discrete::{DiscreteBatch, DiscreteRac};
-use rac_agent::init::{hold, seeded};
-use rac_agent::temperature::LambdaSetting;
+use rac_agent::learner::agent::Agent;
+use rac_agent::learner::config::Placement;
+use rac_agent::learner::temperature::LambdaSetting;
+use rac_agent::nets::init::{hold, seeded};
 use rac_core::parse_spec;
 
 mod support;

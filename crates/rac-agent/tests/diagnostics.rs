@@ -1,15 +1,15 @@
-//! The diagnostics of an update (`rac_agent::diagnostics`) against values computed here from the
+//! The diagnostics of an update (`rac_agent::learner::diagnostics`) against values computed here from the
 //! same networks: the discrete policy's entropy, `max pi`, the critics' spread, the twin gap, the
 //! TD error against the critic target, and gradient norms that are finite and positive. Asking
 //! for them leaves the update bit for bit the same, and an update not asked measures nothing.
 
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
-use rac_agent::agent::Agent;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::{discrete_critic_target, DiscreteRac};
-use rac_agent::init::{hold, seeded};
-use rac_agent::losses::discount;
+use rac_agent::learner::agent::Agent;
+use rac_agent::learner::losses::discount;
+use rac_agent::nets::init::{hold, seeded};
 use rac_core::parse_spec;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

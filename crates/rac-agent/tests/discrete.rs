@@ -9,8 +9,8 @@ use rac_agent::discrete::{
     discrete_actor_loss, discrete_critic_target, relu_leaky_backward, DiscreteActor, DiscreteBatch,
     DiscreteRac, RELU_BACKWARD_LEAK,
 };
-use rac_agent::init::{hold, seeded};
-use rac_agent::losses::discount;
+use rac_agent::learner::losses::discount;
+use rac_agent::nets::init::{hold, seeded};
 use rac_core::parse_spec;
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {

@@ -1,10 +1,10 @@
-//! The device generator's hold (`rac_agent::init`): threads that seed and draw at the same time
+//! The device generator's hold (`rac_agent::nets::init`): threads that seed and draw at the same time
 //! each get their own seed's stream, and a nested hold does not wait for itself. Alone in its
 //! binary, so that no test outside the hold draws beside it.
 
 use burn::tensor::Device;
 use burn::tensor::{Distribution, Tensor};
-use rac_agent::init::{hold, seeded};
+use rac_agent::nets::init::{hold, seeded};
 
 fn draws(dev: &Device, seed: u64) -> Vec<f32> {
     seeded(dev, seed, || {

@@ -1,15 +1,15 @@
 //! Host-device transfers per update of the stacked population learner, counted by the crate's
-//! instrumentation (`rac_agent::update::host_reads`, `host_writes`; one test in this file, so
+//! instrumentation (`rac_agent::learner::update::host_reads`, `host_writes`; one test in this file, so
 //! that no other test's transfers are counted): with the device optimizer an update of all K
 //! members reads nothing back and uploads nothing, except the divergence check every
 //! `sync_every` updates (one read of all members' flags).
 
 use burn::tensor::{Device, Distribution, Tensor};
-use rac_agent::config::Placement;
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
-use rac_agent::init::{hold, seeded};
+use rac_agent::learner::config::Placement;
+use rac_agent::learner::update::{host_reads, host_writes};
+use rac_agent::nets::init::{hold, seeded};
 use rac_agent::population::{StackedBatch, StackedRac};
-use rac_agent::update::{host_reads, host_writes};
 use rac_core::parse_spec;
 
 #[test]

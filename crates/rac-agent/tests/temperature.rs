@@ -2,10 +2,10 @@
 //! direction of the update.
 
 use burn::tensor::Device;
-use rac_agent::init::hold;
-use rac_agent::temperature::{
+use rac_agent::learner::temperature::{
     continuous_target, discrete_target, gaussian_h_phi, reference_width, LambdaSetting, Temperature,
 };
+use rac_agent::nets::init::hold;
 use rac_core::{parse_spec, DensityExtension, DensityPhi};
 
 #[test]

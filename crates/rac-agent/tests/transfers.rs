@@ -1,4 +1,4 @@
-//! Host-device transfers per update, counted by instrumentation: `rac_agent::update::
+//! Host-device transfers per update, counted by instrumentation: `rac_agent::learner::update::
 //! host_reads` counts every read back to the host the crate makes, `host_writes` every upload,
 //! on every thread (this file holds one test so that no other test's transfers are counted).
 //! On a GPU each read is a synchronization and each upload a copy.
@@ -11,18 +11,18 @@
 //! copy back per parameter tensor.
 
 use burn::tensor::Device;
-use rac_agent::agent::{Agent, Minibatch};
-use rac_agent::config::Placement;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::temperature::LambdaSetting;
-use rac_agent::update::{host_reads, host_writes};
+use rac_agent::learner::agent::{Agent, Minibatch};
+use rac_agent::learner::config::Placement;
+use rac_agent::learner::temperature::LambdaSetting;
+use rac_agent::learner::update::{host_reads, host_writes};
 use rac_core::parse_spec;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 mod support;
-use rac_agent::init::hold;
+use rac_agent::nets::init::hold;
 use support::Data;
 
 fn config(optimizer: Placement) -> RacConfig {

@@ -14,13 +14,13 @@
 #![cfg(feature = "wgpu")]
 
 use burn::tensor::Device;
-use rac_agent::agent::{Act, Agent, Minibatch};
-use rac_agent::config::Placement;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::init::{hold, seeded};
-use rac_agent::temperature::LambdaSetting;
-use rac_agent::update::UpdateMetrics;
+use rac_agent::learner::agent::{Act, Agent, Minibatch};
+use rac_agent::learner::config::Placement;
+use rac_agent::learner::temperature::LambdaSetting;
+use rac_agent::learner::update::UpdateMetrics;
+use rac_agent::nets::init::{hold, seeded};
 use rac_core::parse_spec;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -2,7 +2,7 @@
 //! `u ~ N(mu(s), sigma(s)^2)` squashed by `a = tanh(u)`, sampled with the reparameterization
 //! `u = mu + sigma * eps`, `eps ~ N(0, I)`.
 
-use crate::mlp::{Mlp, MlpConfig};
+use crate::nets::mlp::{Mlp, MlpConfig};
 use burn::module::Module;
 use burn::tensor::activation::softplus;
 use burn::tensor::{Device, Distribution, Tensor};

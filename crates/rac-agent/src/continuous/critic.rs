@@ -1,6 +1,6 @@
 //! Twin Q networks (TD3 / SAC): two independent critics; the losses take their minimum.
 
-use crate::mlp::{Mlp, MlpConfig};
+use crate::nets::mlp::{Mlp, MlpConfig};
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 

@@ -7,8 +7,8 @@
 use burn::tensor::Tensor;
 use rac_core::DensityPhi;
 
-pub use crate::losses::{critic_loss, discount, Lambda};
-use crate::losses::{policy_loss, soft_target};
+pub use crate::learner::losses::{critic_loss, discount, Lambda};
+use crate::learner::losses::{policy_loss, soft_target};
 
 /// The critic target (Section 4):
 /// `y = r + discount (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`, `a' ~ pi(.|s')`, with

@@ -2,18 +2,18 @@
 //! a critic step on `L_Q = sum_i E[(Q_i(s, a) - y)^2]`, an actor step on
 //! `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]`, then Polyak averaging of the target critics.
 //! The learner lives on an autodiff device; target critics and acting use `valid()` copies.
-//! The parts both learners share (the optimizers, the order of an update) are in [`crate::rac`].
+//! The parts both learners share (the optimizers, the order of an update) are in [`crate::learner::rac`].
 
 use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_loss, critic_target, discount};
-use crate::agent::{
+use crate::learner::agent::{
     f32_row, normal, normal_values, obs_row, obs_rows, Act, Agent, Minibatch, Mode,
 };
-use crate::diagnostics::Diagnostics;
-use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
-use crate::temperature::LambdaSetting;
-use crate::update::{scalar, values};
+use crate::learner::diagnostics::Diagnostics;
+use crate::learner::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
+use crate::learner::temperature::LambdaSetting;
+use crate::learner::update::{scalar, values};
 use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 use rac_core::{DensityPhi, SharedRegularizer};
@@ -23,9 +23,9 @@ pub mod actor;
 pub mod critic;
 pub mod losses;
 
-pub use crate::config::RacConfig;
-pub use crate::rac::NonFinite;
-pub use crate::update::{Batch, UpdateCounter, UpdateMetrics};
+pub use crate::learner::config::RacConfig;
+pub use crate::learner::rac::NonFinite;
+pub use crate::learner::update::{Batch, UpdateCounter, UpdateMetrics};
 
 /// The continuous-action RAC learner.
 pub type ContinuousRac = Rac<TanhGaussianActor, TwinQ>;
@@ -46,7 +46,7 @@ impl ContinuousRac {
     }
 
     /// One gradient step of the critics and the actor, then the target update and, if lambda is
-    /// learned, its step (see [`crate::rac`]). On a non-finite loss nothing is changed and the
+    /// learned, its step (see [`crate::learner::rac`]). On a non-finite loss nothing is changed and the
     /// error says which loss.
     ///
     /// The noise of both reparameterized samples comes from the device's generator; see
@@ -76,11 +76,11 @@ impl ContinuousRac {
     /// 2. the actor half, eq. (10) with Appendix H.3's reparameterization:
     ///    `a = tanh(mu(s) + sigma(s) eps)`; `J_pi = E[-lambda phi(pi(a|s)) - min_i Q_i(s, a)]`;
     /// 3. both losses finite: `theta_Q <- Adam(grad L_Q)`, `theta_pi <- Adam(grad J_pi)` and the
-    ///    Polyak step `theta_bar <- tau theta_Q + (1 - tau) theta_bar` ([`crate::steps`]);
+    ///    Polyak step `theta_bar <- tau theta_Q + (1 - tau) theta_bar` (`learner::steps`);
     /// 4. a learned lambda: one Adam step on `J(lambda) = lambda (H_phi - target)`
-    ///    ([`crate::temperature`]).
+    ///    ([`crate::learner::temperature`]).
     ///
-    /// Steps 1 and 2 are written here; [`Rac::update_with`] runs them (side by side on two
+    /// Steps 1 and 2 are written here; `Rac::update_with` runs them (side by side on two
     /// threads, or critic first), checks them and takes steps 3 and 4, the same for every
     /// learner.
     pub fn update_with_noise(
@@ -120,7 +120,7 @@ impl ContinuousRac {
             let q_min = critic
                 .valid()
                 .min_q(batch.obs.clone().inner(), sample.action.clone());
-            // H_phi = E[phi(pi(a|s))], the learned lambda's signal (crate::temperature).
+            // H_phi = E[phi(pi(a|s))], the learned lambda's signal (crate::learner::temperature).
             let h_phi = phi
                 .phi_from_log_prob_t(sample.log_prob.clone().inner())
                 .mean();
@@ -133,7 +133,7 @@ impl ContinuousRac {
             let loss_pi = actor_loss(sample.log_prob, q_min, phi, lambda_ref.clone());
             ActorHalf::new(loss_pi, actor, h_phi, None, diag)
         };
-        // Steps 3 and 4 (crate::rac, crate::steps): both halves in the configured order; both
+        // Steps 3 and 4 (crate::learner::rac, crate::learner::steps): both halves in the configured order; both
         // finite, the Adam steps, Polyak theta_bar <- tau theta + (1 - tau) theta_bar and the
         // lambda step.
         self.update_with(&lambda, critic_half, actor_half)

@@ -11,7 +11,7 @@
 //! deterministic with `pi(a) ~ 1e-9` on the other actions, its gradient falls below Adam's eps
 //! and it cannot come back (measured on CartPole: docs/results.md, "The discrete agent").
 
-use crate::encoder::Network;
+use crate::nets::encoder::Network;
 use burn::module::Module;
 use burn::tensor::activation::{relu, softmax};
 use burn::tensor::{Device, Tensor};

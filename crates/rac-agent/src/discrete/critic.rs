@@ -1,6 +1,6 @@
 //! Twin Q networks for discrete actions: one output per action (Appendix H.2).
 
-use crate::encoder::Network;
+use crate::nets::encoder::Network;
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 

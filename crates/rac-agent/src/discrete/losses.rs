@@ -5,8 +5,8 @@
 use burn::tensor::Tensor;
 use rac_core::{Regularizer, RegularizerExt};
 
-pub use crate::losses::{critic_loss, discount, Lambda};
-use crate::losses::{policy_loss, soft_target};
+pub use crate::learner::losses::{critic_loss, discount, Lambda};
+use crate::learner::losses::{policy_loss, soft_target};
 
 /// The discrete critic target with the exact expectation over `a'`:
 /// `y = r + discount sum_a' pi(a'|s') (min_i Qbar_i(s', a') + lambda phi(pi(a'|s')))`

@@ -2,14 +2,14 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::agent::{f32_row, obs_row, obs_rows, Act, Agent, Minibatch, Mode};
-use crate::config::RacConfig;
-use crate::diagnostics::Diagnostics;
-use crate::losses::{critic_loss, discount};
-use crate::rac::NonFinite;
-use crate::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
-use crate::temperature::LambdaSetting;
-use crate::update::{scalar, values, UpdateMetrics};
+use crate::learner::agent::{f32_row, obs_row, obs_rows, Act, Agent, Minibatch, Mode};
+use crate::learner::config::RacConfig;
+use crate::learner::diagnostics::Diagnostics;
+use crate::learner::losses::{critic_loss, discount};
+use crate::learner::rac::NonFinite;
+use crate::learner::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
+use crate::learner::temperature::LambdaSetting;
+use crate::learner::update::{scalar, values, UpdateMetrics};
 use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor};
 use rac_core::{RegularizerExt, SharedRegularizer};
@@ -73,10 +73,10 @@ impl DiscreteRac {
     /// 2. the actor half, eq. (10): `J_pi = E_s[-lambda sum_a f(pi) - sum_a pi min_i Q_i]`
     ///    (`f(x) = x phi(x)`), plus the sparse head's logit decay;
     /// 3. both losses finite: the Adam steps of both networks and the Polyak step of the target
-    ///    critics ([`crate::steps`]);
+    ///    critics (`learner::steps`);
     /// 4. a learned lambda: one Adam step on `J(lambda) = lambda (H_phi - target)`.
     ///
-    /// Steps 1 and 2 are written here; [`Rac::update_with`] runs them (side by side on two
+    /// Steps 1 and 2 are written here; `Rac::update_with` runs them (side by side on two
     /// threads, or critic first), checks them and takes steps 3 and 4.
     pub fn update(&mut self, batch: &DiscreteBatch) -> Result<UpdateMetrics, NonFinite> {
         let (gamma, lambda) = (self.config.gamma, self.state.temperature.lambda());
@@ -127,7 +127,7 @@ impl DiscreteRac {
             }
             ActorHalf::new(loss_pi, actor, h_phi, Some(sparsity), diag)
         };
-        // Steps 3 and 4 (crate::rac, crate::steps): both halves in the configured order; both
+        // Steps 3 and 4 (crate::learner::rac, crate::learner::steps): both halves in the configured order; both
         // finite, the Adam and Polyak steps and the lambda step.
         self.update_with(&lambda, critic_half, actor_half)
     }

@@ -15,7 +15,7 @@
 //! Adam and Polyak are elementwise, so stacked moments are the members' own moments. Both halves
 //! read the networks as they were before the update (the learners' default `side-by-side`
 //! order). Nothing is read back inside an update: each member's two losses set a flag on the
-//! device, read every `sync_every` updates by the divergence guard of [`crate::guard`], which on
+//! device, read every `sync_every` updates by the divergence guard of [`crate::learner::guard`], which on
 //! a failure puts the whole population back to its last good state and names the members that
 //! failed. lambda is fixed per member (the paper's setting).
 
@@ -24,18 +24,18 @@ pub mod phi;
 
 use self::networks::{StackedActor, StackedTwinQ};
 use self::phi::MemberPhis;
-use crate::adam::AdamConstants;
-use crate::config::{RacConfig, UpdateOrder};
 use crate::continuous::actor::TanhGaussianActor;
 use crate::continuous::critic::TwinQ;
 use crate::continuous::{Batch, ContinuousRac};
-use crate::guard::{non_finite, Check, Guard};
-use crate::losses::{discount, policy_loss, soft_target, twin_critic_loss};
-use crate::optimizer::Optimizer;
-use crate::state::LearnerState;
-use crate::steps::steps_side_by_side;
-use crate::threads::side_by_side;
-use crate::update::UpdateCounter;
+use crate::learner::config::{RacConfig, UpdateOrder};
+use crate::learner::guard::{non_finite, Check, Guard};
+use crate::learner::losses::{discount, policy_loss, soft_target, twin_critic_loss};
+use crate::learner::state::LearnerState;
+use crate::learner::steps::steps_side_by_side;
+use crate::learner::threads::side_by_side;
+use crate::learner::update::UpdateCounter;
+use crate::optim::adam::AdamConstants;
+use crate::optim::optimizer::Optimizer;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::Tensor;

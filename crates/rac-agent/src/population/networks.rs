@@ -1,13 +1,13 @@
 //! The continuous learner's networks for K members at once: the tanh-Gaussian actor and the
 //! twin critics of [`crate::continuous`], each member's MLPs stacked as
-//! [`crate::stacked::StackedMlp`] (`[K, batch, in] -> [K, batch, out]`). Member `k` computes
+//! [`crate::nets::stacked::StackedMlp`] (`[K, batch, in] -> [K, batch, out]`). Member `k` computes
 //! what the learner it was stacked from computes, and nothing mixes members.
 
 use crate::continuous::actor::{
     tanh_gaussian_log_prob, TanhGaussianActor, LOG_STD_MAX, LOG_STD_MIN,
 };
 use crate::continuous::critic::TwinQ;
-use crate::stacked::StackedMlp;
+use crate::nets::stacked::StackedMlp;
 use burn::module::Module;
 use burn::tensor::Tensor;
 

@@ -3,7 +3,7 @@
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::Tensor;
-use rac_agent::agent::HostBatch;
+use rac_agent::learner::agent::HostBatch;
 
 /// Every float parameter of a module, flattened, in visiting order.
 struct Flat(Vec<f32>);

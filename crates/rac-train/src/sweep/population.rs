@@ -6,7 +6,7 @@
 //! stops only that member, and a signal stops every member with a checkpoint.
 //!
 //! Why threads and not one stacked network: on this CPU backend a stack of K networks
-//! (`rac_agent::stacked`) is slower than K separate ones from K = 8 (its working set leaves the
+//! (`rac_agent::nets::stacked`) is slower than K separate ones from K = 8 (its working set leaves the
 //! cache; docs/benchmarks.md), so each member keeps its own networks and the members run side by
 //! side, two threads each (the halves of an update).
 //!

@@ -150,11 +150,12 @@ impl ReplayBuffer {
         (0..batch).map(|_| rng.random_range(0..self.len)).collect()
     }
 
-    /// Rows `range` of the storage packed as `s | a | r | s' | d` (`rac_agent::update::
+    /// Rows `range` of the storage packed as `s | a | r | s' | d` (`rac_agent::learner::update::
     /// Batch::from_packed`), row-major `f32`.
     pub fn packed_rows(&self, range: std::ops::Range<usize>) -> Vec<f32> {
         let (o, a) = (self.obs_dim, self.act_dim);
-        let mut out = Vec::with_capacity(range.len() * rac_agent::update::packed_width(o, a));
+        let mut out =
+            Vec::with_capacity(range.len() * rac_agent::learner::update::packed_width(o, a));
         for i in range {
             self.obs.extend(i * o, o, &mut out);
             out.extend_from_slice(&self.action[i * a..(i + 1) * a]);

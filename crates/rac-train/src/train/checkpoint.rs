@@ -1,5 +1,5 @@
 //! Run checkpoints: `RUN_DIR/checkpoint/` holds the learner (networks, target networks,
-//! optimizer states, lambda; see `rac_agent::checkpoint`), `state.json` (the step and update
+//! optimizer states, lambda; see `rac_agent::learner::checkpoint`), `state.json` (the step and update
 //! counters, the loop's random generator, the env's identity and its episode as an
 //! [`EpisodeLog`]) and, when `save_buffer` says so, the replay buffer (`buffer.json` +
 //! `buffer.bin`, its raw bytes). Together they are everything the run's future depends on, so a
@@ -9,7 +9,7 @@
 use super::buffer::ReplayBuffer;
 use super::episode_log::EpisodeLog;
 use anyhow::{Context, Result};
-use rac_agent::agent::Agent;
+use rac_agent::learner::agent::Agent;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};

@@ -9,8 +9,8 @@ use crate::spec::parse_regularizer;
 use crate::stats::mean_std;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
-use rac_agent::agent::{Act, Agent};
-use rac_agent::temperature::LambdaSetting;
+use rac_agent::learner::agent::{Act, Agent};
+use rac_agent::learner::temperature::LambdaSetting;
 use rac_envs::{Env, Obs};
 
 /// The longest evaluation episode, in env steps: envs without a time limit (MinAtar) can have

@@ -5,7 +5,7 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 /// Lambda as given: a number (fixed, as in the paper) or `"auto"` (learned, see
-/// `rac_agent::temperature`).
+/// `rac_agent::learner::temperature`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum LambdaArg {

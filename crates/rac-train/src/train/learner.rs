@@ -4,21 +4,21 @@
 
 use super::buffer::Sample;
 use burn::tensor::Device;
-use rac_agent::agent::{Act, Agent, HostBatch};
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::temperature::LambdaSetting;
+use rac_agent::learner::agent::{Act, Agent, HostBatch};
+use rac_agent::learner::temperature::LambdaSetting;
 use rac_core::SharedRegularizer;
 use rac_envs::{Action, Space};
 use rand::Rng;
 
-pub use rac_agent::agent::Mode;
+pub use rac_agent::learner::agent::Mode;
 
 /// The learner for `action_space` (a `Box` in [-1, 1] after `RescaleAction`, or `Discrete`),
 /// its networks initialized from `seed`; a discrete agent on `[H, W, C]` grid observations gets
 /// MinAtar's CNN.
 ///
-/// The networks are built under [`rac_agent::init::seeded`], so that learners built at the
+/// The networks are built under [`rac_agent::nets::init::seeded`], so that learners built at the
 /// same time on several threads (a population's members) each get the networks of their own
 /// seed.
 pub fn make_agent(
@@ -34,7 +34,7 @@ pub fn make_agent(
         Space::Box(b) => b.shape.clone(),
         Space::Discrete { .. } => vec![1],
     };
-    rac_agent::init::seeded(dev, seed, || -> Box<dyn Agent> {
+    rac_agent::nets::init::seeded(dev, seed, || -> Box<dyn Agent> {
         match action_space {
             Space::Discrete { n } => {
                 Box::new(DiscreteRac::new(&obs_shape, *n, reg, lambda, config, dev))

@@ -1,5 +1,5 @@
 //! `auto|host|device`: where a part of training runs, as the `optimizer` and `replay` settings
-//! choose it (`rac_agent::config::Placement`).
+//! choose it (`rac_agent::learner::config::Placement`).
 //! - `optimizer`: the update's Adam, Polyak and lambda steps. `auto` (the default) is `host` on
 //!   the CPU backends (flex, ndarray), where the fused host Adam is the faster, and `device` on
 //!   the GPU backends (wgpu, cuda), where every read back to the host is a synchronization.
@@ -8,7 +8,7 @@
 //!   measured it yet.
 
 use super::device::DeviceArg;
-use rac_agent::config::Placement;
+use rac_agent::learner::config::Placement;
 use serde::{Deserialize, Serialize};
 
 /// The `optimizer` and `replay` settings.

@@ -17,7 +17,7 @@
 //! cut count (where the missing tail weighs at most 1% of a constant reward stream).
 
 use burn::tensor::Device;
-use rac_agent::agent::{Act, Agent};
+use rac_agent::learner::agent::{Act, Agent};
 
 /// Rows per forward pass of the critics: a segment holds at most this many observations at a
 /// time (256 Atari frames stacks are ~29 MB; a whole 27000-step episode would be ~3 GB).
@@ -173,7 +173,7 @@ mod tests {
     use crate::spec::parse_regularizer;
     use crate::train::learner::make_agent;
     use rac_agent::continuous::RacConfig;
-    use rac_agent::temperature::LambdaSetting;
+    use rac_agent::learner::temperature::LambdaSetting;
     use rac_envs::{BoxSpace, DType, Space};
 
     #[test]

@@ -79,8 +79,8 @@ pub fn run_buffer_bytes(config: &crate::train::RunConfig) -> Result<usize> {
     let capacity = config.buffer_capacity();
     let (obs, act_dim) = (env.observation_space(), env.action_space().flat_dim());
     let host = ReplayBuffer::bytes_for(capacity, obs.flat_dim(), act_dim, byte_observations(obs));
-    let copy =
-        config.replay.replay() == rac_agent::config::Placement::Device && config.device.is_cpu();
+    let copy = config.replay.replay() == rac_agent::learner::config::Placement::Device
+        && config.device.is_cpu();
     Ok(host
         + if copy {
             super::DeviceRows::bytes_for(capacity, obs.flat_dim(), act_dim)

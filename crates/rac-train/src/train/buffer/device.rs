@@ -14,7 +14,7 @@
 use super::ReplayBuffer;
 use anyhow::{bail, Result};
 use burn::tensor::{Device, Tensor};
-use rac_agent::update::{packed_width, upload, Batch};
+use rac_agent::learner::update::{packed_width, upload, Batch};
 use rand::Rng;
 use std::ops::Range;
 

@@ -5,7 +5,7 @@
 //! `--set KEY=VALUE` overrides, which settings `--resume` may change, each setting's validation
 //! (a [`Rule`] per row, [`RunConfig::check_rows`]) and the table of configs/README.md
 //! ([`markdown_table`], checked by a test). The rows marked `learner` are the learner's
-//! settings: their defaults are `rac_agent::config::RacConfig`'s own, and
+//! settings: their defaults are `rac_agent::learner::config::RacConfig`'s own, and
 //! [`RunConfig::rac_config`] hands them to the agent (generated from the rows; a test checks
 //! that they are exactly RacConfig's fields).
 
@@ -14,7 +14,7 @@ use super::lambda_arg::LambdaArg;
 use super::placement_arg::PlacementArg;
 use super::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
-use rac_agent::config::{RacConfig, UpdateOrder};
+use rac_agent::learner::config::{RacConfig, UpdateOrder};
 pub use rules::{Checked, Rule};
 
 mod rules;
@@ -68,7 +68,7 @@ impl<T> Setting for Option<T> {
 pub struct SettingDoc {
     /// What its value must be (checked by [`RunConfig::check_rows`]).
     pub rule: Rule,
-    /// Whether the learner takes it (`rac_agent::config::RacConfig` has a field of its name,
+    /// Whether the learner takes it (`rac_agent::learner::config::RacConfig` has a field of its name,
     /// whose default is the row's).
     pub learner: bool,
     /// The TOML key (the flag is `--` with dashes for underscores).
@@ -220,7 +220,7 @@ macro_rules! same_for_learner {
 same_for_learner!(f64, u64, Vec<usize>, DensityExtension, UpdateOrder);
 
 impl ToLearner for PlacementArg {
-    type Learner = rac_agent::config::Placement;
+    type Learner = rac_agent::learner::config::Placement;
     fn to_learner(&self, run: &RunConfig) -> Self::Learner {
         self.optimizer(run.device)
     }
@@ -469,11 +469,11 @@ mod tests {
         assert_eq!(c.density_extension, DensityExtension::Raw);
         assert_eq!(c.update_order, UpdateOrder::CriticFirst);
         assert_eq!((c.logit_decay, c.sync_every), (0.0625, 11));
-        assert_eq!(c.optimizer, rac_agent::config::Placement::Device);
+        assert_eq!(c.optimizer, rac_agent::learner::config::Placement::Device);
         run.optimizer = PlacementArg::Auto;
         assert_eq!(
             run.rac_config().optimizer,
-            rac_agent::config::Placement::Host,
+            rac_agent::learner::config::Placement::Host,
             "auto is host on flex"
         );
     }

@@ -117,6 +117,6 @@ parsed!(
     rac_core::DensityExtension,
     super::DeviceArg,
     super::SaveBuffer,
-    rac_agent::config::UpdateOrder,
+    rac_agent::learner::config::UpdateOrder,
     super::PlacementArg
 );

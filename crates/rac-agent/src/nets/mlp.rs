@@ -49,7 +49,7 @@ pub struct Mlp {
 
 impl Mlp {
     /// The network of these linear layers, input first (a stacked population's member,
-    /// `crate::stacked::StackedMlp::member`).
+    /// `crate::nets::stacked::StackedMlp::member`).
     pub(crate) fn from_layers(layers: Vec<Linear>) -> Self {
         Mlp { layers }
     }
@@ -66,7 +66,7 @@ impl Mlp {
 }
 
 /// `layers` applied in order by `forward`, with ReLU after every layer but the last (the shape
-/// of [`Mlp`] and of `crate::stacked::StackedMlp`).
+/// of [`Mlp`] and of `crate::nets::stacked::StackedMlp`).
 pub(crate) fn relu_between<L, const D: usize>(
     layers: &[L],
     x: Tensor<D>,

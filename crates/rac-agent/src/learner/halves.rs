@@ -1,11 +1,11 @@
-//! The two halves of an update as the learners hand them to [`crate::rac::Rac::update_with`]:
+//! The two halves of an update as the learners hand them to [`crate::learner::rac::Rac::update_with`]:
 //! each half's loss, already built by the learner's own update (`continuous::update_with_noise`,
 //! `discrete::update`), becomes its gradients and the numbers the metrics report. Both losses
 //! are read back together ([`Numbers`]) in one read.
 
-use crate::diagnostics::{grad_norm, Diagnostics};
-use crate::losses::Lambda;
-use crate::update::{finite, scalar, values, NonFinite, UpdateMetrics};
+use crate::learner::diagnostics::{grad_norm, Diagnostics};
+use crate::learner::losses::Lambda;
+use crate::learner::update::{finite, scalar, values, NonFinite, UpdateMetrics};
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::Tensor;

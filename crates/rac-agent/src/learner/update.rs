@@ -73,11 +73,11 @@ pub struct UpdateMetrics {
     /// of the policy); `None` for continuous actions.
     pub sparsity: Option<f64>,
     /// The diagnostics of this update: measured only when they were asked for
-    /// ([`crate::agent::Agent::request_diagnostics`]), otherwise all `None`.
-    pub diagnostics: crate::diagnostics::Diagnostics,
+    /// ([`crate::learner::agent::Agent::request_diagnostics`]), otherwise all `None`.
+    pub diagnostics: crate::learner::diagnostics::Diagnostics,
     /// Whether the numbers above were measured. The host path measures every update; the
-    /// device path (`crate::config::Placement::Device`) only those asked to
-    /// ([`crate::agent::Agent::request_diagnostics`]), and leaves the others NaN, so that an
+    /// device path (`crate::learner::config::Placement::Device`) only those asked to
+    /// ([`crate::learner::agent::Agent::request_diagnostics`]), and leaves the others NaN, so that an
     /// update reads nothing back.
     pub measured: bool,
 }
@@ -91,7 +91,7 @@ impl UpdateMetrics {
             q_mean: f64::NAN,
             lambda: f64::NAN,
             sparsity: None,
-            diagnostics: crate::diagnostics::Diagnostics::default(),
+            diagnostics: crate::learner::diagnostics::Diagnostics::default(),
             measured: false,
         }
     }
@@ -101,10 +101,10 @@ impl UpdateMetrics {
 static HOST_READS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 /// How many times this process has read tensor values back to the host through this crate
-/// ([`values`], [`scalar`] and the host Adam's parameter copies), on any thread (an update's
+/// (`values`, `scalar` and the host Adam's parameter copies), on any thread (an update's
 /// halves run on two): each read waits for the device to finish its queued work, which on a GPU
 /// is a synchronization. A test counts them around an update (alone in its process) to show
-/// that the device-resident update ([`crate::config::Placement::Device`]) makes none.
+/// that the device-resident update ([`crate::learner::config::Placement::Device`]) makes none.
 pub fn host_reads() -> u64 {
     HOST_READS.load(std::sync::atomic::Ordering::Relaxed)
 }
@@ -162,7 +162,7 @@ pub struct NonFinite {
     /// Updates undone to get back to finite parameters: 0 where the failing update was refused
     /// and changed nothing (the host check of every update); the updates since the last check
     /// where the device-resident update found the failure at its periodic check
-    /// ([`crate::guard`]) and went back to the state it had then.
+    /// ([`crate::learner::guard`]) and went back to the state it had then.
     pub undone: u64,
 }
 

@@ -1,13 +1,13 @@
 //! The steps of an update once both losses are finite (Algorithm 1 of the paper; SAC's
 //! Algorithm 1, Haarnoja et al. 2018): one Adam step of each network on its loss's gradients,
 //! `theta <- theta - lr Adam(grad)`, and the Polyak update of the target critics,
-//! `theta_bar <- tau theta + (1 - tau) theta_bar` ([`crate::polyak`]), every
+//! `theta_bar <- tau theta + (1 - tau) theta_bar` ([`crate::optim::polyak`]), every
 //! `target_update_interval` updates. The lambda step is the temperature's
-//! ([`crate::temperature::Temperature::update_tensor`]).
+//! ([`crate::learner::temperature::Temperature::update_tensor`]).
 
-use crate::optimizer::Optimizer;
-use crate::polyak::polyak_update;
-use crate::threads::side_by_side;
+use crate::learner::threads::side_by_side;
+use crate::optim::optimizer::Optimizer;
+use crate::optim::polyak::polyak_update;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 

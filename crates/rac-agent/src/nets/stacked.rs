@@ -8,7 +8,7 @@
 //! This is the building block of population training (many seeds or lambdas in one process);
 //! `benches/stacked.rs` measures it against K separate networks.
 
-use crate::mlp::Mlp;
+use crate::nets::mlp::Mlp;
 use burn::module::{Module, Param};
 use burn::nn::Linear;
 use burn::tensor::Tensor;
@@ -97,14 +97,14 @@ impl StackedMlp {
 
     /// `[K, batch, input] -> [K, batch, output]`.
     pub fn forward(&self, x: Tensor<3>) -> Tensor<3> {
-        crate::mlp::relu_between(&self.layers, x, |layer, h| layer.forward(h))
+        crate::nets::mlp::relu_between(&self.layers, x, |layer, h| layer.forward(h))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mlp::MlpConfig;
+    use crate::nets::mlp::MlpConfig;
     use burn::tensor::{Device, Distribution};
 
     fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {

@@ -3,8 +3,8 @@
 //! it host data (an observation, a row-major minibatch) and its random generator, and the agent
 //! builds its tensors, so that every random number of a run comes from the loop's generator.
 
-use crate::checkpoint::CheckpointError;
-use crate::update::{Batch, NonFinite, UpdateMetrics};
+use crate::learner::checkpoint::CheckpointError;
+use crate::learner::update::{Batch, NonFinite, UpdateMetrics};
 use burn::tensor::{Device, Tensor};
 use rand::{Rng, RngCore};
 use rand_distr::StandardNormal;
@@ -147,7 +147,7 @@ fn upload_cut(parts: &[&[f32]], rows: usize, dev: &Device) -> Vec<Tensor<2>> {
     if parts.is_empty() {
         return Vec::new();
     }
-    let whole = crate::update::upload(&parts.concat(), dev);
+    let whole = crate::learner::update::upload(&parts.concat(), dev);
     let mut start = 0;
     parts
         .iter()
@@ -181,7 +181,7 @@ pub fn normal_values(rng: &mut dyn RngCore, n: usize) -> Vec<f32> {
 /// so the same generator state gives the same noise on every backend).
 pub fn normal(rng: &mut dyn RngCore, rows: usize, cols: usize, dev: &Device) -> Tensor<2> {
     let v = normal_values(rng, rows * cols);
-    crate::update::upload(&v, dev).reshape([rows as i32, cols as i32])
+    crate::learner::update::upload(&v, dev).reshape([rows as i32, cols as i32])
 }
 
 /// One observation as a `[1, len]` tensor on `dev`.
@@ -192,7 +192,7 @@ pub fn obs_row(obs: &[f64], dev: &Device) -> Tensor<2> {
 /// `rows` observations (`[rows * obs_dim]`, row-major) as a `[rows, obs_dim]` tensor on `dev`.
 pub fn obs_rows(obs: &[f32], rows: usize, dev: &Device) -> Tensor<2> {
     let cols = obs.len() / rows.max(1);
-    crate::update::upload(obs, dev).reshape([rows as i32, cols as i32])
+    crate::learner::update::upload(obs, dev).reshape([rows as i32, cols as i32])
 }
 
 /// An observation as the networks read it, `f32`.
@@ -247,11 +247,11 @@ pub trait Agent: Send {
     fn params_finite(&self) -> bool;
 
     /// Asks the next [`Agent::update`] to measure its diagnostics
-    /// ([`crate::diagnostics::Diagnostics`], in [`UpdateMetrics::diagnostics`]); the update
+    /// ([`crate::learner::diagnostics::Diagnostics`], in [`UpdateMetrics::diagnostics`]); the update
     /// itself is unchanged.
     fn request_diagnostics(&mut self);
 
-    /// The divergence check of the device-resident update now (`crate::guard`): an error if
+    /// The divergence check of the device-resident update now (`crate::learner::guard`): an error if
     /// an update since the last check had a non-finite loss, the learner then back at its last
     /// good state ([`NonFinite::undone`] says how many updates that undid). Always `Ok` on the
     /// host path, which checks every update. The loop calls it before each checkpoint.

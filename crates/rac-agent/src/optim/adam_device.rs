@@ -1,13 +1,13 @@
-//! Adam as device tensor ops: the arithmetic of the host [`crate::adam::FusedAdam`], operation
+//! Adam as device tensor ops: the arithmetic of the host [`crate::optim::adam::FusedAdam`], operation
 //! for operation (`m <- b1 m + (1 - b1) g`, `v <- b2 v + ((1 - b2) g) g`, moments below
 //! `f32::MIN_POSITIVE` flushed to zero, `theta <- theta - (step m) / (sqrt(v) + eps')` with the
-//! bias corrections folded into `step` and `eps'`, [`crate::adam::AdamConstants`]), on
+//! bias corrections folded into `step` and `eps'`, [`crate::optim::adam::AdamConstants`]), on
 //! tensors that stay where the parameters are. Nothing is read back to the host: the step
 //! counts live on the host and the moments on the device. On flex it gives the host Adam's
 //! numbers bit for bit (tested); on a GPU it saves the two transfers per parameter per step
 //! that the host Adam makes.
 
-use crate::adam::{AdamConstants, MomentsRecord, StepMapper};
+use crate::optim::adam::{AdamConstants, MomentsRecord, StepMapper};
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
@@ -44,7 +44,7 @@ impl ModuleVisitor for Zeros {
     }
 }
 
-/// `x`, with the entries of magnitude below `f32::MIN_POSITIVE` set to 0 (see `crate::adam`).
+/// `x`, with the entries of magnitude below `f32::MIN_POSITIVE` set to 0 (see `crate::optim::adam`).
 fn flush(x: Tensor<1>) -> Tensor<1> {
     let tiny = x.clone().abs().lower_elem(f32::MIN_POSITIVE);
     x.mask_fill(tiny, 0.0)
@@ -101,8 +101,12 @@ impl DeviceAdam {
     }
 
     /// Writes the moments to `dir/name.bpk` (the host Adam's format).
-    pub fn save(&self, dir: &Path, name: &str) -> Result<(), crate::checkpoint::CheckpointError> {
-        crate::checkpoint::save_module(&self.record(), dir, name)
+    pub fn save(
+        &self,
+        dir: &Path,
+        name: &str,
+    ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
+        crate::learner::checkpoint::save_module(&self.record(), dir, name)
     }
 
     /// Loads what [`Self::save`] or the host Adam's `save` wrote.
@@ -110,8 +114,8 @@ impl DeviceAdam {
         &mut self,
         dir: &Path,
         name: &str,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
-        let record = crate::checkpoint::load_module(self.record(), dir, name)?;
+    ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
+        let record = crate::learner::checkpoint::load_module(self.record(), dir, name)?;
         for (i, (m, v, time)) in record.into_parts().into_iter().enumerate() {
             self.moments[i] = Moments { m, v, time };
         }

@@ -8,7 +8,7 @@
 use burn::tensor::Tensor;
 
 /// lambda as the losses take it: a number, or a one-element tensor on the learner's plain
-/// device (a learned lambda that stays on the device, `crate::config::Placement::Device`).
+/// device (a learned lambda that stays on the device, `crate::learner::config::Placement::Device`).
 #[derive(Debug, Clone)]
 // The tensor variant is a handle (the values are on the device); boxing it would cost an
 // allocation per update for nothing.

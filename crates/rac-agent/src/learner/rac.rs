@@ -3,7 +3,7 @@
 //!
 //! 1. the critic half (`L_Q = sum_i E[(Q_i(s, a) - y)^2]`, its gradients) and the actor half
 //!    (`J_pi`, its gradients through constant critics) computed side by side on two threads
-//!    ([`crate::threads::side_by_side`]): both read the networks as they were before the update,
+//!    ([`crate::learner::threads::side_by_side`]): both read the networks as they were before the update,
 //!    as in SAC's reference implementation, so they are independent;
 //! 2. only if both losses are finite: one Adam step of each network (again side by side), the
 //!    target critics moved (Polyak, every `target_update_interval` updates), one step of a
@@ -13,20 +13,20 @@
 //! order, `side-by-side`; `critic-first` ([`UpdateOrder`]) steps the critics before the actor
 //! half reads them, as Stable-Baselines3 and CleanRL do (docs/design.md has both measured).
 
-use crate::adam::AdamConstants;
-use crate::config::{Placement, RacConfig, UpdateOrder};
-use crate::diagnostics::Diagnostics;
-use crate::guard::{non_finite, Check, Guard};
-use crate::halves::{take, Numbers};
-pub(crate) use crate::halves::{ActorHalf, CriticHalf};
-use crate::losses::Lambda;
-use crate::optimizer::Optimizer;
-use crate::state::LearnerState;
-use crate::steps::{actor_step, critic_step, steps_side_by_side};
-use crate::temperature::{LambdaSetting, Temperature};
-use crate::threads::side_by_side;
-pub use crate::update::NonFinite;
-use crate::update::{finite, scalar, UpdateCounter, UpdateMetrics};
+use crate::learner::config::{Placement, RacConfig, UpdateOrder};
+use crate::learner::diagnostics::Diagnostics;
+use crate::learner::guard::{non_finite, Check, Guard};
+use crate::learner::halves::{take, Numbers};
+pub(crate) use crate::learner::halves::{ActorHalf, CriticHalf};
+use crate::learner::losses::Lambda;
+use crate::learner::state::LearnerState;
+use crate::learner::steps::{actor_step, critic_step, steps_side_by_side};
+use crate::learner::temperature::{LambdaSetting, Temperature};
+use crate::learner::threads::side_by_side;
+pub use crate::learner::update::NonFinite;
+use crate::learner::update::{finite, scalar, UpdateCounter, UpdateMetrics};
+use crate::optim::adam::AdamConstants;
+use crate::optim::optimizer::Optimizer;
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use rac_core::SharedRegularizer;
@@ -45,19 +45,25 @@ pub struct Rac<A, C> {
     guard: Option<Guard<LearnerState<A, C>>>,
 }
 
-/// The [`crate::agent::Agent`] methods both learners answer from the state they share (save,
+/// The [`crate::learner::agent::Agent`] methods both learners answer from the state they share (save,
 /// load, the update count, the finiteness check), for their `impl Agent` blocks.
 macro_rules! agent_state_methods {
     () => {
-        fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
-            crate::rac::Rac::save(self, dir)
+        fn save(
+            &self,
+            dir: &std::path::Path,
+        ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
+            crate::learner::rac::Rac::save(self, dir)
         }
 
         fn load(
             self: Box<Self>,
             dir: &std::path::Path,
-        ) -> Result<Box<dyn crate::agent::Agent>, crate::checkpoint::CheckpointError> {
-            Ok(Box::new(crate::rac::Rac::load(*self, dir)?))
+        ) -> Result<
+            Box<dyn crate::learner::agent::Agent>,
+            crate::learner::checkpoint::CheckpointError,
+        > {
+            Ok(Box::new(crate::learner::rac::Rac::load(*self, dir)?))
         }
 
         fn updates(&self) -> u64 {
@@ -69,12 +75,12 @@ macro_rules! agent_state_methods {
             self.reset_guard();
         }
 
-        fn sync(&mut self) -> Result<(), crate::update::NonFinite> {
-            crate::rac::Rac::sync(self)
+        fn sync(&mut self) -> Result<(), crate::learner::update::NonFinite> {
+            crate::learner::rac::Rac::sync(self)
         }
 
         fn params_finite(&self) -> bool {
-            crate::rac::Rac::params_finite(self)
+            crate::learner::rac::Rac::params_finite(self)
         }
 
         fn request_diagnostics(&mut self) {
@@ -125,7 +131,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         };
     }
 
-    /// The device guard's check now ([`crate::guard`]): reads the flags of the updates since
+    /// The device guard's check now ([`crate::learner::guard`]): reads the flags of the updates since
     /// the last check; on a failure puts the learner back to the last good state and names the
     /// loss. A no-op on the host path, which checks every update.
     pub fn sync(&mut self) -> Result<(), NonFinite> {
@@ -163,7 +169,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     ///
     /// On the host path ([`Placement::Host`]) the losses are read back and checked before any
     /// step. On the device path nothing is read back unless the update was asked to measure
-    /// ([`crate::agent::Agent::request_diagnostics`]), which also runs the guard's check, as
+    /// ([`crate::learner::agent::Agent::request_diagnostics`]), which also runs the guard's check, as
     /// does every `sync_every`-th update ([`Self::sync`]).
     pub(crate) fn update_with<FC, FA>(
         &mut self,
@@ -277,7 +283,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
         Ok((c, a, read))
     }
 
-    /// The lambda step on `J(lambda) = lambda (H_phi - target)` ([`crate::temperature`]) after
+    /// The lambda step on `J(lambda) = lambda (H_phi - target)` ([`crate::learner::temperature`]) after
     /// both network steps. On the device path it first records this update's finiteness flags
     /// with the guard and, when measuring or due, runs the guard's check; returns the numbers
     /// read (the host path's `read`, or the device path's when measuring).
@@ -308,14 +314,17 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
 
     /// True if the actor, the critics and the target critics hold only finite parameters.
     pub fn params_finite(&self) -> bool {
-        use crate::finite_params::all_finite;
+        use crate::nets::finite_params::all_finite;
         all_finite(&self.state.actor)
             && all_finite(&self.state.critic)
             && all_finite(&self.state.critic_target)
     }
 
     /// Writes the training state into `dir` ([`LearnerState::save`]).
-    pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
+    pub fn save(
+        &self,
+        dir: &std::path::Path,
+    ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
         self.state.save(dir)
     }
 
@@ -323,7 +332,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     pub fn load(
         mut self,
         dir: &std::path::Path,
-    ) -> Result<Self, crate::checkpoint::CheckpointError> {
+    ) -> Result<Self, crate::learner::checkpoint::CheckpointError> {
         self.state = self.state.load(dir)?;
         // The loaded state is the device guard's last good one (it was checked before saving).
         self.reset_guard();

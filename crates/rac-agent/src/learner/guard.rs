@@ -1,4 +1,4 @@
-//! The divergence guard of the device-resident update (`crate::config::Placement::Device`).
+//! The divergence guard of the device-resident update (`crate::learner::config::Placement::Device`).
 //!
 //! The host update reads its losses every update and refuses a non-finite one before it
 //! changes anything. On a GPU that read is a synchronization per update, so the device update
@@ -9,7 +9,7 @@
 //! back to that state and the update reports how many updates it undid. So the weights a run
 //! saves or keeps are always ones that passed a check, as on the host path.
 
-use crate::update::values;
+use crate::learner::update::values;
 use burn::tensor::Tensor;
 
 /// `1` where `x` is NaN or infinite, else `0`, on `x`'s device.

@@ -13,11 +13,11 @@
 //! `kappa * phi(1/|A|)`, a fraction of the largest possible `H_phi` (uniform policy; the proof
 //! of Theorem 4), which is `kappa * log|A|` for shannon.
 
-use crate::adam::AdamConstants;
-use crate::config::Placement;
-use crate::losses::Lambda;
-use crate::optimizer::Optimizer;
-use crate::update::scalar;
+use crate::learner::config::Placement;
+use crate::learner::losses::Lambda;
+use crate::learner::update::scalar;
+use crate::optim::adam::AdamConstants;
+use crate::optim::optimizer::Optimizer;
 use burn::module::{Module, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
@@ -91,16 +91,19 @@ impl Temperature {
     /// Writes `dir/temperature.json` (lambda and target, `null` for a fixed lambda; informative,
     /// not read back) and, if learned, `log_lambda.bpk` and
     /// `lambda_opt.bpk`.
-    pub fn save(&self, dir: &std::path::Path) -> Result<(), crate::checkpoint::CheckpointError> {
+    pub fn save(
+        &self,
+        dir: &std::path::Path,
+    ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
         let path = dir.join("temperature.json");
         let text = serde_json::json!({"lambda": self.value(), "target": self.target()});
         let text = format!("{text}\n");
-        std::fs::write(&path, text).map_err(|e| crate::checkpoint::CheckpointError {
+        std::fs::write(&path, text).map_err(|e| crate::learner::checkpoint::CheckpointError {
             path: path.display().to_string(),
             reason: e.to_string(),
         })?;
         if let Some((param, opt, _)) = &self.learned {
-            crate::checkpoint::save_module(param, dir, "log_lambda")?;
+            crate::learner::checkpoint::save_module(param, dir, "log_lambda")?;
             opt.save(dir, "lambda_opt")?;
         }
         Ok(())
@@ -110,9 +113,9 @@ impl Temperature {
     pub fn load(
         mut self,
         dir: &std::path::Path,
-    ) -> Result<Self, crate::checkpoint::CheckpointError> {
+    ) -> Result<Self, crate::learner::checkpoint::CheckpointError> {
         if let Some((param, opt, target)) = self.learned.take() {
-            let param = crate::checkpoint::load_module(param, dir, "log_lambda")?;
+            let param = crate::learner::checkpoint::load_module(param, dir, "log_lambda")?;
             let mut opt = opt;
             opt.load(dir, "lambda_opt")?;
             self.value = finite_or(scalar(param.value.val().exp()), self.value);
@@ -153,7 +156,7 @@ impl Temperature {
     pub fn update(&mut self, h_phi: f64, lr: f64) {
         if let Some((param, _, _)) = &self.learned {
             let device = param.value.val().inner().device();
-            self.update_tensor(crate::update::upload(&[h_phi as f32], &device), lr);
+            self.update_tensor(crate::learner::update::upload(&[h_phi as f32], &device), lr);
         }
     }
 

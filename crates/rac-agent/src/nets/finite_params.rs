@@ -14,7 +14,7 @@ impl ModuleVisitor for AllFinite {
             // x * 0 is 0 for a finite x and NaN for NaN or +-inf: the sum is 0 iff all are finite
             // (a plain sum could overflow on large finite weights).
             let zeros = (param.val() * 0.0).sum();
-            self.0 = crate::update::scalar(zeros) == 0.0;
+            self.0 = crate::learner::update::scalar(zeros) == 0.0;
         }
     }
 }

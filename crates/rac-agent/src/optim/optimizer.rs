@@ -2,10 +2,10 @@
 //! device tensor ops ([`DeviceAdam`]). Both do the same arithmetic and write the same
 //! checkpoint file, so a run can move between them.
 
-use crate::adam::{AdamConstants, FusedAdam};
-use crate::adam_device::DeviceAdam;
-use crate::checkpoint::CheckpointError;
-use crate::config::Placement;
+use crate::learner::checkpoint::CheckpointError;
+use crate::learner::config::Placement;
+use crate::optim::adam::{AdamConstants, FusedAdam};
+use crate::optim::adam_device::DeviceAdam;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::Device;
@@ -14,9 +14,9 @@ use std::path::Path;
 /// Adam on the host or on the device.
 #[derive(Debug, Clone)]
 pub enum Optimizer {
-    /// One fused host pass per parameter (`crate::adam`).
+    /// One fused host pass per parameter (`crate::optim::adam`).
     Host(FusedAdam),
-    /// Device tensor ops (`crate::adam_device`).
+    /// Device tensor ops (`crate::optim::adam_device`).
     Device(DeviceAdam),
 }
 

@@ -1,17 +1,17 @@
 //! A learner's training state, in one struct: everything an update changes and a checkpoint
 //! holds (the networks, the target critics, the optimizers' moments, lambda and the update
-//! counter). The single learner ([`crate::rac::Rac`]) and the stacked population
-//! ([`crate::population::StackedRac`]) hold one each; the divergence guard ([`crate::guard`])
+//! counter). The single learner ([`crate::learner::rac::Rac`]) and the stacked population
+//! ([`crate::population::StackedRac`]) hold one each; the divergence guard ([`crate::learner::guard`])
 //! keeps a clone of it as the last good state and puts it back.
 //!
 //! The loop's own part of a run's state (its generator, the env step, the episode) is
 //! rac-train's `LoopState`, saved beside this one in the same checkpoint, whose format version
 //! decides how both are read.
 
-use crate::checkpoint::{load_module, save_module, CheckpointError};
-use crate::optimizer::Optimizer;
-use crate::temperature::Temperature;
-use crate::update::UpdateCounter;
+use crate::learner::checkpoint::{load_module, save_module, CheckpointError};
+use crate::learner::temperature::Temperature;
+use crate::learner::update::UpdateCounter;
+use crate::optim::optimizer::Optimizer;
 use burn::module::Module;
 use std::path::Path;
 

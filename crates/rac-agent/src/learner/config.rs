@@ -35,7 +35,7 @@ pub struct RacConfig {
     /// Where the optimizer, Polyak and the lambda step run (see [`Placement`]).
     pub optimizer: Placement,
     /// With [`Placement::Device`]: the divergence guard reads its flag once every this many
-    /// updates (`crate::guard`); 0 is read as 1.
+    /// updates (`crate::learner::guard`); 0 is read as 1.
     pub sync_every: u64,
 }
 
@@ -43,13 +43,13 @@ pub struct RacConfig {
 /// reads anything back to the host.
 ///
 /// - `host` (the default, the fastest on CPU backends): Adam fused into one pass over each
-///   parameter on the host (`crate::adam`); each update reads its losses back (one read) and
+///   parameter on the host (`crate::optim::adam`); each update reads its losses back (one read) and
 ///   refuses a non-finite one before it changes anything.
-/// - `device`: Adam as device tensor ops (`crate::adam_device`, the same arithmetic: bit for bit
+/// - `device`: Adam as device tensor ops (`crate::optim::adam_device`, the same arithmetic: bit for bit
 ///   equal on flex), lambda kept as a device tensor; an update reads nothing back unless its
 ///   metrics were asked for (`Agent::request_diagnostics`). A non-finite loss is found at the
 ///   next periodic check (every `sync_every` updates), which puts the learner back to its state
-///   at the last good check (`crate::guard`). Meant for GPU backends, where every read is a
+///   at the last good check (`crate::learner::guard`). Meant for GPU backends, where every read is a
 ///   synchronization.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -87,7 +87,7 @@ impl std::fmt::Display for Placement {
 ///
 /// - `side-by-side` (the default): the actor loss uses the critics as they were before this
 ///   update's critic step, so the critic half and the actor half are independent and run at
-///   once on two threads (`crate::threads`); the Adam steps follow. This is the order of the
+///   once on two threads (`crate::learner::threads`); the Adam steps follow. This is the order of the
 ///   SAC authors' reference implementation (softlearning, one graph) and of the paper's
 ///   Algorithm 1, which computes every gradient from the same parameters.
 /// - `critic-first`: the critic steps first, then the actor loss is computed on the stepped

@@ -1,6 +1,6 @@
 //! Saving and loading the learners' state: networks, target networks, optimizer states and the
 //! temperature, one burnpack file each in a checkpoint directory (the Adam moments of
-//! [`crate::adam::FusedAdam`] in parameter order, so they apply to the loaded networks).
+//! [`crate::optim::adam::FusedAdam`] in parameter order, so they apply to the loaded networks).
 
 use burn::module::Module;
 use burn::store::ModuleRecord;

@@ -6,7 +6,7 @@
 //! fully connected layers (`hidden`: 128 units in MinAtar's setting, 512 in DQN's) and the
 //! output.
 
-use crate::mlp::{Mlp, MlpConfig};
+use crate::nets::mlp::{Mlp, MlpConfig};
 use burn::module::Module;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::tensor::activation::relu;

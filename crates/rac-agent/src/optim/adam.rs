@@ -78,7 +78,7 @@ impl ModuleVisitor for Sizes {
 }
 
 fn host(t: Tensor<1>) -> Vec<f32> {
-    crate::update::count_host_read();
+    crate::learner::update::count_host_read();
     t.into_data()
         .convert::<f32>()
         .try_into_vec::<f32>()
@@ -217,7 +217,7 @@ impl FusedAdam {
                 let device = w.device();
                 let (mut w, g) = (host(w), host(g));
                 moments[i].step(constants, lr, &mut w, &g);
-                crate::update::upload(&w, &device)
+                crate::learner::update::upload(&w, &device)
             },
         })
     }
@@ -232,8 +232,12 @@ impl FusedAdam {
     }
 
     /// Writes the moments to `dir/name.bpk`.
-    pub fn save(&self, dir: &Path, name: &str) -> Result<(), crate::checkpoint::CheckpointError> {
-        crate::checkpoint::save_module(&self.record(&Device::flex()), dir, name)
+    pub fn save(
+        &self,
+        dir: &Path,
+        name: &str,
+    ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
+        crate::learner::checkpoint::save_module(&self.record(&Device::flex()), dir, name)
     }
 
     /// Loads what [`Self::save`] wrote (for the same module architecture).
@@ -241,8 +245,9 @@ impl FusedAdam {
         &mut self,
         dir: &Path,
         name: &str,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
-        let record = crate::checkpoint::load_module(self.record(&Device::flex()), dir, name)?;
+    ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
+        let record =
+            crate::learner::checkpoint::load_module(self.record(&Device::flex()), dir, name)?;
         for (i, (m, v, time)) in record.into_parts().into_iter().enumerate() {
             let (m, v) = (host(m), host(v));
             self.moments[i] = Moments { m, v, time };
