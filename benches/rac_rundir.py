@@ -9,7 +9,7 @@ import math
 import os
 import sys
 
-# rac's evaluation (crates/rac-train/src/train/session.rs, eval.rs).
+# rac's evaluation (crates/rac-train/src/train/session/mod.rs, eval.rs).
 EVAL_SEED_OFFSET = 1_000_000
 EVAL_MAX_STEPS = 27_000
 
@@ -50,7 +50,7 @@ def mean_std(xs):
 
 
 def write_finished(run_dir, step, reason):
-    """crates/rac-train/src/train/finished.rs: serde_json's compact form and a newline."""
+    """crates/rac-train/src/train/logs/finished.rs: serde_json's compact form and a newline."""
     with open(os.path.join(run_dir, "finished.json"), "w") as f:
         f.write(json.dumps({"step": step, "reason": reason}, separators=(",", ":")) + "\n")
 

@@ -4,7 +4,7 @@ Not part of rac: a small, independent implementation in the style of CleanRL's
 `sac_atari.py` (Christodoulou, 2019: soft Q with the exact expectation over actions), on the
 same envs, network sizes and evaluation protocol as a `rac-train --reg shannon` run, so that
 `rac-train plot --baseline ref-sac-discrete OUT` compares the two (benches/ref_discrete.sh runs
-the seeds). Every setting is a flag named as rac's (crates/rac-train/src/train/config.rs):
+the seeds). Every setting is a flag named as rac's (crates/rac-train/src/train/settings/config.rs):
 
 - actor: logits from an MLP (`--hidden`, ReLU) or, for MinAtar, MinAtar's CNN (3x3 conv, 16
   channels, ReLU, then `--hidden`); pi = softmax(logits), log pi = log_softmax(logits) (rac's

@@ -7,7 +7,7 @@ of `rac-train --env ENV --reg shannon --lambda L --seed S` is matched setting by
   (eps 1e-8, PyTorch's default), batch 256, gamma 0.99, tau 0.005 every gradient step,
   train_freq 1 and gradient_steps 1, a fixed entropy coefficient ent_coef = L (rac's shannon
   lambda is SAC's alpha), replay capacity min(buffer_size, total_steps) as rac's
-  (crates/rac-train/src/train/run.rs), log std clamped to [-20, 2] (both).
+  (crates/rac-train/src/train/session/run.rs), log std clamped to [-20, 2] (both).
 - Steps 1..learning_starts take uniform random actions; the first gradient step follows env
   step learning_starts + 1 (SB3 and rac count the same way). Time-limit truncations
   bootstrap, terminations do not (both).
@@ -224,7 +224,7 @@ def evaluate(model, env, episodes, seed):
 
 
 def run_config(a, env_name, run_dir):
-    """RunConfig's keys (crates/rac-train/src/train/config.rs) in its order, those that SB3's
+    """RunConfig's keys (crates/rac-train/src/train/settings/config.rs) in its order, those that SB3's
     run has: `rac-train plot` reads env, reg, lambda, seed and eval_every; RunConfig defaults
     the missing ones and rejects unknown keys, so SB3's own facts go into sb3.json."""
     return {

@@ -5,11 +5,11 @@
 #
 # Each seed runs benches/sb3_learning.py: SAC(MlpPolicy) on ENV (rac's short name, mapped to
 # its Gymnasium id: Hopper -> Hopper-v5, HalfCheetah -> HalfCheetah-v5, ...) with rac's defaults
-# (crates/rac-train/src/train/config.rs): 256-256 actor and twin critics (ReLU), Adam lr 3e-4
+# (crates/rac-train/src/train/settings/config.rs): 256-256 actor and twin critics (ReLU), Adam lr 3e-4
 # eps 1e-8, batch 256, gamma 0.99, tau 0.005 every step, 5000 uniform-random steps, one
 # gradient step per env step from step 5001 on, ent_coef = LAMBDA fixed, replay capacity
 # min(1e6, STEPS), log std clamped to [-20, 2], truncations bootstrapped and terminations not.
-# Evaluation as rac's (train/run.rs, train/eval.rs): after the update of every step t with
+# Evaluation as rac's (train/session/mod.rs, train/eval.rs): after the update of every step t with
 # t % EVAL_EVERY == 0 (first at t = EVAL_EVERY, none at 0) and at t = STEPS, EVAL_EPISODES
 # greedy episodes (tanh(mean): model.predict(obs, deterministic=True)) on a separate env,
 # episode k reset with seed SEED + 1000000 + k; eval.csv gets mean and population std.

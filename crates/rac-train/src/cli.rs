@@ -171,7 +171,7 @@ fn resolve(a: TrainArgs) -> Result<(crate::train::RunConfig, crate::train::Start
                 );
             }
             c.run_dir = a.resume.clone();
-            crate::train::run_dir::check_resume(saved, &c)?;
+            crate::train::checkpoint::run_dir::check_resume(saved, &c)?;
             Start::Resume
         }
         (None, true) => Start::Overwrite,

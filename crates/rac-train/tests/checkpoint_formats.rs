@@ -14,7 +14,7 @@
 mod cli;
 
 use cli::{ok, rac, scratch};
-use rac_train::train::numerics::{kernels, numerics};
+use rac_train::train::checkpoint::numerics::{kernels, numerics};
 use rac_train::train::DeviceArg;
 use std::path::Path;
 

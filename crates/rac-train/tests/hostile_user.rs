@@ -324,8 +324,11 @@ fn a_corrupt_or_edited_checkpoint_is_named_as_such() {
     // themselves are checked.
     let manifest_path = dir.join("checkpoint/manifest.json");
     let mut manifest: serde_json::Value = serde_json::from_str(&read(&manifest_path)).unwrap();
-    manifest["actor.bpk"]["fnv1a"] =
-        format!("{:016x}", rac_train::train::numerics::fnv1a(&bytes)).into();
+    manifest["actor.bpk"]["fnv1a"] = format!(
+        "{:016x}",
+        rac_train::train::checkpoint::numerics::fnv1a(&bytes)
+    )
+    .into();
     std::fs::write(&manifest_path, manifest.to_string()).unwrap();
     assert_one_line_error(
         &["--resume", d, "--total-steps", "2000"],

@@ -1,6 +1,6 @@
 //! The numerics identity holds: short reference runs, one per learner and env family, give
 //! `eval.csv` and `metrics.csv` whose hashes are those recorded for this numerics version and
-//! these kernels (`rac_train::train::numerics::GOLDEN`). A change that moves any of them
+//! these kernels (`rac_train::train::checkpoint::numerics::GOLDEN`). A change that moves any of them
 //! changes the numbers of runs, so it must bump `NUMERICS_VERSION` and record the new hashes
 //! (this test prints them); otherwise runs of two codes would carry one identity and `plot`
 //! would compare them as one numerics.
@@ -12,7 +12,7 @@
 mod cli;
 
 use cli::rac;
-use rac_train::train::numerics::{fnv1a, kernels, numerics, GOLDEN};
+use rac_train::train::checkpoint::numerics::{fnv1a, kernels, numerics, GOLDEN};
 use rac_train::train::DeviceArg;
 use std::path::Path;
 
@@ -241,7 +241,7 @@ fn reference_runs_hash_to_the_recorded_numerics() {
     assert!(
         wrong.is_empty(),
         "the reference runs do not give the numbers recorded for {} ({}). If the change was \
-         meant to alter runs' numbers, bump NUMERICS_VERSION in crates/rac-train/src/train/numerics.rs \
+         meant to alter runs' numbers, bump NUMERICS_VERSION in crates/rac-train/src/train/checkpoint/numerics.rs \
          and set GOLDEN's rows for these kernels to:\n{}",
         numerics(DeviceArg::Flex),
         wrong.join("; "),

@@ -10,7 +10,7 @@
 //! its device copy, `--replay device`) run here; Hopper (MuJoCo) is
 //! `--ignored` for its time (`cargo test -p rac-train --test resume_bitwise -- --ignored`).
 
-use rac_train::train::event_files::{event_files, scalars, ScalarEvent};
+use rac_train::train::logs::event_files::{event_files, scalars, ScalarEvent};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

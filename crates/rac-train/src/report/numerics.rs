@@ -1,6 +1,6 @@
 //! One numerics per comparison: `rac-train plot` refuses to average or compare runs whose
 //! numbers were computed by different code or kernels (`numerics.json`,
-//! `crate::train::numerics`), naming the runs, unless `--allow-mixed-numerics` is given, in
+//! `crate::train::checkpoint::numerics`), naming the runs, unless `--allow-mixed-numerics` is given, in
 //! which case the summary marks every affected row.
 //!
 //! Mixed, and refused: a group (one env, regularizer and lambda) whose runs carry two values

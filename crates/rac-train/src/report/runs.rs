@@ -16,7 +16,7 @@
 //!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
 //!   on a non-finite loss). Without them steps/s is `-` and the run counts as not diverged.
 //! - Optional: `numerics.json`, `{"numerics": "PROGRAM-VERSION/KERNELS", ...}`: what computed
-//!   the run's numbers (`crate::train::numerics`); without it the run's numerics are
+//!   the run's numbers (`crate::train::checkpoint::numerics`); without it the run's numerics are
 //!   `unrecorded`.
 
 use crate::train::{read_finished, Finished, Reason};
@@ -104,7 +104,7 @@ pub struct Run {
     pub sps: Option<f64>,
     /// The run's `finished.json`, if it has one (a run still under way has none).
     pub finished: Option<Finished>,
-    /// The `numerics` of its `numerics.json` (`crate::train::numerics`), if it has one.
+    /// The `numerics` of its `numerics.json` (`crate::train::checkpoint::numerics`), if it has one.
     pub numerics: Option<String>,
     /// Its directory.
     pub dir: PathBuf,
@@ -260,7 +260,7 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
         eval,
         sps,
         finished: read_finished(dir),
-        numerics: crate::train::numerics::read(dir)?.map(|p| p.numerics),
+        numerics: crate::train::checkpoint::numerics::read(dir)?.map(|p| p.numerics),
         dir: dir.to_path_buf(),
     })
 }

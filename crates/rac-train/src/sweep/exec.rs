@@ -2,7 +2,7 @@
 //! them in this process (what a Slurm array task does).
 
 use super::{Point, Status, Sweep};
-use crate::train::stop::{install_stop_handler, stop_requested};
+use crate::train::session::stop::{install_stop_handler, stop_requested};
 use anyhow::{bail, Context, Result};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};

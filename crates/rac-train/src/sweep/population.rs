@@ -64,7 +64,7 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
         for _ in 0..jobs.clamp(1, n.max(1)) {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
-                if i >= n || crate::train::stop::stop_requested() {
+                if i >= n || crate::train::session::stop::stop_requested() {
                     return;
                 }
                 let result = run_one(sweep, i);

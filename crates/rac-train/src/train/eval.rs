@@ -1,12 +1,12 @@
 //! Greedy evaluation: during training and `rac-train eval --checkpoint DIR`.
 
-use super::checkpoint;
-use super::config::RunConfig;
-use super::env::make_env;
-use super::learner::{env_action, make_agent};
-use super::q_bias::{QBias, QBiasSums, Segment, SegmentSums};
 use crate::spec::parse_regularizer;
 use crate::stats::mean_std;
+use crate::train::checkpoint;
+use crate::train::logs::q_bias::{QBias, QBiasSums, Segment, SegmentSums};
+use crate::train::session::env::make_env;
+use crate::train::session::learner::{env_action, make_agent};
+use crate::train::settings::config::RunConfig;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
 use rac_agent::learner::agent::{Act, Agent};
@@ -62,7 +62,7 @@ pub struct Evaluation {
 /// learner episodes are single lives with clipped rewards) is played until a whole game ends,
 /// and its raw return is the episode's return. Along the way the critics' values of the states
 /// are compared with their discounted returns (`gamma`, on the rewards and episodes the learner
-/// sees; see [`super::q_bias`]), summed in episode order whatever env played them.
+/// sees; see [`crate::train::logs::q_bias`]), summed in episode order whatever env played them.
 pub fn evaluate(
     learner: &dyn Agent,
     envs: &mut [Box<dyn Env>],
@@ -98,7 +98,7 @@ pub fn evaluate(
                 playing[i] = Playing::start(&mut next, episodes, env, seed);
             }
         }
-        if super::stop::stop_requested() {
+        if crate::train::session::stop::stop_requested() {
             // The caller discards a cut evaluation.
             break;
         }

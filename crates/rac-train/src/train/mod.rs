@@ -14,47 +14,34 @@
 //! `--device`, checkpoints (`--resume`, Ctrl-C, NaN), a progress bar on a terminal, and
 //! `finished.json` (`{"step": N, "reason": "total_steps" | "stop_return" | "non_finite"}`) once a
 //! run is over.
+//!
+//! The wings, by role: [`session`] (the loop: a run opened, stepped and finished, with its
+//! learner, env, episode log, stop signals and progress), [`settings`] (the one settings table,
+//! `config.json`, the setting types), [`logs`] (CSV, TensorBoard, `finished.json`, the Q-bias
+//! measurement), `eval` (greedy evaluation), [`checkpoint`] (checkpoints, the run directory and
+//! its lock, the numerics identity) and `buffer` (the replay buffer).
 
 mod buffer;
 pub use buffer::check_population_memory;
-mod checkpoint;
-mod config;
-mod csv;
-mod device;
-mod diverged;
-mod env;
-mod episode_log;
+pub mod checkpoint;
 mod eval;
-pub mod event_files;
-pub mod events;
-mod finished;
-mod lambda_arg;
-mod learner;
-mod lock;
-mod logger;
-pub mod numerics;
-mod placement_arg;
-use logger::Logger;
-pub use placement_arg::PlacementArg;
-mod progress;
-mod q_bias;
-mod run;
-pub mod run_dir;
-mod save_buffer;
-mod session;
+pub mod logs;
+pub mod session;
 pub mod settings;
-pub mod stop;
 
-pub use checkpoint::CHECKPOINT_FORMAT;
-pub use config::{
+pub use checkpoint::run_dir::{self, Start};
+pub use checkpoint::{numerics, CHECKPOINT_FORMAT};
+pub use eval::eval_checkpoint;
+pub use logs::finished::{read_finished, Finished, Reason};
+use logs::logger::Logger;
+pub use logs::{event_files, events};
+pub use session::run::{check_config, train, train_in, train_with};
+pub use session::stop::{self, Interrupted, EXIT_INTERRUPTED};
+pub use settings::config::{
     absent_value as absent_config_value, saved_format as saved_config_format, CONFIG_FORMAT,
 };
-pub use device::DeviceArg;
-pub use eval::eval_checkpoint;
-pub use finished::{read_finished, Finished, Reason};
-pub use lambda_arg::LambdaArg;
-pub use run::{check_config, train, train_in, train_with};
-pub use run_dir::Start;
-pub use save_buffer::SaveBuffer;
+pub use settings::device::DeviceArg;
+pub use settings::lambda_arg::LambdaArg;
+pub use settings::placement_arg::PlacementArg;
+pub use settings::save_buffer::SaveBuffer;
 pub use settings::{RunConfig, SettingFlags, SETTINGS};
-pub use stop::{Interrupted, EXIT_INTERRUPTED};

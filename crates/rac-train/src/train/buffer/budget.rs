@@ -2,7 +2,7 @@
 //! before allocating a buffer the machine cannot hold (all of it is written at allocation, so
 //! an oversized one would otherwise be killed by the OOM killer, or swap, at step 0).
 
-use super::ReplayBuffer;
+use crate::train::buffer::ReplayBuffer;
 use anyhow::{bail, Result};
 use rac_envs::{DType, Space};
 
@@ -57,7 +57,7 @@ impl ReplayBuffer {
 pub fn check_device_copy(capacity: usize, obs_space: &Space, act_dim: usize) -> Result<()> {
     let obs_dim = obs_space.flat_dim();
     let host = ReplayBuffer::bytes_for(capacity, obs_dim, act_dim, byte_observations(obs_space));
-    let copy = super::DeviceRows::bytes_for(capacity, obs_dim, act_dim);
+    let copy = crate::train::buffer::DeviceRows::bytes_for(capacity, obs_dim, act_dim);
     if let Some(free) = available_memory() {
         if (host + copy) as f64 > 0.9 * free as f64 {
             bail!(
@@ -75,7 +75,7 @@ pub fn check_device_copy(capacity: usize, obs_space: &Space, act_dim: usize) -> 
 /// The bytes of the replay buffer a run of `config` allocates in this machine's memory, its
 /// device copy included on a CPU backend (it makes the env to learn the spaces).
 pub fn run_buffer_bytes(config: &crate::train::RunConfig) -> Result<usize> {
-    let env = crate::train::env::make_env(&config.env)?;
+    let env = crate::train::session::env::make_env(&config.env)?;
     let capacity = config.buffer_capacity();
     let (obs, act_dim) = (env.observation_space(), env.action_space().flat_dim());
     let host = ReplayBuffer::bytes_for(capacity, obs.flat_dim(), act_dim, byte_observations(obs));
@@ -83,7 +83,7 @@ pub fn run_buffer_bytes(config: &crate::train::RunConfig) -> Result<usize> {
         && config.device.is_cpu();
     Ok(host
         + if copy {
-            super::DeviceRows::bytes_for(capacity, obs.flat_dim(), act_dim)
+            crate::train::buffer::DeviceRows::bytes_for(capacity, obs.flat_dim(), act_dim)
         } else {
             0
         })

@@ -11,7 +11,7 @@
 //! [`ReplayBuffer::indices`], the host sample's own draw, and hold the same `f32` values, so
 //! a run gives the same numbers with either replay.
 
-use super::ReplayBuffer;
+use crate::train::buffer::ReplayBuffer;
 use anyhow::{bail, Result};
 use burn::tensor::{Device, Tensor};
 use rac_agent::learner::update::{packed_width, upload, Batch};

@@ -2,7 +2,7 @@
 //! ring position) and `buffer.bin` (the stored rows of each field, little-endian `f32`, in the
 //! order obs, next_obs, action, reward, terminated).
 
-use super::ReplayBuffer;
+use crate::train::buffer::ReplayBuffer;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use std::io::{Read, Write};
@@ -128,8 +128,8 @@ impl ReplayBuffer {
 
 #[cfg(test)]
 mod tests {
-    use super::super::Transition;
     use super::*;
+    use crate::train::buffer::Transition;
     use rand::SeedableRng;
 
     #[test]

@@ -5,23 +5,30 @@
 //! ([`Halt`]: a divergence, which still ends with `finished.json` and the last good checkpoint,
 //! or an I/O error). Opening a run, fresh or resumed, is [`open`]'s.
 
+pub(crate) mod diverged;
+pub(crate) mod env;
+pub(crate) mod episode_log;
+pub(crate) mod learner;
 mod open;
+pub(crate) mod progress;
+pub(crate) mod run;
+pub mod stop;
 
-use super::buffer::{DeviceRows, ReplayBuffer, Transition};
-use super::checkpoint::RunIdentity;
-use super::checkpoint::{self, LoopState};
-use super::config::RunConfig;
-use super::csv::Csv;
-use super::diverged::{check_action, stop_diverged};
-use super::episode_log::EpisodeLog;
-use super::eval::evaluate;
-use super::finished::{write_finished, Reason};
-use super::learner::{env_action, host_batch, random_action, Mode};
-use super::progress::Progress;
-use super::run_dir::RunLock;
-use super::stop::{stop_requested, Interrupted};
-use super::Logger;
 use crate::stats::mean_std;
+use crate::train::buffer::{DeviceRows, ReplayBuffer, Transition};
+use crate::train::checkpoint::run_dir::RunLock;
+use crate::train::checkpoint::RunIdentity;
+use crate::train::checkpoint::{self, LoopState};
+use crate::train::eval::evaluate;
+use crate::train::logs::csv::Csv;
+use crate::train::logs::finished::{write_finished, Reason};
+use crate::train::session::diverged::{check_action, stop_diverged};
+use crate::train::session::episode_log::EpisodeLog;
+use crate::train::session::learner::{env_action, host_batch, random_action, Mode};
+use crate::train::session::progress::Progress;
+use crate::train::session::stop::{stop_requested, Interrupted};
+use crate::train::settings::config::RunConfig;
+use crate::train::Logger;
 use anyhow::Result;
 use burn::tensor::Device;
 use rac_agent::learner::agent::Agent;
@@ -485,7 +492,7 @@ impl Snapshot<'_> {
             self.identity,
             self.episode,
             self.eval_due,
-            super::run_dir::defining_settings(self.opts),
+            crate::train::checkpoint::run_dir::defining_settings(self.opts),
         );
         checkpoint::save(
             self.run_dir,

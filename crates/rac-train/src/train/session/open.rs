@@ -3,22 +3,24 @@
 //! checkpoint on resume ([`Restored::from_checkpoint`]) after every check, bring the env to
 //! where the run stands ([`start_env`]), and only then write the directory ([`write_start`]).
 
-use super::super::buffer::{check_device_copy, check_network_memory, DeviceRows, ReplayBuffer};
-use super::super::checkpoint::{self, RunIdentity};
-use super::super::config::RunConfig;
-use super::super::csv::{cut_after, Csv};
-use super::super::env::make_env;
-use super::super::episode_log::EpisodeLog;
-use super::super::eval::eval_envs;
-use super::super::event_files::cut_event_files;
-use super::super::finished::{clear_finished, read_finished, Reason};
-use super::super::learner::{make_agent, stored_action_dim};
-use super::super::numerics::{self, Provenance};
-use super::super::progress::Progress;
-use super::super::run_dir::{check_recorded, check_run_files, prepare_fresh, RunLock, Start};
-use super::super::save_buffer::SaveBuffer;
-use super::super::Logger;
-use super::Session;
+use crate::train::buffer::{check_device_copy, check_network_memory, DeviceRows, ReplayBuffer};
+use crate::train::checkpoint::numerics::{self, Provenance};
+use crate::train::checkpoint::run_dir::{
+    check_recorded, check_run_files, prepare_fresh, RunLock, Start,
+};
+use crate::train::checkpoint::{self, RunIdentity};
+use crate::train::eval::eval_envs;
+use crate::train::logs::csv::{cut_after, Csv};
+use crate::train::logs::event_files::cut_event_files;
+use crate::train::logs::finished::{clear_finished, read_finished, Reason};
+use crate::train::session::env::make_env;
+use crate::train::session::episode_log::EpisodeLog;
+use crate::train::session::learner::{make_agent, stored_action_dim};
+use crate::train::session::progress::Progress;
+use crate::train::session::Session;
+use crate::train::settings::config::RunConfig;
+use crate::train::settings::save_buffer::SaveBuffer;
+use crate::train::Logger;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
 use rac_agent::learner::agent::Agent;

@@ -9,15 +9,20 @@
 //! [`RunConfig::rac_config`] hands them to the agent (generated from the rows; a test checks
 //! that they are exactly RacConfig's fields).
 
-use super::device::DeviceArg;
-use super::lambda_arg::LambdaArg;
-use super::placement_arg::PlacementArg;
-use super::save_buffer::SaveBuffer;
+use crate::train::settings::device::DeviceArg;
+use crate::train::settings::lambda_arg::LambdaArg;
+use crate::train::settings::placement_arg::PlacementArg;
+use crate::train::settings::save_buffer::SaveBuffer;
 use anyhow::{bail, Result};
 use rac_agent::learner::config::{RacConfig, UpdateOrder};
 pub use rules::{Checked, Rule};
 
+pub(crate) mod config;
+pub(crate) mod device;
+pub(crate) mod lambda_arg;
+pub(crate) mod placement_arg;
 mod rules;
+pub(crate) mod save_buffer;
 use rac_core::DensityExtension;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;

@@ -113,10 +113,10 @@ macro_rules! parsed {
 parsed!(
     String,
     Option<std::path::PathBuf>,
-    super::LambdaArg,
+    crate::train::settings::LambdaArg,
     rac_core::DensityExtension,
-    super::DeviceArg,
-    super::SaveBuffer,
+    crate::train::settings::DeviceArg,
+    crate::train::settings::SaveBuffer,
     rac_agent::learner::config::UpdateOrder,
-    super::PlacementArg
+    crate::train::settings::PlacementArg
 );

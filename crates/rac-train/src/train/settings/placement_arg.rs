@@ -7,7 +7,7 @@
 //!   backend: on flex the device copy measured no faster (docs/benchmarks.md), and no GPU has
 //!   measured it yet.
 
-use super::device::DeviceArg;
+use crate::train::settings::device::DeviceArg;
 use rac_agent::learner::config::Placement;
 use serde::{Deserialize, Serialize};
 

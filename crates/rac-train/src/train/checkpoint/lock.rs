@@ -183,7 +183,7 @@ impl RunLock {
                             path.display()
                         );
                     }
-                    let text = super::checkpoint::read_bounded(&path, 4096)?;
+                    let text = crate::train::checkpoint::read_bounded(&path, 4096)?;
                     match judge(&text, dir, &me) {
                         Verdict::Held(why) => bail!("{why}"),
                         Verdict::Stale(why) => {

@@ -24,7 +24,7 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use super::device::DeviceArg;
+use crate::train::settings::device::DeviceArg;
 
 /// The version of rac's numbers: bump it (and [`GOLDEN`]) when a change alters any run's
 /// `eval.csv` or `metrics.csv` for the same settings, seed and kernels.

@@ -171,7 +171,7 @@ impl QBiasSums {
 mod tests {
     use super::*;
     use crate::spec::parse_regularizer;
-    use crate::train::learner::make_agent;
+    use crate::train::session::learner::make_agent;
     use rac_agent::continuous::RacConfig;
     use rac_agent::learner::temperature::LambdaSetting;
     use rac_envs::{BoxSpace, DType, Space};

@@ -1,11 +1,11 @@
-//! Reading a run's TensorBoard event files back (the files [`super::events`] writes): their
+//! Reading a run's TensorBoard event files back (the files [`crate::train::logs::events`] writes): their
 //! records (TFRecord framing, both CRCs checked; a record cut off by a kill, or one whose CRC
 //! does not match, ends the file there), their scalars, and cutting them back to a
 //! checkpoint's step as the CSVs are cut (`csv::cut_after`), so that a resumed run's
 //! curves do not hold the stretch between the checkpoint and the stop twice: each file is
 //! written again (a temporary file renamed over it) without the events of later steps.
 
-use super::events::{masked_crc32c, EVENT_FILE_PREFIX};
+use crate::train::logs::events::{masked_crc32c, EVENT_FILE_PREFIX};
 use anyhow::{Context, Result};
 use std::path::Path;
 
@@ -183,7 +183,7 @@ pub fn cut_event_files(run_dir: &Path, step: usize) -> Result<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::train::events::EventWriter;
+    use crate::train::logs::events::EventWriter;
 
     #[test]
     fn later_steps_and_a_torn_tail_are_cut_and_earlier_events_kept_bit_for_bit() {

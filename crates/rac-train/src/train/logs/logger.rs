@@ -1,7 +1,7 @@
 //! The run logger: every scalar of a run goes to two sinks in the run directory, a CSV
 //! (`step,tag,value`, one row per scalar: `metrics.csv`, or `perf.csv` for the wall-clock
 //! `perf/` tags) and a TensorBoard event file (`events.out.tfevents.<secs>.<host>.<pid>.<n>`,
-//! written by [`super::events`]), so that `tensorboard --logdir runs/` shows each run directory
+//! written by [`crate::train::logs::events`]), so that `tensorboard --logdir runs/` shows each run directory
 //! as one run.
 //!
 //! Tags follow the workspace's metric names: `rollout/ep_return`, `rollout/ep_length`,
@@ -21,8 +21,8 @@
 //! and every write error (a full disk, a removed directory) is an error naming the file, never a
 //! panic.
 
-use super::event_files::event_files;
-use super::events::{EventWriter, EVENT_FILE_PREFIX};
+use crate::train::logs::event_files::event_files;
+use crate::train::logs::events::{EventWriter, EVENT_FILE_PREFIX};
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -132,7 +132,7 @@ impl Logger {
     /// Continues a resumed run: appends to `metrics.csv` and `perf.csv` (each created with its
     /// header if missing) and adds a new event file beside the earlier ones (TensorBoard reads
     /// them as one run; the caller has cut them back to the checkpoint with
-    /// [`super::event_files::cut_event_files`]).
+    /// [`crate::train::logs::event_files::cut_event_files`]).
     pub fn resume(run_dir: &Path) -> Result<Self> {
         Self::open(run_dir, true)
     }
@@ -238,7 +238,7 @@ mod tests {
     /// The data of every record, checking that the file is whole (every byte in a record
     /// whose two CRCs match).
     fn records(bytes: &[u8]) -> Vec<&[u8]> {
-        let all = crate::train::event_files::records(bytes);
+        let all = crate::train::logs::event_files::records(bytes);
         let whole: usize = all.iter().map(|r| r.len()).sum();
         assert_eq!(whole, bytes.len(), "a truncated or corrupt record");
         all.iter().map(|r| &r[12..r.len() - 4]).collect()

@@ -1,10 +1,10 @@
 //! Stopping a run whose training went non-finite (a NaN or infinite loss, a non-finite action
 //! or weight) without losing its last good checkpoint.
 
-use super::checkpoint;
-use super::finished::{write_finished, Reason};
-use super::progress::Progress;
-use super::Logger;
+use crate::train::checkpoint;
+use crate::train::logs::finished::{write_finished, Reason};
+use crate::train::session::progress::Progress;
+use crate::train::Logger;
 use anyhow::{anyhow, Result};
 use rac_envs::Action;
 use std::path::Path;

@@ -1,12 +1,12 @@
 //! The training loop (see the module doc of `train`): checks, then a [`Session`] stepped to its
 //! end.
 
-use super::config::RunConfig;
-use super::env::make_env;
-use super::run_dir::Start;
-use super::session::{End, Session, Step};
-use super::stop::{install_stop_handler, stop_requested};
 use crate::spec::{check_lambda, parse_regularizer};
+use crate::train::checkpoint::run_dir::Start;
+use crate::train::session::env::make_env;
+use crate::train::session::stop::{install_stop_handler, stop_requested};
+use crate::train::session::{End, Session, Step};
+use crate::train::settings::config::RunConfig;
 use anyhow::{bail, Result};
 use rac_core::{RegularizerExt, SharedRegularizer};
 
@@ -74,7 +74,7 @@ pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Resul
 ///    always through `Session::finish`.
 ///
 /// A fresh run refuses a directory that already holds one (see [`train_in`] for `--overwrite`);
-/// a stop by signal is the error [`super::Interrupted`].
+/// a stop by signal is the error [`crate::train::Interrupted`].
 pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Result<()> {
     let start = if resume { Start::Resume } else { Start::Fresh };
     train_in(opts, reg, start)

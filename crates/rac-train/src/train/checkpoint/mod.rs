@@ -6,8 +6,12 @@
 //! resumed run continues bit for bit. Written atomically: into `checkpoint.tmp/`, then swapped
 //! in by renames, so a crash mid-write leaves the previous checkpoint intact.
 
-use super::buffer::ReplayBuffer;
-use super::episode_log::EpisodeLog;
+pub(crate) mod lock;
+pub mod numerics;
+pub mod run_dir;
+
+use crate::train::buffer::ReplayBuffer;
+use crate::train::session::episode_log::EpisodeLog;
 use anyhow::{Context, Result};
 use rac_agent::learner::agent::Agent;
 use rand::SeedableRng;
@@ -42,6 +46,7 @@ pub struct LoopState {
     pub updates: u64,
     /// The loop generator (sampling, exploration): seed, stream and word position.
     pub rng_seed: [u8; 32],
+    /// The generator's stream.
     pub rng_stream: u64,
     /// `u128` as a decimal string (JSON numbers cannot hold it exactly).
     pub rng_word_pos: String,
@@ -56,7 +61,7 @@ pub struct LoopState {
     /// written: the resumed run does it before its first step.
     #[serde(default)]
     pub eval_due: bool,
-    /// The settings that define the run as it was saved ([`super::run_dir::defining_settings`]);
+    /// The settings that define the run as it was saved ([`crate::train::checkpoint::run_dir::defining_settings`]);
     /// absent in checkpoints saved before it existed (then only `config.json` is checked).
     #[serde(default)]
     pub settings: Option<serde_json::Map<String, serde_json::Value>>,
@@ -86,6 +91,7 @@ impl RunIdentity {
 }
 
 impl LoopState {
+    /// The loop state of a run at env step `step`, in the current format.
     pub fn capture(
         step: usize,
         learner: &dyn Agent,
@@ -161,6 +167,7 @@ impl LoopState {
         Ok(())
     }
 
+    /// The loop generator, at the position it was saved at.
     pub fn rng(&self) -> Result<ChaCha8Rng> {
         let mut rng = ChaCha8Rng::from_seed(self.rng_seed);
         rng.set_stream(self.rng_stream);
@@ -287,7 +294,6 @@ pub fn recover(run_dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Loads `RUN_DIR/checkpoint/` into `learner` (built with the run's config).
 /// The file of a checkpoint that lists its other files with their sizes and hashes.
 const MANIFEST: &str = "manifest.json";
 
@@ -401,6 +407,8 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<String> {
     Ok(text)
 }
 
+/// Loads `RUN_DIR/checkpoint/` into `learner` (built with the run's config), its files checked
+/// against the manifest, `state.json` read by its format ([`LoopState::from_json`]).
 pub fn load(run_dir: &Path, learner: Box<dyn Agent>) -> Result<(Box<dyn Agent>, LoopState)> {
     let dir = checkpoint_dir(run_dir);
     check_manifest(&dir)?;

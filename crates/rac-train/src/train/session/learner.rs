@@ -2,7 +2,7 @@
 //! by the env's action space, behind the one [`Agent`] trait; and the loop's own part of acting
 //! (the warm-up's uniform actions, the env's form of an action).
 
-use super::buffer::Sample;
+use crate::train::buffer::Sample;
 use burn::tensor::Device;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;

@@ -1,9 +1,9 @@
 //! The run configuration: defaults (SAC's published settings), then a TOML file (`--config`,
 //! unknown keys rejected), then `--set KEY=VALUE`, then command-line flags; the resolved config
 //! is saved in the run directory as `config.json`. The settings themselves are defined once, in
-//! [`super::settings`].
+//! [`crate::train::settings`].
 
-pub use super::settings::RunConfig;
+pub use crate::train::settings::RunConfig;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -73,7 +73,7 @@ impl RunConfig {
         };
         let format = saved_format(&saved).with_context(not_config)?;
         saved.remove(FORMAT_KEY);
-        for key in super::settings::SETTINGS.iter().map(|s| s.key) {
+        for key in crate::train::settings::SETTINGS.iter().map(|s| s.key) {
             if !saved.contains_key(key) {
                 if let Some(v) = absent_value(format, key) {
                     saved.insert(key.to_string(), v);

@@ -1,8 +1,8 @@
 //! The run directory's guards: a fresh run never clobbers another ([`prepare_fresh`]), one
-//! process at a time holds a run ([`super::lock::RunLock`]), and a resume may change only the settings that
+//! process at a time holds a run ([`crate::train::checkpoint::lock::RunLock`]), and a resume may change only the settings that
 //! do not define the run ([`check_resume`]). Every refusal happens before anything is written.
 
-use super::settings::{RunConfig, SETTINGS};
+use crate::train::settings::{RunConfig, SETTINGS};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -160,4 +160,4 @@ pub fn check_resume(saved: &RunConfig, wanted: &RunConfig) -> Result<()> {
     Ok(())
 }
 
-pub use super::lock::RunLock;
+pub use crate::train::checkpoint::lock::RunLock;
