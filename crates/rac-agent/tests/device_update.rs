@@ -5,7 +5,7 @@
 use burn::tensor::{Device, Distribution, Int, Tensor};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::discrete::{DiscreteBatch, DiscreteRac};
-use rac_agent::learner::agent::Agent;
+use rac_agent::learner::agent::Learner;
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_agent::nets::init::{hold, seeded};

@@ -7,7 +7,7 @@ use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::{discrete_critic_target, DiscreteRac};
-use rac_agent::learner::agent::Agent;
+use rac_agent::learner::agent::Learner;
 use rac_agent::learner::losses::discount;
 use rac_agent::nets::init::{hold, seeded};
 use rac_core::parse_spec;
@@ -83,7 +83,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
 
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         rac.request_diagnostics();
-        let m = Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
+        let m = Learner::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         let d = m.diagnostics;
         // f32 networks against f64 sums here: 1e-4 relative.
         let close = |name: &str, got: Option<f64>, want: f64| {
@@ -107,7 +107,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
             );
         }
         // The next update was not asked: nothing measured.
-        let m = Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
+        let m = Learner::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         assert!(
             m.diagnostics.named().is_empty(),
             "{reg}: {:?}",
@@ -133,7 +133,7 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
             if diagnose {
                 rac.request_diagnostics();
             }
-            Agent::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
+            Learner::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
         }
         let q = values(rac.state.critic.valid().min_q(probe.clone()));
         finals.push((values(rac.state.actor.valid_probs(probe.clone())), q));
@@ -162,7 +162,8 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
             if diagnose {
                 rac.request_diagnostics();
             }
-            last = Some(Agent::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap());
+            last =
+                Some(Learner::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap());
         }
         let d = last.unwrap().diagnostics;
         assert_eq!(d.entropy.is_some(), diagnose);

@@ -13,7 +13,7 @@
 use burn::tensor::Device;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::learner::agent::{Agent, Minibatch};
+use rac_agent::learner::agent::{Agent, Learner, Minibatch};
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_agent::learner::update::{host_reads, host_writes};
@@ -91,7 +91,8 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
                 // Asked to measure: the numbers in one read, and the check in another.
                 rac.request_diagnostics();
                 let before = host_reads();
-                let m = Agent::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap();
+                let m =
+                    Learner::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap();
                 assert!(m.measured && m.critic_loss.is_finite());
                 assert!(host_reads() - before >= 2);
             }

@@ -16,7 +16,7 @@
 use burn::tensor::Device;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::learner::agent::{Act, Agent, Minibatch};
+use rac_agent::learner::agent::{Act, Agent, Learner, Minibatch, Policy};
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_agent::learner::update::UpdateMetrics;

@@ -8,10 +8,10 @@ use self::actor::TanhGaussianActor;
 use self::critic::TwinQ;
 use self::losses::{actor_loss, critic_loss, critic_target, discount};
 use crate::learner::agent::{
-    f32_row, normal, normal_values, obs_row, obs_rows, Act, Agent, Minibatch, Mode,
+    f32_row, normal, normal_values, obs_row, obs_rows, Action, Learner, Minibatch, Mode, Policy,
 };
 use crate::learner::diagnostics::Diagnostics;
-use crate::learner::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
+use crate::learner::rac::{learner_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::learner::temperature::LambdaSetting;
 use crate::learner::update::{scalar, values};
 use burn::module::Module;
@@ -140,14 +140,14 @@ impl ContinuousRac {
     }
 }
 
-impl Agent for ContinuousRac {
+impl Policy for ContinuousRac {
     fn act(
         &self,
         obs: &[f64],
         mode: Mode,
         dev: &Device,
         rng: &mut dyn RngCore,
-    ) -> Result<Act, NonFinite> {
+    ) -> Result<Action, NonFinite> {
         match mode {
             Mode::Explore => {
                 let eps = normal(rng, 1, self.state.actor.act_dim(), dev);
@@ -157,13 +157,13 @@ impl Agent for ContinuousRac {
                     .valid()
                     .sample_with(obs_row(obs, dev), eps)
                     .action;
-                Ok(Act::Continuous(values(action)))
+                Ok(Action::Continuous(values(action)))
             }
             Mode::Greedy => Ok(self.greedy(&f32_row(obs), 1, dev)?.remove(0)),
         }
     }
 
-    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite> {
+    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Action>, NonFinite> {
         let action = values(
             self.state
                 .actor
@@ -171,10 +171,12 @@ impl Agent for ContinuousRac {
         );
         Ok(action
             .chunks(self.state.actor.act_dim())
-            .map(|row| Act::Continuous(row.to_vec()))
+            .map(|row| Action::Continuous(row.to_vec()))
             .collect())
     }
+}
 
+impl Learner for ContinuousRac {
     fn update(
         &mut self,
         batch: Minibatch<'_>,
@@ -203,5 +205,5 @@ impl Agent for ContinuousRac {
         values(self.state.critic.valid().min_q(x, a))
     }
 
-    agent_state_methods!();
+    learner_state_methods!();
 }

@@ -2,12 +2,12 @@
 //! policy head that can put exact zeros on actions, and losses that take the exact expectation
 //! over actions, using `f(x) = x phi(x)` so that `pi = 0` is safe (Assumption 2: `f(0) = 0`).
 
-use crate::learner::agent::{f32_row, obs_row, obs_rows, Act, Agent, Minibatch, Mode};
+use crate::learner::agent::{f32_row, obs_row, obs_rows, Action, Learner, Minibatch, Mode, Policy};
 use crate::learner::config::RacConfig;
 use crate::learner::diagnostics::Diagnostics;
 use crate::learner::losses::{critic_loss, discount};
 use crate::learner::rac::NonFinite;
-use crate::learner::rac::{agent_state_methods, ActorHalf, CriticHalf, Rac};
+use crate::learner::rac::{learner_state_methods, ActorHalf, CriticHalf, Rac};
 use crate::learner::temperature::LambdaSetting;
 use crate::learner::update::{scalar, values, UpdateMetrics};
 use burn::module::Module;
@@ -183,16 +183,16 @@ fn argmax(probs: &[f64]) -> usize {
         .fold(0, |best, (i, &p)| if p > probs[best] { i } else { best })
 }
 
-impl Agent for DiscreteRac {
+impl Policy for DiscreteRac {
     fn act(
         &self,
         obs: &[f64],
         mode: Mode,
         dev: &Device,
         rng: &mut dyn RngCore,
-    ) -> Result<Act, NonFinite> {
+    ) -> Result<Action, NonFinite> {
         match mode {
-            Mode::Explore => Ok(Act::Discrete(categorical(
+            Mode::Explore => Ok(Action::Discrete(categorical(
                 &self.checked_probs(obs_row(obs, dev))?,
                 rng,
             ))),
@@ -200,14 +200,16 @@ impl Agent for DiscreteRac {
         }
     }
 
-    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite> {
+    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Action>, NonFinite> {
         let probs = self.checked_probs(obs_rows(obs, rows, dev))?;
         Ok(probs
             .chunks(self.state.actor.n_actions())
-            .map(|row| Act::Discrete(argmax(row)))
+            .map(|row| Action::Discrete(argmax(row)))
             .collect())
     }
+}
 
+impl Learner for DiscreteRac {
     fn update(
         &mut self,
         batch: Minibatch<'_>,
@@ -245,5 +247,5 @@ impl Agent for DiscreteRac {
         )
     }
 
-    agent_state_methods!();
+    learner_state_methods!();
 }

@@ -1,7 +1,10 @@
-//! The one interface a training loop drives, whatever the action space: [`Agent`] (act,
-//! update, save, load), implemented by the continuous and the discrete learner. The loop hands
-//! it host data (an observation, a row-major minibatch) and its random generator, and the agent
-//! builds its tensors, so that every random number of a run comes from the loop's generator.
+//! The interface a training loop drives, whatever the action space, as three narrow traits:
+//! [`Policy`] (acting), [`Learner`] (learning) and [`Checkpointed`] (saving and loading), and
+//! [`Agent`], all three, which every type with the three has. The continuous and the discrete
+//! learner implement them. The loop hands an agent host data (an observation, a row-major
+//! minibatch) and its random generator, and the agent builds its tensors, so that every random
+//! number of a run comes from the loop's generator. Actions are rac-envs' [`Action`], the one
+//! action type from the env to the replay buffer.
 
 use crate::learner::checkpoint::CheckpointError;
 use crate::learner::update::{Batch, NonFinite, UpdateMetrics};
@@ -19,14 +22,7 @@ pub enum Mode {
     Greedy,
 }
 
-/// An action as an agent chooses it.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Act {
-    /// A vector in `[-1, 1]^dim(A)`.
-    Continuous(Vec<f64>),
-    /// An action index.
-    Discrete(usize),
-}
+pub use rac_envs::Action;
 
 /// A minibatch as the replay buffer samples it: row-major `f32`, `batch` rows each. `action`
 /// holds `dim(A)` values per row (the index, as a float, for discrete actions); `terminated`
@@ -200,18 +196,19 @@ pub fn f32_row(obs: &[f64]) -> Vec<f32> {
     obs.iter().map(|&x| x as f32).collect()
 }
 
-/// A RAC learner as the training loop sees it.
-pub trait Agent: Send {
+/// Acting: the policy `pi` as the loop samples it (training) and evaluates it (greedy).
+pub trait Policy {
     /// The action for one observation, computed on the plain (non-autodiff) device `dev`, every
-    /// random number (Gaussian noise, a categorical draw) from `rng`. Non-finite action
-    /// probabilities are an error (a divergence, not action 0).
+    /// random number (Gaussian noise, a categorical draw) from `rng`: a vector in
+    /// `[-1, 1]^dim(A)` or an action index. Non-finite action probabilities are an error (a
+    /// divergence, not action 0).
     fn act(
         &self,
         obs: &[f64],
         mode: Mode,
         dev: &Device,
         rng: &mut dyn RngCore,
-    ) -> Result<Act, NonFinite>;
+    ) -> Result<Action, NonFinite>;
 
     /// The greedy action (`tanh(mean)`, or the most probable action) of each of the `rows`
     /// observations in `obs` (`[rows * obs_dim]`, row-major), in one forward pass on the plain
@@ -219,8 +216,11 @@ pub trait Agent: Send {
     /// of rows gives each row the action it gets alone up to the matmul's summation order: the
     /// same bits for layers up to 256 wide, last-bit differences measured on 1024-wide ones
     /// (docs/design.md). Non-finite action probabilities are an error.
-    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Act>, NonFinite>;
+    fn greedy(&self, obs: &[f32], rows: usize, dev: &Device) -> Result<Vec<Action>, NonFinite>;
+}
 
+/// Learning: the update and what the loop schedules around it.
+pub trait Learner {
     /// One update (Algorithm 1's inner loop) from `batch` (host rows, or rows already on `dev`),
     /// built on the learner's autodiff device `dev`, its noise drawn from `rng`. On a non-finite
     /// loss nothing changes.
@@ -231,30 +231,21 @@ pub trait Agent: Send {
         rng: &mut dyn RngCore,
     ) -> Result<UpdateMetrics, NonFinite>;
 
-    /// Writes the learner's state (networks, targets, optimizers, lambda) into `dir`.
-    fn save(&self, dir: &Path) -> Result<(), CheckpointError>;
-
-    /// Loads what [`Agent::save`] wrote into this learner (built with the same shapes).
-    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError>;
-
     /// Gradient steps done so far.
     fn updates(&self) -> u64;
 
     /// Restores the gradient-step count (resume).
     fn set_updates(&mut self, done: u64);
 
-    /// True if every network parameter is finite.
-    fn params_finite(&self) -> bool;
-
-    /// Asks the next [`Agent::update`] to measure its diagnostics
-    /// ([`crate::learner::diagnostics::Diagnostics`], in [`UpdateMetrics::diagnostics`]); the update
-    /// itself is unchanged.
+    /// Asks the next [`Learner::update`] to measure its diagnostics
+    /// ([`crate::learner::diagnostics::Diagnostics`], in [`UpdateMetrics::diagnostics`]); the
+    /// update itself is unchanged.
     fn request_diagnostics(&mut self);
 
-    /// The divergence check of the device-resident update now (`crate::learner::guard`): an error if
-    /// an update since the last check had a non-finite loss, the learner then back at its last
-    /// good state ([`NonFinite::undone`] says how many updates that undid). Always `Ok` on the
-    /// host path, which checks every update. The loop calls it before each checkpoint.
+    /// The divergence check of the device-resident update now (`crate::learner::guard`): an
+    /// error if an update since the last check had a non-finite loss, the learner then back at
+    /// its last good state ([`NonFinite::undone`] says how many updates that undid). Always `Ok`
+    /// on the host path, which checks every update. The loop calls it before each checkpoint.
     fn sync(&mut self) -> Result<(), NonFinite>;
 
     /// `min_i Q_i(s, a)` for each row of `obs` (`[rows * obs_dim]`, row-major) and `actions`
@@ -262,3 +253,21 @@ pub trait Agent: Send {
     /// the plain device `dev`. The evaluation compares it with Monte Carlo returns.
     fn q_values(&self, obs: &[f32], actions: &[f32], dev: &Device) -> Vec<f64>;
 }
+
+/// Saving: the learner's training state in a checkpoint directory.
+pub trait Checkpointed {
+    /// Writes the learner's state (networks, targets, optimizers, lambda) into `dir`.
+    fn save(&self, dir: &Path) -> Result<(), CheckpointError>;
+
+    /// Loads what [`Checkpointed::save`] wrote into this learner (built with the same shapes).
+    fn load(self: Box<Self>, dir: &Path) -> Result<Box<dyn Agent>, CheckpointError>;
+
+    /// True if every network parameter is finite (a loaded checkpoint is checked with it).
+    fn params_finite(&self) -> bool;
+}
+
+/// A RAC learner as the training loop sees it: a [`Policy`], a [`Learner`] and
+/// [`Checkpointed`]. Every type with the three is one.
+pub trait Agent: Policy + Learner + Checkpointed + Send {}
+
+impl<T: Policy + Learner + Checkpointed + Send> Agent for T {}

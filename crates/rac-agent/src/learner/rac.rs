@@ -13,6 +13,8 @@
 //! order, `side-by-side`; `critic-first` ([`UpdateOrder`]) steps the critics before the actor
 //! half reads them, as Stable-Baselines3 and CleanRL do (docs/design.md has both measured).
 
+use crate::learner::agent::{Agent, Checkpointed, Learner, Policy};
+use crate::learner::checkpoint::CheckpointError;
 use crate::learner::config::{Placement, RacConfig, UpdateOrder};
 use crate::learner::diagnostics::Diagnostics;
 use crate::learner::guard::{non_finite, Check, Guard};
@@ -45,27 +47,10 @@ pub struct Rac<A, C> {
     guard: Option<Guard<LearnerState<A, C>>>,
 }
 
-/// The [`crate::learner::agent::Agent`] methods both learners answer from the state they share (save,
-/// load, the update count, the finiteness check), for their `impl Agent` blocks.
-macro_rules! agent_state_methods {
+/// The [`Learner`] methods both learners answer from the state they share (the update count,
+/// the diagnostics request, the guard's check), for their `impl Learner` blocks.
+macro_rules! learner_state_methods {
     () => {
-        fn save(
-            &self,
-            dir: &std::path::Path,
-        ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
-            crate::learner::rac::Rac::save(self, dir)
-        }
-
-        fn load(
-            self: Box<Self>,
-            dir: &std::path::Path,
-        ) -> Result<
-            Box<dyn crate::learner::agent::Agent>,
-            crate::learner::checkpoint::CheckpointError,
-        > {
-            Ok(Box::new(crate::learner::rac::Rac::load(*self, dir)?))
-        }
-
         fn updates(&self) -> u64 {
             self.state.updates.done
         }
@@ -79,16 +64,31 @@ macro_rules! agent_state_methods {
             crate::learner::rac::Rac::sync(self)
         }
 
-        fn params_finite(&self) -> bool {
-            crate::learner::rac::Rac::params_finite(self)
-        }
-
         fn request_diagnostics(&mut self) {
             self.diagnose = true;
         }
     };
 }
-pub(crate) use agent_state_methods;
+pub(crate) use learner_state_methods;
+
+impl<A, C> Checkpointed for Rac<A, C>
+where
+    A: Module + Sync,
+    C: Module + Sync,
+    Rac<A, C>: Policy + Learner + Send + 'static,
+{
+    fn save(&self, dir: &std::path::Path) -> Result<(), CheckpointError> {
+        Rac::save(self, dir)
+    }
+
+    fn load(self: Box<Self>, dir: &std::path::Path) -> Result<Box<dyn Agent>, CheckpointError> {
+        Ok(Box::new(Rac::load(*self, dir)?))
+    }
+
+    fn params_finite(&self) -> bool {
+        Rac::params_finite(self)
+    }
+}
 
 impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     /// A learner from freshly built networks (the target critics start as a copy).

@@ -5,13 +5,13 @@ use crate::stats::mean_std;
 use crate::train::checkpoint;
 use crate::train::logs::q_bias::{QBias, QBiasSums, Segment, SegmentSums};
 use crate::train::session::env::make_env;
-use crate::train::session::learner::{env_action, make_agent};
+use crate::train::session::learner::make_agent;
 use crate::train::settings::config::RunConfig;
 use anyhow::{bail, Result};
 use burn::tensor::Device;
-use rac_agent::learner::agent::{Act, Agent};
+use rac_agent::learner::agent::Agent;
 use rac_agent::learner::temperature::LambdaSetting;
-use rac_envs::{Env, Obs};
+use rac_envs::{Action, Env, Obs};
 
 /// The longest evaluation episode, in env steps: envs without a time limit (MinAtar) can have
 /// greedy policies that never end an episode (a Seaquest sub that never dives lives forever;
@@ -157,12 +157,12 @@ impl Playing {
     fn step(
         &mut self,
         env: &mut dyn Env,
-        act: Act,
+        act: Action,
         gamma: f64,
         learner: &dyn Agent,
         dev: &Device,
     ) -> Result<bool> {
-        let step = env.step(&env_action(act.clone()))?;
+        let step = env.step(&act)?;
         self.segment
             .push(&self.obs, &act, step.reward, learner, dev);
         self.played.ret += step.reward;

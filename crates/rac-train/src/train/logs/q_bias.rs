@@ -17,7 +17,8 @@
 //! cut count (where the missing tail weighs at most 1% of a constant reward stream).
 
 use burn::tensor::Device;
-use rac_agent::learner::agent::{Act, Agent};
+use rac_agent::learner::agent::Agent;
+use rac_envs::Action;
 
 /// Rows per forward pass of the critics: a segment holds at most this many observations at a
 /// time (256 Atari frames stacks are ~29 MB; a whole 27000-step episode would be ~3 GB).
@@ -82,11 +83,18 @@ pub struct Segment {
 
 impl Segment {
     /// Records one step: the observation it acted on, the action and the reward.
-    pub fn push(&mut self, obs: &[f64], act: &Act, reward: f64, learner: &dyn Agent, dev: &Device) {
+    pub fn push(
+        &mut self,
+        obs: &[f64],
+        act: &Action,
+        reward: f64,
+        learner: &dyn Agent,
+        dev: &Device,
+    ) {
         self.obs.extend(obs.iter().map(|&x| x as f32));
         match act {
-            Act::Continuous(a) => self.actions.extend(a.iter().map(|&x| x as f32)),
-            Act::Discrete(i) => self.actions.push(*i as f32),
+            Action::Continuous(a) => self.actions.extend(a.iter().map(|&x| x as f32)),
+            Action::Discrete(i) => self.actions.push(*i as f32),
         }
         self.rewards.push(reward);
         if self.rewards.len() - self.q.len() == CHUNK {
@@ -197,7 +205,7 @@ mod tests {
             for t in 0..len {
                 seg.push(
                     &obs(t),
-                    &Act::Discrete(t % 3),
+                    &Action::Discrete(t % 3),
                     1.0 + t as f64,
                     learner.as_ref(),
                     &dev,

@@ -6,7 +6,7 @@ use crate::train::buffer::Sample;
 use burn::tensor::Device;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::learner::agent::{Act, Agent, HostBatch};
+use rac_agent::learner::agent::{Agent, HostBatch};
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_core::SharedRegularizer;
 use rac_envs::{Action, Space};
@@ -65,14 +65,6 @@ pub fn random_action(action_space: &Space, rng: &mut impl Rng) -> Action {
                 .map(|_| rng.random_range(-1.0..1.0))
                 .collect(),
         ),
-    }
-}
-
-/// The env's form of an agent's action.
-pub fn env_action(act: Act) -> Action {
-    match act {
-        Act::Continuous(a) => Action::Continuous(a),
-        Act::Discrete(i) => Action::Discrete(i),
     }
 }
 

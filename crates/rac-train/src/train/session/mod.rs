@@ -24,7 +24,7 @@ use crate::train::logs::csv::Csv;
 use crate::train::logs::finished::{write_finished, Reason};
 use crate::train::session::diverged::{check_action, stop_diverged};
 use crate::train::session::episode_log::EpisodeLog;
-use crate::train::session::learner::{env_action, host_batch, random_action, Mode};
+use crate::train::session::learner::{host_batch, random_action, Mode};
 use crate::train::session::progress::Progress;
 use crate::train::session::stop::{stop_requested, Interrupted};
 use crate::train::settings::config::RunConfig;
@@ -119,15 +119,13 @@ impl<'a> Session<'a> {
         let action = if t <= self.opts.learning_starts {
             random_action(&self.action_space, &mut self.rng)
         } else {
-            let act = self
-                .learner
+            self.learner
                 .act(&self.obs, Mode::Explore, &self.base, &mut self.rng)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
                     weights_finite: false,
                     cause: cause.into(),
-                })?;
-            env_action(act)
+                })?
         };
         check_action(&action).map_err(|cause| Halt::Diverged {
             step: t,
