@@ -130,39 +130,42 @@ fn caption_size<DB: DrawingBackend>(
         .unwrap_or(10)
 }
 
-fn draw_panel<'a, DB: DrawingBackend + 'a>(
-    panel: &Panel,
-    area: &'a DrawingArea<DB, plotters::coord::Shift>,
-    color_of: &dyn Fn(&str) -> usize,
-) -> Result<(), Box<dyn std::error::Error + 'a>> {
-    let curves: Vec<Vec<(f64, f64)>> = panel
+/// A panel's curves and bands in plot coordinates (log axes as log10), points that cannot be
+/// drawn (a log of a value <= 0, a non-finite one) left out.
+#[allow(clippy::type_complexity)]
+fn plot_points(panel: &Panel) -> (Vec<Vec<(f64, f64)>>, Vec<Vec<(f64, f64, f64)>>) {
+    let (xl, yl) = (panel.x_log, panel.y_log);
+    let curves = panel
         .series
         .iter()
         .map(|s| {
             s.points
                 .iter()
-                .filter_map(|&(x, y)| {
-                    Some((transform(x, panel.x_log)?, transform(y, panel.y_log)?))
-                })
+                .filter_map(|&(x, y)| Some((transform(x, xl)?, transform(y, yl)?)))
                 .collect()
         })
         .collect();
-    let bands: Vec<Vec<(f64, f64, f64)>> = panel
+    let bands = panel
         .series
         .iter()
         .map(|s| {
             s.band
                 .iter()
                 .filter_map(|&(x, lo, hi)| {
-                    Some((
-                        transform(x, panel.x_log)?,
-                        transform(lo, panel.y_log)?,
-                        transform(hi, panel.y_log)?,
-                    ))
+                    Some((transform(x, xl)?, transform(lo, yl)?, transform(hi, yl)?))
                 })
                 .collect()
         })
         .collect();
+    (curves, bands)
+}
+
+fn draw_panel<'a, DB: DrawingBackend + 'a>(
+    panel: &Panel,
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    color_of: &dyn Fn(&str) -> usize,
+) -> Result<(), Box<dyn std::error::Error + 'a>> {
+    let (curves, bands) = plot_points(panel);
     let band_points = bands
         .iter()
         .flatten()

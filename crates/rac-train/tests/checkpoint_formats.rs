@@ -2,7 +2,8 @@
 //! `tests/fixtures/checkpoint-v1/pendulum-tsallis-auto` is a run of format 1 (no `format` in
 //! `state.json` or `config.json`, `temperature.json` not JSON), written by rac at d361f45 (before
 //! the one training state and the format versions): `tests/numerics_identity.rs`'s
-//! `pendulum-tsallis-auto` run stopped at 1000 of its 1500 steps. Resumed to 1500 steps by this
+//! `pendulum-tsallis-auto` reference run (`tests/support/reference_runs.rs`) stopped at 1000 of
+//! its 1500 steps. Resumed to 1500 steps by this
 //! binary, its `eval.csv` and `metrics.csv` must equal, byte for byte, those of the same run made
 //! straight by this binary, and its new checkpoint is of the current format.
 //!
@@ -12,6 +13,8 @@
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
+#[path = "../../../tests/support/reference_runs.rs"]
+mod reference_runs;
 
 use cli::{ok, rac, scratch};
 use rac_train::train::checkpoint::numerics::{kernels, numerics};
@@ -23,32 +26,13 @@ const FIXTURE: &str = concat!(
     "/../../tests/fixtures/checkpoint-v1/pendulum-tsallis-auto"
 );
 
-/// The flags of the fixture's run (numerics_identity's `pendulum-tsallis-auto`).
-const FLAGS: &[&str] = &[
-    "--env",
-    "Pendulum",
-    "--reg",
-    "tsallis",
-    "--lambda",
-    "auto",
-    "--learning-starts",
-    "500",
-    "--eval-every",
-    "500",
-    "--eval-episodes",
-    "2",
-    "--hidden",
-    "32,32",
-    "--batch-size",
-    "32",
-    "--seed",
-    "3",
-];
+/// The fixture's run, a reference run ([`reference_runs`]) stopped at 1000 of its 1500 steps.
+const RUN: &str = "pendulum-tsallis-auto";
 
+/// A copy of the directory tree `from` at `to`.
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
+    for entry in std::fs::read_dir(from).unwrap().map(Result::unwrap) {
         let dst = to.join(entry.file_name());
         if entry.file_type().unwrap().is_dir() {
             copy_dir(&entry.path(), &dst);
@@ -86,12 +70,9 @@ fn a_format_1_checkpoint_resumes_bit_for_bit() {
         "1500",
     ]));
     let straight = scratch("checkpoint_formats_straight");
-    let dir = straight.to_str().unwrap();
-    ok(&rac(&[
-        FLAGS,
-        &["--total-steps", "1500", "--run-dir", dir][..],
-    ]
-    .concat()));
+    let mut flags = reference_runs::flags(RUN);
+    flags.extend(["--run-dir", straight.to_str().unwrap()]);
+    ok(&rac(&flags));
     assert!(
         logs(&resumed) == logs(&straight),
         "the resumed format-1 run differs from the straight run"

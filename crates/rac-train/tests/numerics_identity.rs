@@ -1,4 +1,4 @@
-//! The numerics identity holds: short reference runs, one per learner and env family, give
+//! The numerics identity holds: the reference runs (`tests/support/reference_runs.rs`) give
 //! `eval.csv` and `metrics.csv` whose hashes are those recorded for this numerics version and
 //! these kernels (`rac_train::train::checkpoint::numerics::GOLDEN`). A change that moves any of them
 //! changes the numbers of runs, so it must bump `NUMERICS_VERSION` and record the new hashes
@@ -10,200 +10,13 @@
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
+#[path = "../../../tests/support/reference_runs.rs"]
+mod reference_runs;
 
 use cli::rac;
 use rac_train::train::checkpoint::numerics::{fnv1a, kernels, numerics, GOLDEN};
 use rac_train::train::DeviceArg;
 use std::path::Path;
-
-/// `(name, flags)`: small networks and few updates, so that all run in seconds. They are the
-/// refactors' reference runs too (a change of structure must leave them byte-equal): a learned
-/// lambda (Pendulum), the discrete sparse and softmax heads (CartPole tsallis and shannon), the
-/// MinAtar CNN, HalfCheetah exp, Hopper shannon, and the other branches of an update (the
-/// critic-first order, the device optimizer with its guard, the device replay).
-const RUNS: &[(&str, &[&str])] = &[
-    (
-        "pendulum-tsallis-auto",
-        &[
-            "--env",
-            "Pendulum",
-            "--reg",
-            "tsallis",
-            "--lambda",
-            "auto",
-            "--total-steps",
-            "1500",
-            "--learning-starts",
-            "500",
-            "--eval-every",
-            "500",
-            "--eval-episodes",
-            "2",
-            "--hidden",
-            "32,32",
-            "--batch-size",
-            "32",
-            "--seed",
-            "3",
-        ],
-    ),
-    (
-        "cartpole-tsallis",
-        &[
-            "--env",
-            "CartPole",
-            "--reg",
-            "tsallis",
-            "--lambda",
-            "0.1",
-            "--total-steps",
-            "1500",
-            "--learning-starts",
-            "500",
-            "--eval-every",
-            "500",
-            "--eval-episodes",
-            "2",
-            "--hidden",
-            "32,32",
-            "--batch-size",
-            "32",
-            "--seed",
-            "1",
-        ],
-    ),
-    (
-        "hopper-shannon",
-        &[
-            "--env",
-            "Hopper",
-            "--reg",
-            "shannon",
-            "--lambda",
-            "0.1",
-            "--total-steps",
-            "800",
-            "--learning-starts",
-            "300",
-            "--eval-every",
-            "400",
-            "--eval-episodes",
-            "1",
-            "--hidden",
-            "32,32",
-            "--batch-size",
-            "32",
-            "--seed",
-            "0",
-        ],
-    ),
-    (
-        "minatar-breakout-cos",
-        &[
-            "--env",
-            "MinAtar/Breakout",
-            "--reg",
-            "cos",
-            "--lambda",
-            "0.01",
-            "--total-steps",
-            "700",
-            "--learning-starts",
-            "500",
-            "--eval-every",
-            "350",
-            "--eval-episodes",
-            "1",
-            "--batch-size",
-            "16",
-            "--seed",
-            "2",
-        ],
-    ),
-    (
-        "cartpole-shannon-softmax",
-        &[
-            "--env",
-            "CartPole",
-            "--reg",
-            "shannon",
-            "--lambda",
-            "0.1",
-            "--total-steps",
-            "1500",
-            "--learning-starts",
-            "500",
-            "--eval-every",
-            "500",
-            "--eval-episodes",
-            "2",
-            "--hidden",
-            "32,32",
-            "--batch-size",
-            "32",
-            "--seed",
-            "4",
-        ],
-    ),
-    (
-        "halfcheetah-exp",
-        &[
-            "--env",
-            "HalfCheetah",
-            "--reg",
-            "exp",
-            "--lambda",
-            "0.1",
-            "--total-steps",
-            "800",
-            "--learning-starts",
-            "300",
-            "--eval-every",
-            "400",
-            "--eval-episodes",
-            "1",
-            "--hidden",
-            "32,32",
-            "--batch-size",
-            "32",
-            "--seed",
-            "0",
-        ],
-    ),
-    (
-        "pendulum-shannon-auto-critic-first-device",
-        &[
-            "--env",
-            "Pendulum",
-            "--reg",
-            "shannon",
-            "--lambda",
-            "auto",
-            "--total-steps",
-            "1500",
-            "--learning-starts",
-            "500",
-            "--eval-every",
-            "500",
-            "--eval-episodes",
-            "2",
-            "--hidden",
-            "32,32",
-            "--batch-size",
-            "32",
-            "--seed",
-            "5",
-            "--update-order",
-            "critic-first",
-            "--optimizer",
-            "device",
-            "--sync-every",
-            "7",
-            "--replay",
-            "device",
-        ],
-    ),
-];
 
 fn hash_of(dir: &Path) -> u64 {
     let mut bytes = std::fs::read(dir.join("eval.csv")).unwrap();
@@ -218,9 +31,11 @@ fn reference_runs_hash_to_the_recorded_numerics() {
     let k = kernels(DeviceArg::Flex);
     let mut wrong = Vec::new();
     let mut rows = Vec::new();
-    for (name, flags) in RUNS {
+    for name in reference_runs::names() {
         let dir = root.join(name);
-        let out = rac(&[flags, &["--run-dir", dir.to_str().unwrap()][..]].concat());
+        let mut flags = reference_runs::flags(name);
+        flags.extend(["--run-dir", dir.to_str().unwrap()]);
+        let out = rac(&flags);
         assert!(
             out.status.success(),
             "{name}: {}",
@@ -230,7 +45,7 @@ fn reference_runs_hash_to_the_recorded_numerics() {
         assert!(recorded.contains(&numerics(DeviceArg::Flex)), "{recorded}");
         let got = hash_of(&dir);
         rows.push(format!("    (\"{k}\", \"{name}\", 0x{got:016x}),"));
-        match GOLDEN.iter().find(|(gk, gn, _)| *gk == k && gn == name) {
+        match GOLDEN.iter().find(|(gk, gn, _)| *gk == k && *gn == name) {
             Some((_, _, want)) if *want == got => {}
             Some((_, _, want)) => {
                 wrong.push(format!("{name}: 0x{got:016x}, recorded 0x{want:016x}"))

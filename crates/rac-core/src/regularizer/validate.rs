@@ -250,9 +250,36 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
     let mut violations = Vec::new();
     let uniform: Vec<f64> = (1..=GRID).map(|i| i as f64 / GRID as f64).collect();
     let near_zero: Vec<f64> = (4..=12).rev().map(|e| 10f64.powi(-e)).collect();
+    check_finite(reg, &near_zero, &uniform, &mut violations);
+    // (2) phi(1) = 0.
+    let phi1 = reg.phi(1.0);
+    if !(phi1.abs() <= 1e-9) {
+        violations.push(Violation::PhiAtOneNotZero { phi1 });
+    }
+    check_non_increasing(reg, &near_zero, &uniform, &mut violations);
+    check_concave(reg, &uniform, &mut violations);
+    check_strictly_concave(reg, &uniform, &mut violations);
+    check_f_at_zero(reg, &near_zero, &mut violations);
+    check_densities(reg, &mut violations);
 
-    // (3) finiteness, on both grids.
-    for &x in near_zero.iter().chain(&uniform) {
+    if violations.is_empty() {
+        Ok(())
+    } else {
+        Err(AssumptionError {
+            name: reg.name(),
+            violations,
+        })
+    }
+}
+
+/// (3) `phi` and `f'` finite on both grids (the first point where one is not).
+fn check_finite<R: Regularizer + ?Sized>(
+    reg: &R,
+    near_zero: &[f64],
+    uniform: &[f64],
+    violations: &mut Vec<Violation>,
+) {
+    for &x in near_zero.iter().chain(uniform) {
         for (what, value) in [("phi(x)", reg.phi(x)), ("f'(x)", reg.f_prime(x))] {
             if !value.is_finite() {
                 violations.push(Violation::NotFinite {
@@ -261,22 +288,20 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
                     what,
                     value,
                 });
-                break;
+                return;
             }
         }
-        if !violations.is_empty() {
-            break;
-        }
     }
+}
 
-    // (2) phi(1) = 0.
-    let phi1 = reg.phi(1.0);
-    if !(phi1.abs() <= 1e-9) {
-        violations.push(Violation::PhiAtOneNotZero { phi1 });
-    }
-
-    // (1) non-increasing.
-    let grid: Vec<f64> = near_zero.iter().chain(&uniform).copied().collect();
+/// (1) `phi` non-increasing over both grids (the first pair that rises).
+fn check_non_increasing<R: Regularizer + ?Sized>(
+    reg: &R,
+    near_zero: &[f64],
+    uniform: &[f64],
+    violations: &mut Vec<Violation>,
+) {
+    let grid: Vec<f64> = near_zero.iter().chain(uniform).copied().collect();
     for w in grid.windows(2) {
         let (p0, p1) = (reg.phi(w[0]), reg.phi(w[1]));
         if p1 > p0 + 1e-10 * (1.0 + p0.abs()) {
@@ -287,11 +312,18 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
                 phi0: p0,
                 phi1: p1,
             });
-            break;
+            return;
         }
     }
+}
 
-    // (4) strict concavity of f on the uniform grid (with f(0) = 0 as its first point).
+/// (4) concavity of `f` on the uniform grid (with `f(0) = 0` as its first point): no second
+/// difference above `1e-12 (1 + max|f|)`.
+fn check_concave<R: Regularizer + ?Sized>(
+    reg: &R,
+    uniform: &[f64],
+    violations: &mut Vec<Violation>,
+) {
     let f: Vec<f64> = std::iter::once(0.0)
         .chain(uniform.iter().map(|&x| reg.f(x)))
         .collect();
@@ -304,13 +336,22 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
                 x: i as f64 / GRID as f64,
                 second_difference: d2,
             });
-            break;
+            return;
         }
     }
-    // Strictness: f'' < 0 on the grid, except at isolated points (f'' may vanish at a point,
-    // e.g. at x = 1, and f stays strictly concave); 3 consecutive points with f'' >= 0 count.
+}
+
+/// (4), strictness: `f'' < 0` on the grid, except at isolated points (`f''` may vanish at a
+/// point, e.g. at `x = 1`, and `f` stays strictly concave); 3 consecutive points with
+/// `f'' >= 0` count, unless [`check_concave`] already found `f` not concave.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn check_strictly_concave<R: Regularizer + ?Sized>(
+    reg: &R,
+    uniform: &[f64],
+    violations: &mut Vec<Violation>,
+) {
     let mut run: Vec<f64> = Vec::new();
-    for &x in &uniform {
+    for &x in uniform {
         if reg.f_second(x) < 0.0 {
             run.clear();
             continue;
@@ -334,11 +375,20 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
                     x1,
                 });
             }
-            break;
+            return;
         }
     }
+}
 
-    // Assumption 2: f(x) -> 0 as x -> 0+ (near_zero runs from 1e-4 down to 1e-12).
+/// Assumption 2: `f(x) -> 0` as `x -> 0+` (`near_zero` runs from 1e-4 down to 1e-12):
+/// `|f(1e-12)| <= 1e-3`, or `|f|` strictly decreasing towards 0 with
+/// `|f(1e-12)| <= |f(1e-4)| / 2`.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn check_f_at_zero<R: Regularizer + ?Sized>(
+    reg: &R,
+    near_zero: &[f64],
+    violations: &mut Vec<Violation>,
+) {
     let fz: Vec<f64> = near_zero.iter().rev().map(|&x| reg.f(x).abs()).collect();
     let last = *fz.last().expect("non-empty grid");
     let decreasing = fz.windows(2).all(|w| w[1] < w[0]) && last <= 0.5 * fz[0];
@@ -347,16 +397,5 @@ pub fn validate<R: Regularizer + ?Sized>(reg: &R) -> Result<(), AssumptionError>
             x: 1e-12,
             f: reg.f(1e-12),
         });
-    }
-
-    check_densities(reg, &mut violations);
-
-    if violations.is_empty() {
-        Ok(())
-    } else {
-        Err(AssumptionError {
-            name: reg.name(),
-            violations,
-        })
     }
 }

@@ -183,6 +183,9 @@ fn curves(out: &Path, regs: &[(&'static str, SharedRegularizer)]) -> Result<()> 
     Ok(())
 }
 
+/// The figures and CSVs of one env: sparsity and the performance error against lambda
+/// ([`sparsity_and_error`]) and the policy's probabilities at the monitored states
+/// ([`monitored_probabilities`]); returns the env's summary.
 fn write_env(
     out: &Path,
     env: &FigureEnv,
@@ -190,74 +193,98 @@ fn write_env(
     v_star: &[f64],
     sweeps: &[Sweep],
 ) -> Result<serde_json::Map<String, serde_json::Value>> {
-    let (name, mdp) = (env.name, &env.mdp);
-    let na = mdp.n_actions();
-    let gamma = mdp.gamma();
-    let mut env_summary = serde_json::Map::new();
+    let summary = sparsity_and_error(out, env, lambdas, v_star, sweeps)?;
+    monitored_probabilities(out, env, lambdas, sweeps)?;
+    Ok(summary)
+}
 
-    // Sparsity against lambda.
+/// One regularizer's rows of the sparsity and error CSVs, its curves (sparsity; error and
+/// Theorem 5's bound) and its summary.
+fn sweep_rows(
+    sweep: &Sweep,
+    lambdas: &[f64],
+    v_star: &[f64],
+    gamma: f64,
+    csv: &mut String,
+    error_csv: &mut String,
+) -> Result<(Series, [Series; 2], serde_json::Value)> {
+    let mut errors = Vec::new();
+    let mut worst_ratio: f64 = 0.0;
+    let mut min_gap = f64::INFINITY;
+    for (l, s) in lambdas.iter().zip(&sweep.solutions) {
+        writeln!(
+            csv,
+            "{},{l},{},{}",
+            sweep.reg_name, s.sparsity, s.iterations
+        )?;
+        let diffs: Vec<f64> = s.v.iter().zip(v_star).map(|(a, b)| a - b).collect();
+        let error = diffs.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
+        let bound = l * sweep.phi_uniform / (1.0 - gamma);
+        min_gap = min_gap.min(diffs.iter().copied().fold(f64::INFINITY, f64::min));
+        worst_ratio = worst_ratio.max(error / bound);
+        writeln!(error_csv, "{},{l},{error},{bound}", sweep.reg_name)?;
+        errors.push((*l, error));
+    }
+    let curve = |name: String, points: Vec<(f64, f64)>, dashed: bool| Series {
+        name,
+        points,
+        dashed,
+        band: Vec::new(),
+    };
+    let sparsities: Vec<f64> = sweep.solutions.iter().map(|s| s.sparsity).collect();
+    let sparsity = curve(
+        sweep.reg_name.into(),
+        lambdas
+            .iter()
+            .copied()
+            .zip(sparsities.iter().copied())
+            .collect(),
+        false,
+    );
+    let bound = lambdas
+        .iter()
+        .map(|l| (*l, l * sweep.phi_uniform / (1.0 - gamma)))
+        .collect();
+    let error = [
+        curve(sweep.reg_name.into(), errors, false),
+        curve(format!("{} bound (Thm 5)", sweep.reg_name), bound, true),
+    ];
+    let summary = json!({
+        "min_sparsity": sparsities.iter().copied().fold(1.0, f64::min),
+        "sparsity_at_smallest_lambda": sparsities[0],
+        "sparsity_at_largest_lambda": sparsities[sparsities.len() - 1],
+        "smallest_lambda_with_full_support": lambdas.iter().zip(&sparsities)
+            .find(|(_, d)| **d == 1.0).map(|(l, _)| *l),
+        "max_error_over_theorem5_bound": worst_ratio,
+        "min_of_v_lambda_minus_v_star": min_gap,
+        "max_rpi_iterations": sweep.solutions.iter().map(|s| s.iterations).max(),
+        "max_bellman_residual": sweep.solutions.iter().map(|s| s.bellman_residual).fold(0.0, f64::max),
+    });
+    Ok((sparsity, error, summary))
+}
+
+/// Sparsity (Definition 1) and `||V*_lambda - V*||_inf` with Theorem 5's bound, against lambda:
+/// two CSVs and two figures; returns each regularizer's summary.
+fn sparsity_and_error(
+    out: &Path,
+    env: &FigureEnv,
+    lambdas: &[f64],
+    v_star: &[f64],
+    sweeps: &[Sweep],
+) -> Result<serde_json::Map<String, serde_json::Value>> {
+    let name = env.name;
+    let mut env_summary = serde_json::Map::new();
     let mut csv = String::from("regularizer,lambda,sparsity,iterations\n");
     let mut error_csv = String::from("regularizer,lambda,error,bound\n");
     let mut sparsity_series = Vec::new();
     let mut error_series = Vec::new();
     for sweep in sweeps {
-        let mut errors = Vec::new();
-        let mut worst_ratio: f64 = 0.0;
-        let mut min_gap = f64::INFINITY;
-        for (l, s) in lambdas.iter().zip(&sweep.solutions) {
-            writeln!(
-                csv,
-                "{},{l},{},{}",
-                sweep.reg_name, s.sparsity, s.iterations
-            )?;
-            let diffs: Vec<f64> = s.v.iter().zip(v_star).map(|(a, b)| a - b).collect();
-            let error = diffs.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
-            let bound = l * sweep.phi_uniform / (1.0 - gamma);
-            min_gap = min_gap.min(diffs.iter().copied().fold(f64::INFINITY, f64::min));
-            worst_ratio = worst_ratio.max(error / bound);
-            writeln!(error_csv, "{},{l},{error},{bound}", sweep.reg_name)?;
-            errors.push((*l, error));
-        }
-        sparsity_series.push(Series {
-            name: sweep.reg_name.into(),
-            points: lambdas
-                .iter()
-                .zip(&sweep.solutions)
-                .map(|(l, s)| (*l, s.sparsity))
-                .collect(),
-            dashed: false,
-            band: Vec::new(),
-        });
-        error_series.push(Series {
-            name: sweep.reg_name.into(),
-            points: errors,
-            dashed: false,
-            band: Vec::new(),
-        });
-        error_series.push(Series {
-            name: format!("{} bound (Thm 5)", sweep.reg_name),
-            points: lambdas
-                .iter()
-                .map(|l| (*l, l * sweep.phi_uniform / (1.0 - gamma)))
-                .collect(),
-            dashed: true,
-            band: Vec::new(),
-        });
-        let sparsities: Vec<f64> = sweep.solutions.iter().map(|s| s.sparsity).collect();
-        env_summary.insert(
-            sweep.reg_name.into(),
-            json!({
-                "min_sparsity": sparsities.iter().copied().fold(1.0, f64::min),
-                "sparsity_at_smallest_lambda": sparsities[0],
-                "sparsity_at_largest_lambda": sparsities[sparsities.len() - 1],
-                "smallest_lambda_with_full_support": lambdas.iter().zip(&sparsities)
-                    .find(|(_, d)| **d == 1.0).map(|(l, _)| *l),
-                "max_error_over_theorem5_bound": worst_ratio,
-                "min_of_v_lambda_minus_v_star": min_gap,
-                "max_rpi_iterations": sweep.solutions.iter().map(|s| s.iterations).max(),
-                "max_bellman_residual": sweep.solutions.iter().map(|s| s.bellman_residual).fold(0.0, f64::max),
-            }),
-        );
+        let gamma = env.mdp.gamma();
+        let (sparsity, error, summary) =
+            sweep_rows(sweep, lambdas, v_star, gamma, &mut csv, &mut error_csv)?;
+        sparsity_series.push(sparsity);
+        error_series.extend(error);
+        env_summary.insert(sweep.reg_name.into(), summary);
     }
     write_text(&out.join(format!("sparsity_{name}.csv")), &csv)?;
     write_text(&out.join(format!("error_{name}.csv")), &error_csv)?;
@@ -289,8 +316,18 @@ fn write_env(
         &[error_panel],
         1,
     )?;
+    Ok(env_summary)
+}
 
-    // Per-action probabilities at the monitored states.
+/// The optimal policy's per-action probabilities at the env's monitored states against lambda:
+/// a CSV and a figure (one panel per regularizer) per state.
+fn monitored_probabilities(
+    out: &Path,
+    env: &FigureEnv,
+    lambdas: &[f64],
+    sweeps: &[Sweep],
+) -> Result<()> {
+    let (name, na) = (env.name, env.mdp.n_actions());
     for (label, state) in &env.monitored {
         let mut csv = String::from("regularizer,lambda");
         (0..na).for_each(|a| write!(csv, ",a{a}").expect("string write"));
@@ -331,7 +368,7 @@ fn write_env(
             4,
         )?;
     }
-    Ok(env_summary)
+    Ok(())
 }
 
 /// Figure 1 (d): `||V* - V^{pi_k}||_inf` (unregularized values) of the RPI iterates.
