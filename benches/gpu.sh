@@ -224,7 +224,7 @@ done
 
 # 5. Whether one launch for K members pays on the GPU (the design question of populations
 #    there): a population's whole update, K Hopper-sized learners stacked into one batched
-#    update (rac_agent::population) against the same K learners updated one after another,
+#    update (rac_agent::batched) against the same K learners updated one after another,
 #    both with the device optimizer (benches/population_update.rs). Its own build (rac-agent's
 #    benches, with cuda on a GPU) comes last, so a slow one costs only this row. Without a GPU
 #    it runs on flex with K = 1, 4, so that the row is tested.

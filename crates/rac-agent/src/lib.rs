@@ -15,13 +15,15 @@
 //!   finiteness check of parameters, K MLPs stacked as one.
 //! - [`optim`]: Adam (fused on the host, or as device tensor ops, placed by
 //!   [`learner::config::Placement`]) and Polyak averaging.
-//! - [`population`]: K continuous learners in one batched update on stacked networks.
+//! - [`batched`]: K continuous learners batched into one update on stacked networks (one way
+//!   to train a population; rac-train's populations keep K separate learners on threads,
+//!   faster on the CPU backends).
 
 #![warn(missing_docs)]
 
+pub mod batched;
 pub mod continuous;
 pub mod discrete;
 pub mod learner;
 pub mod nets;
 pub mod optim;
-pub mod population;

@@ -1,7 +1,7 @@
 //! A learner's training state, in one struct: everything an update changes and a checkpoint
 //! holds (the networks, the target critics, the optimizers' moments, lambda and the update
 //! counter). The single learner ([`crate::learner::rac::Rac`]) and the stacked population
-//! ([`crate::population::StackedRac`]) hold one each; the divergence guard ([`crate::learner::guard`])
+//! ([`crate::batched::StackedRac`]) hold one each; the divergence guard ([`crate::learner::guard`])
 //! keeps a clone of it as the last good state and puts it back.
 //!
 //! The loop's own part of a run's state (its generator, the env step, the episode) is
@@ -17,7 +17,7 @@ use std::path::Path;
 
 /// The training state of a learner with actor `A`, twin critics `C` and lambda `T`
 /// ([`Temperature`]; `()` for the stacked population, whose fixed lambdas are part of its
-/// regularizers, `crate::population::phi`).
+/// regularizers, `crate::batched::phi`).
 #[derive(Clone)]
 pub struct LearnerState<A, C, T = Temperature> {
     /// The policy network `pi`.

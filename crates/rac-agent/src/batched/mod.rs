@@ -77,7 +77,7 @@ impl StackedBatch {
 
 /// Why learners cannot be stacked, or why a stacked update failed.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum PopulationError {
+pub enum BatchError {
     /// The learners differ in a way one stack cannot hold; the text says how.
     Unstackable(String),
     /// Members' losses were not finite since the last check: the population went back to its
@@ -90,11 +90,11 @@ pub enum PopulationError {
     },
 }
 
-impl std::fmt::Display for PopulationError {
+impl std::fmt::Display for BatchError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            PopulationError::Unstackable(why) => write!(f, "cannot stack these learners: {why}"),
-            PopulationError::Diverged { members, undone } => write!(
+            BatchError::Unstackable(why) => write!(f, "cannot stack these learners: {why}"),
+            BatchError::Diverged { members, undone } => write!(
                 f,
                 "members {members:?} had a non-finite loss since the last check; the population went back {undone} updates"
             ),
@@ -102,7 +102,7 @@ impl std::fmt::Display for PopulationError {
     }
 }
 
-impl std::error::Error for PopulationError {}
+impl std::error::Error for BatchError {}
 
 /// Everything an update changes, what the guard keeps and puts back: a learner's training state
 /// with stacked networks and no temperature (the members' fixed lambdas are in [`MemberPhis`]).
@@ -116,15 +116,15 @@ pub struct StackedRac {
     guard: Guard<State>,
 }
 
-fn unstackable<T>(why: String) -> Result<T, PopulationError> {
-    Err(PopulationError::Unstackable(why))
+fn unstackable<T>(why: String) -> Result<T, BatchError> {
+    Err(BatchError::Unstackable(why))
 }
 
 impl StackedRac {
     /// The population of `members`, fresh learners (no update yet) with the same
     /// [`RacConfig`], shapes and a fixed lambda each; their regularizers and lambdas may differ.
     /// Member `k` of the stack starts from exactly `members[k]`'s networks.
-    pub fn stack(members: &[&ContinuousRac]) -> Result<Self, PopulationError> {
+    pub fn stack(members: &[&ContinuousRac]) -> Result<Self, BatchError> {
         let Some(first) = members.first() else {
             return unstackable("a population has at least one member".into());
         };
@@ -229,7 +229,7 @@ impl StackedRac {
         batch: &StackedBatch,
         eps_next: Tensor<3>,
         eps_pi: Tensor<3>,
-    ) -> Result<(), PopulationError> {
+    ) -> Result<(), BatchError> {
         let (gamma, lr, phis) = (self.config.gamma, self.config.lr, &self.phis);
         let [k, b] = batch.reward.dims();
         // The critic half, eq. (9), for every member.
@@ -292,7 +292,7 @@ impl StackedRac {
 
     /// The guard's check now (one read of the flags): all finite since the last check, or the
     /// population back at its state then and the members that failed.
-    pub fn check(&mut self) -> Result<(), PopulationError> {
+    pub fn check(&mut self) -> Result<(), BatchError> {
         let state = &self.state;
         match self.guard.check(|| state.clone()) {
             Check::Good => Ok(()),
@@ -306,7 +306,7 @@ impl StackedRac {
                 let members = (0..k)
                     .filter(|&i| counts[i] != 0.0 || counts[k + i] != 0.0)
                     .collect();
-                Err(PopulationError::Diverged { members, undone })
+                Err(BatchError::Diverged { members, undone })
             }
         }
     }

@@ -1,4 +1,4 @@
-//! The stacked population learner (`rac_agent::population::StackedRac`) against the members
+//! The stacked population learner (`rac_agent::batched::StackedRac`) against the members
 //! trained one by one: K continuous learners with different regularizers and lambdas, stacked,
 //! then given the same minibatches and noise as the same learners updated separately. Each
 //! member's actor, critics and target critics must stay those of its own learner (tolerance:
@@ -12,7 +12,7 @@ use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_agent::nets::init::{hold, seeded};
-use rac_agent::population::{PopulationError, StackedBatch, StackedRac};
+use rac_agent::batched::{BatchError, StackedBatch, StackedRac};
 use rac_core::parse_spec;
 
 mod support;
@@ -181,7 +181,7 @@ fn the_guard_names_the_member_that_diverged_and_puts_the_population_back() {
     let err = step(&mut stacked, false).unwrap_err();
     assert_eq!(
         err,
-        PopulationError::Diverged {
+        BatchError::Diverged {
             members: vec![1],
             undone: 3
         }
@@ -204,7 +204,7 @@ fn learners_a_stack_cannot_hold_are_refused_with_the_reason() {
     let why = |learners: &[ContinuousRac]| {
         let refs: Vec<&ContinuousRac> = learners.iter().collect();
         match StackedRac::stack(&refs) {
-            Err(PopulationError::Unstackable(why)) => why,
+            Err(BatchError::Unstackable(why)) => why,
             Err(other) => panic!("{other}"),
             Ok(_) => panic!("stacked"),
         }

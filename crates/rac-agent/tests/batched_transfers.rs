@@ -9,7 +9,7 @@ use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::update::{host_reads, host_writes};
 use rac_agent::nets::init::{hold, seeded};
-use rac_agent::population::{StackedBatch, StackedRac};
+use rac_agent::batched::{StackedBatch, StackedRac};
 use rac_core::parse_spec;
 
 #[test]
