@@ -5,11 +5,11 @@
 //! `sync_every` updates (one read of all members' flags).
 
 use burn::tensor::{Device, Distribution, Tensor};
+use rac_agent::batched::{StackedBatch, StackedRac};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::update::{host_reads, host_writes};
 use rac_agent::nets::init::{hold, seeded};
-use rac_agent::batched::{StackedBatch, StackedRac};
 use rac_core::parse_spec;
 
 #[test]

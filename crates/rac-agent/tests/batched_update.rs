@@ -8,11 +8,11 @@
 //! stacked is refused with the reason.
 
 use burn::tensor::{Device, Distribution, Tensor};
+use rac_agent::batched::{BatchError, StackedBatch, StackedRac};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_agent::nets::init::{hold, seeded};
-use rac_agent::batched::{BatchError, StackedBatch, StackedRac};
 use rac_core::parse_spec;
 
 mod support;

@@ -191,8 +191,14 @@ fn positive_count(text: &str) -> Result<usize, String> {
     }
 }
 
-/// Runs what the command line asks for: training, or a subcommand.
-pub fn run(cli: Cli) -> Result<()> {
+/// Runs what the command line asks for: training, or a subcommand; how it ended, typed
+/// ([`crate::Error`]).
+pub fn run(cli: Cli) -> Result<(), crate::Error> {
+    run_command(cli).map_err(crate::Error::from)
+}
+
+/// [`run`], its errors as one chain.
+fn run_command(cli: Cli) -> Result<()> {
     let Some(command) = cli.command else {
         let (seeds, jobs) = (cli.train.seeds.clone(), cli.train.jobs);
         let (config, start) = resolve(cli.train)?;
@@ -255,7 +261,7 @@ pub fn run(cli: Cli) -> Result<()> {
             } else if let (Some(i), Some(k)) = (index, population) {
                 crate::sweep::run_population(&crate::sweep::population::group(&sweep, k, i)?, k)
             } else if let Some(i) = index {
-                crate::sweep::run_one(&sweep, i)
+                Ok(crate::sweep::run_one(&sweep, i)?)
             } else if let Some(k) = population {
                 crate::sweep::run_population(&sweep, k)
             } else {

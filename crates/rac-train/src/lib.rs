@@ -11,6 +11,7 @@
 pub mod chart;
 pub mod cli;
 pub mod commands;
+pub mod error;
 pub mod out;
 pub mod report;
 #[cfg(test)]
@@ -19,3 +20,5 @@ pub mod spec;
 pub mod stats;
 pub mod sweep;
 pub mod train;
+
+pub use error::Error;

@@ -163,7 +163,12 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
 
 /// Runs point `index` (0-based, the order of `--list`) in this process: skipped if done,
 /// resumed if it has a checkpoint.
-pub fn run_one(sweep: &Sweep, index: usize) -> Result<()> {
+pub fn run_one(sweep: &Sweep, index: usize) -> Result<(), crate::Error> {
+    run_point(sweep, index).map_err(crate::Error::from)
+}
+
+/// [`run_one`], its errors as one chain.
+fn run_point(sweep: &Sweep, index: usize) -> Result<()> {
     let Some(point) = sweep.points.get(index) else {
         bail!(
             "--index {index} is out of range: the sweep has {} runs (0..{})",

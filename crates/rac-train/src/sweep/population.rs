@@ -59,7 +59,7 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
         jobs.clamp(1, n.max(1))
     );
     let next = AtomicUsize::new(0);
-    let outcomes: Mutex<Vec<(usize, Result<()>)>> = Mutex::new(Vec::new());
+    let outcomes: Mutex<Vec<(usize, Result<(), crate::Error>)>> = Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for _ in 0..jobs.clamp(1, n.max(1)) {
             s.spawn(|| loop {
@@ -79,9 +79,9 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
         let point = &sweep.points[i];
         match result {
             Ok(()) => crate::note!("member {}: {}", point.label(), final_eval(&point.dir)),
-            Err(e) if e.downcast_ref::<Interrupted>().is_some() => {
-                crate::note!("member {}: {e}", point.label());
-                interrupted.get_or_insert(e);
+            Err(crate::Error::Interrupted(stopped)) => {
+                crate::note!("member {}: {stopped}", point.label());
+                interrupted.get_or_insert(stopped);
             }
             Err(e) => {
                 crate::note!("member {} FAILED: {e:#}", point.label());
@@ -92,9 +92,9 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
     if !failed.is_empty() {
         bail!("{} members failed: {}", failed.len(), failed.join(", "));
     }
-    if let Some(e) = interrupted {
+    if let Some(stopped) = interrupted {
         return Err(Interrupted {
-            step: e.downcast_ref::<Interrupted>().map_or(0, |i| i.step),
+            step: stopped.step,
             run_dir: sweep.out.clone(),
             population: true,
         }

@@ -74,7 +74,8 @@ pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Resul
 ///    always through `Session::finish`.
 ///
 /// A fresh run refuses a directory that already holds one (see [`train_in`] for `--overwrite`);
-/// a stop by signal is the error [`crate::train::Interrupted`].
+/// a stop by signal is the error [`crate::train::Interrupted`] in the chain, which
+/// [`crate::Error::from`] sorts out as [`crate::Error::Interrupted`].
 pub fn train_with(opts: &RunConfig, reg: SharedRegularizer, resume: bool) -> Result<()> {
     let start = if resume { Start::Resume } else { Start::Fresh };
     train_in(opts, reg, start)
