@@ -14,6 +14,8 @@ pub use budget::{check_device_copy, check_network_memory, check_population_memor
 mod device;
 pub use device::DeviceRows;
 mod io;
+mod replay;
+pub use replay::{DeviceReplay, Replay};
 mod rows;
 
 use rows::{resident, Rows};

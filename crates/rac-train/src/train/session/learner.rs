@@ -2,11 +2,10 @@
 //! by the env's action space, behind the one [`Agent`] trait; and the loop's own part of acting
 //! (the warm-up's uniform actions, the env's form of an action).
 
-use crate::train::buffer::Sample;
 use burn::tensor::Device;
 use rac_agent::continuous::{ContinuousRac, RacConfig};
 use rac_agent::discrete::DiscreteRac;
-use rac_agent::learner::agent::{Agent, HostBatch};
+use rac_agent::learner::agent::Agent;
 use rac_agent::learner::temperature::LambdaSetting;
 use rac_core::SharedRegularizer;
 use rac_envs::{Action, Space};
@@ -65,16 +64,5 @@ pub fn random_action(action_space: &Space, rng: &mut impl Rng) -> Action {
                 .map(|_| rng.random_range(-1.0..1.0))
                 .collect(),
         ),
-    }
-}
-
-/// A sampled minibatch as the agent takes it.
-pub fn host_batch(s: &Sample) -> HostBatch<'_> {
-    HostBatch {
-        obs: &s.obs,
-        action: &s.action,
-        reward: &s.reward,
-        next_obs: &s.next_obs,
-        terminated: &s.terminated,
     }
 }

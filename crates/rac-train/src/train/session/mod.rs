@@ -15,7 +15,7 @@ pub(crate) mod run;
 pub mod stop;
 
 use crate::stats::mean_std;
-use crate::train::buffer::{DeviceRows, ReplayBuffer, Transition};
+use crate::train::buffer::{Replay, ReplayBuffer, Transition};
 use crate::train::checkpoint::run_dir::RunLock;
 use crate::train::checkpoint::RunIdentity;
 use crate::train::checkpoint::{self, LoopState};
@@ -24,7 +24,7 @@ use crate::train::logs::csv::Csv;
 use crate::train::logs::finished::{write_finished, Reason};
 use crate::train::session::diverged::{check_action, stop_diverged};
 use crate::train::session::episode_log::EpisodeLog;
-use crate::train::session::learner::{host_batch, random_action, Mode};
+use crate::train::session::learner::{random_action, Mode};
 use crate::train::session::progress::Progress;
 use crate::train::session::stop::{stop_requested, Interrupted};
 use crate::train::settings::config::RunConfig;
@@ -88,9 +88,9 @@ pub(super) struct Session<'a> {
     base: Device,
     learner_dev: Device,
     learner: Box<dyn Agent>,
-    buffer: ReplayBuffer,
-    /// The buffer's copy on the learner's device (`replay = "device"`), else `None`.
-    device_rows: Option<DeviceRows>,
+    /// The replay buffer, on the host or with its copy on the learner's device
+    /// (`replay = "device"`).
+    replay: Box<dyn Replay>,
     /// The loop's random stream: warm-up actions, exploration, minibatches, evaluation noise.
     rng: ChaCha8Rng,
     log: Logger,
@@ -138,7 +138,7 @@ impl<'a> Session<'a> {
             Action::Continuous(a) => a.clone(),
             Action::Discrete(i) => vec![*i as f64],
         };
-        self.buffer.push(&Transition {
+        self.replay.push(&Transition {
             obs: &self.obs,
             action: &stored,
             reward: step.reward,
@@ -173,7 +173,7 @@ impl<'a> Session<'a> {
     pub(super) fn update(&mut self, t: usize) -> Step {
         let o = self.opts;
         if !(t > o.learning_starts
-            && self.buffer.len() >= o.min_fill()
+            && self.replay.host().len() >= o.min_fill()
             && t.is_multiple_of(o.train_freq))
         {
             return Ok(());
@@ -212,18 +212,9 @@ impl<'a> Session<'a> {
     /// One update of the learner on a minibatch of `batch` transitions, drawn from the host
     /// buffer or its device copy (the same draw either way).
     fn update_once(&mut self, batch: usize) -> Result<UpdateMetrics, NonFinite> {
-        let dev = &self.learner_dev;
-        match self.device_rows.as_mut() {
-            Some(rows) => {
-                let minibatch = rows.sample(&self.buffer, batch, &mut self.rng);
-                self.learner.update((&minibatch).into(), dev, &mut self.rng)
-            }
-            None => {
-                let sample = self.buffer.sample(batch, &mut self.rng);
-                self.learner
-                    .update(host_batch(&sample).into(), dev, &mut self.rng)
-            }
-        }
+        let drawn = self.replay.draw(batch, &mut self.rng);
+        self.learner
+            .update(drawn.minibatch(), &self.learner_dev, &mut self.rng)
     }
 
     /// 3. Evaluate: every `eval_every` steps and at the last, `eval_episodes` greedy episodes on
@@ -319,7 +310,7 @@ impl<'a> Session<'a> {
             mean,
             &format!(
                 "step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({speed}, {} transitions stored)",
-                self.buffer.len()
+                self.replay.host().len()
             ),
         );
         Ok(self.opts.stop_return.is_some_and(|goal| mean >= goal))
@@ -362,7 +353,7 @@ impl<'a> Session<'a> {
             identity: &self.identity,
             run_dir: &self.run_dir,
             learner: self.learner.as_ref(),
-            buffer: &self.buffer,
+            buffer: self.replay.host(),
             rng: &self.rng,
             episode: &self.episode,
             eval_due: self.eval_due,
@@ -399,7 +390,7 @@ impl<'a> Session<'a> {
                     identity: &self.identity,
                     run_dir,
                     learner: self.learner.as_ref(),
-                    buffer: &self.buffer,
+                    buffer: self.replay.host(),
                     rng: &self.rng,
                     episode: &self.episode,
                     eval_due: self.eval_due,

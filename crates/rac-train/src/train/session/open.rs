@@ -3,7 +3,9 @@
 //! checkpoint on resume ([`Restored::from_checkpoint`]) after every check, bring the env to
 //! where the run stands ([`start_env`]), and only then write the directory ([`write_start`]).
 
-use crate::train::buffer::{check_device_copy, check_network_memory, DeviceRows, ReplayBuffer};
+use crate::train::buffer::{
+    check_device_copy, check_network_memory, DeviceReplay, Replay, ReplayBuffer,
+};
 use crate::train::checkpoint::numerics::{self, Provenance};
 use crate::train::checkpoint::run_dir::{
     check_recorded, check_run_files, prepare_fresh, RunLock, Start,
@@ -80,8 +82,7 @@ impl<'a> Session<'a> {
             action_space,
             base,
             learner_dev,
-            buffer,
-            device_rows,
+            replay,
             ..
         } = built;
         Ok(Session {
@@ -94,8 +95,7 @@ impl<'a> Session<'a> {
             base,
             learner_dev,
             learner,
-            buffer,
-            device_rows,
+            replay,
             rng: restored.rng,
             log,
             eval_csv,
@@ -122,8 +122,7 @@ struct Built {
     learner_dev: Device,
     lambda: LambdaSetting,
     learner: Option<Box<dyn Agent>>,
-    buffer: ReplayBuffer,
-    device_rows: Option<DeviceRows>,
+    replay: Box<dyn Replay>,
 }
 
 impl Built {
@@ -157,9 +156,9 @@ impl Built {
             check_device_copy(capacity, env.observation_space(), act_dim)?;
         }
         let buffer = ReplayBuffer::for_space(capacity, env.observation_space(), act_dim)?;
-        let device_rows = match opts.replay.replay() {
-            Placement::Device => Some(DeviceRows::new(&buffer, &base)?),
-            Placement::Host => None,
+        let replay: Box<dyn Replay> = match opts.replay.replay() {
+            Placement::Device => Box::new(DeviceReplay::new(buffer, &base)?),
+            Placement::Host => Box::new(buffer),
         };
         Ok(Built {
             identity,
@@ -170,8 +169,7 @@ impl Built {
             learner_dev,
             lambda,
             learner: Some(learner),
-            buffer,
-            device_rows,
+            replay,
         })
     }
 }
@@ -232,8 +230,8 @@ impl Restored {
             bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", state.step, opts.total_steps);
         }
         learner.set_updates(state.updates);
-        let refill = if checkpoint::load_buffer(run_dir, &mut built.buffer)? {
-            format!("{} transitions restored", built.buffer.len())
+        let refill = if checkpoint::load_buffer(run_dir, built.replay.host_mut())? {
+            format!("{} transitions restored", built.replay.host().len())
         } else {
             "the replay buffer was not saved: it refills first, so the run goes on from \
              here but not as it would have without the stop"
@@ -329,14 +327,15 @@ fn announce(run_dir: &Path, opts: &RunConfig, built: &Built, restored: &Restored
         opts.device,
         opts.total_steps,
         run_dir.display(),
-        built.buffer.bytes() as f64 / 1e6
+        built.replay.host().bytes() as f64 / 1e6
     );
-    if opts.save_buffer == SaveBuffer::Auto && !opts.save_buffer.saves(built.buffer.bytes()) {
+    if opts.save_buffer == SaveBuffer::Auto && !opts.save_buffer.saves(built.replay.host().bytes())
+    {
         crate::note!(
             "note: the replay buffer ({:.1} GB) is over the 2 GB of save_buffer = auto: \
              checkpoints leave it out, so a resumed run refills it (--save-buffer always \
              keeps it)",
-            built.buffer.bytes() as f64 / 1e9
+            built.replay.host().bytes() as f64 / 1e9
         );
     }
 }
