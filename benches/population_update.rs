@@ -20,10 +20,10 @@
 #[path = "support.rs"]
 mod support;
 use burn::tensor::{Distribution, Tensor};
+use rac_agent::batched::{StackedBatch, StackedRac};
 use rac_agent::continuous::{Batch, ContinuousRac, RacConfig};
 use rac_agent::learner::config::Placement;
 use rac_agent::nets::init::seeded;
-use rac_agent::batched::{StackedBatch, StackedRac};
 use rac_core::parse_spec;
 use std::time::Instant;
 use support::{bench_device, env_usize, hopper_batch, median, ACT, OBS};

@@ -26,6 +26,8 @@ pub trait Replay {
 }
 
 /// A drawn minibatch: host rows, or rows gathered on the learner's device.
+// One per update, moved once: boxing the device variant would cost an allocation per update.
+#[allow(clippy::large_enum_variant)]
 pub enum Drawn {
     /// Row-major `f32` rows on the host (uploaded by the learner with its noise).
     Host(Sample),
