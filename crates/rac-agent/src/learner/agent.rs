@@ -24,6 +24,47 @@ pub enum Mode {
 
 pub use rac_envs::Action;
 
+/// A minibatch as the replay buffer draws it on the host, owned: the row format the learner
+/// reads ([`HostRows::batch`] lends it as a [`HostBatch`]), filled by the buffer. The device
+/// form is [`Batch::from_packed`]'s `s | a | r | s' | d` rows.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct HostRows {
+    /// Observations `s`, `[batch * obs_dim]`.
+    pub obs: Vec<f32>,
+    /// Actions `a`, `[batch * act_dim]` (the index, as a float, for discrete actions).
+    pub action: Vec<f32>,
+    /// Rewards `r`, `[batch]`.
+    pub reward: Vec<f32>,
+    /// Next observations `s'`, `[batch * obs_dim]`.
+    pub next_obs: Vec<f32>,
+    /// 1 for a terminal transition, else 0, `[batch]`.
+    pub terminated: Vec<f32>,
+}
+
+impl HostRows {
+    /// Room for `batch` rows of these sizes.
+    pub fn with_capacity(batch: usize, obs_dim: usize, act_dim: usize) -> Self {
+        HostRows {
+            obs: Vec::with_capacity(batch * obs_dim),
+            action: Vec::with_capacity(batch * act_dim),
+            reward: Vec::with_capacity(batch),
+            next_obs: Vec::with_capacity(batch * obs_dim),
+            terminated: Vec::with_capacity(batch),
+        }
+    }
+
+    /// The rows as the learner takes them.
+    pub fn batch(&self) -> HostBatch<'_> {
+        HostBatch {
+            obs: &self.obs,
+            action: &self.action,
+            reward: &self.reward,
+            next_obs: &self.next_obs,
+            terminated: &self.terminated,
+        }
+    }
+}
+
 /// A minibatch as the replay buffer samples it: row-major `f32`, `batch` rows each. `action`
 /// holds `dim(A)` values per row (the index, as a float, for discrete actions); `terminated`
 /// is 1 for a terminal transition (no bootstrap), 0 otherwise, time-limit truncations included.

@@ -7,6 +7,7 @@
 //! the memory of a run is known at step 0 (benches/memory.sh measures it), and a machine without
 //! enough memory fails at once rather than when the buffer fills, hours into the run.
 
+use rac_agent::learner::agent::HostRows;
 use rand::Rng;
 
 mod budget;
@@ -27,15 +28,6 @@ pub struct Transition<'a> {
     pub reward: f64,
     pub next_obs: &'a [f64],
     pub terminated: bool,
-}
-
-/// A sampled minibatch, row-major `f32`.
-pub struct Sample {
-    pub obs: Vec<f32>,
-    pub action: Vec<f32>,
-    pub reward: Vec<f32>,
-    pub next_obs: Vec<f32>,
-    pub terminated: Vec<f32>,
 }
 
 pub struct ReplayBuffer {
@@ -170,15 +162,9 @@ impl ReplayBuffer {
 
     /// `batch` transitions drawn uniformly with replacement from the stored ones (the buffer
     /// must not be empty).
-    pub fn sample(&self, batch: usize, rng: &mut impl Rng) -> Sample {
+    pub fn sample(&self, batch: usize, rng: &mut impl Rng) -> HostRows {
         let (o, a) = (self.obs_dim, self.act_dim);
-        let mut s = Sample {
-            obs: Vec::with_capacity(batch * o),
-            action: Vec::with_capacity(batch * a),
-            reward: Vec::with_capacity(batch),
-            next_obs: Vec::with_capacity(batch * o),
-            terminated: Vec::with_capacity(batch),
-        };
+        let mut s = HostRows::with_capacity(batch, o, a);
         for i in self.indices(batch, rng) {
             self.obs.extend(i * o, o, &mut s.obs);
             self.next_obs.extend(i * o, o, &mut s.next_obs);

@@ -2,13 +2,14 @@
 //! transition, draw a minibatch in the form the learner takes ([`Drawn::minibatch`]), and the
 //! host buffer it keeps (checkpoints save it). [`ReplayBuffer`] draws on the host;
 //! [`DeviceReplay`] keeps the host buffer and its copy on the learner's device, and gathers the
-//! same draws there. The row format (`s | a | r | s' | d`, `f32`, `terminated` as 1 or 0) is the
-//! buffer's: the loop never builds a minibatch itself.
+//! same draws there. The row format is the learner's (`rac_agent::learner::agent::HostRows` on
+//! the host, `Batch::from_packed`'s `s | a | r | s' | d` on the device, `f32`, `terminated` as
+//! 1 or 0); the buffer fills it, and the loop never builds a minibatch itself.
 
-use super::{DeviceRows, ReplayBuffer, Sample, Transition};
+use super::{DeviceRows, ReplayBuffer, Transition};
 use anyhow::Result;
 use burn::tensor::Device;
-use rac_agent::learner::agent::{HostBatch, Minibatch};
+use rac_agent::learner::agent::{HostRows, Minibatch};
 use rac_agent::learner::update::Batch;
 use rand_chacha::ChaCha8Rng;
 
@@ -30,7 +31,7 @@ pub trait Replay {
 #[allow(clippy::large_enum_variant)]
 pub enum Drawn {
     /// Row-major `f32` rows on the host (uploaded by the learner with its noise).
-    Host(Sample),
+    Host(HostRows),
     /// Rows on the learner's device.
     Device(Batch),
 }
@@ -39,14 +40,7 @@ impl Drawn {
     /// The minibatch as the learner takes it.
     pub fn minibatch(&self) -> Minibatch<'_> {
         match self {
-            Drawn::Host(s) => HostBatch {
-                obs: &s.obs,
-                action: &s.action,
-                reward: &s.reward,
-                next_obs: &s.next_obs,
-                terminated: &s.terminated,
-            }
-            .into(),
+            Drawn::Host(rows) => rows.batch().into(),
             Drawn::Device(b) => b.into(),
         }
     }
