@@ -74,10 +74,8 @@ impl From<anyhow::Error> for Halt {
 /// A step's result: `Ok(())` goes on.
 pub(super) type Step<T = ()> = std::result::Result<T, Halt>;
 
-/// Everything one run holds between steps.
-pub(super) struct Session<'a> {
-    opts: &'a RunConfig,
-    run_dir: PathBuf,
+/// What a run is built with, its learner aside: the envs, the devices and the replay buffer.
+pub(super) struct Parts {
     /// The env and spaces, recorded in every checkpoint.
     identity: RunIdentity,
     env: RecordEpisodeStatistics<Box<dyn Env>>,
@@ -87,10 +85,18 @@ pub(super) struct Session<'a> {
     /// The acting device (`valid()` copies) and the learner's autodiff device.
     base: Device,
     learner_dev: Device,
-    learner: Box<dyn Agent>,
     /// The replay buffer, on the host or with its copy on the learner's device
     /// (`replay = "device"`).
     replay: Box<dyn Replay>,
+}
+
+/// Everything one run holds between steps.
+pub(super) struct Session<'a> {
+    opts: &'a RunConfig,
+    run_dir: PathBuf,
+    /// The envs, the devices and the replay buffer.
+    parts: Parts,
+    learner: Box<dyn Agent>,
     /// The loop's random stream: warm-up actions, exploration, minibatches, evaluation noise.
     rng: ChaCha8Rng,
     log: Logger,
@@ -117,10 +123,10 @@ impl<'a> Session<'a> {
     ///    bootstraps), reset at the end of an episode.
     pub(super) fn collect(&mut self, t: usize) -> Step {
         let action = if t <= self.opts.learning_starts {
-            random_action(&self.action_space, &mut self.rng)
+            random_action(&self.parts.action_space, &mut self.rng)
         } else {
             self.learner
-                .act(&self.obs, Mode::Explore, &self.base, &mut self.rng)
+                .act(&self.obs, Mode::Explore, &self.parts.base, &mut self.rng)
                 .map_err(|cause| Halt::Diverged {
                     step: t,
                     weights_finite: false,
@@ -132,13 +138,13 @@ impl<'a> Session<'a> {
             weights_finite: false,
             cause,
         })?;
-        let step = self.env.step(&action).map_err(anyhow::Error::from)?;
+        let step = self.parts.env.step(&action).map_err(anyhow::Error::from)?;
         self.episode.step(&action);
         let stored = match &action {
             Action::Continuous(a) => a.clone(),
             Action::Discrete(i) => vec![*i as f64],
         };
-        self.replay.push(&Transition {
+        self.parts.replay.push(&Transition {
             obs: &self.obs,
             action: &stored,
             reward: step.reward,
@@ -155,11 +161,11 @@ impl<'a> Session<'a> {
                 // A real end: the next episode gets its own seed from the loop's generator.
                 let seed = self.rng.random::<u64>();
                 self.episode = EpisodeLog::new(seed);
-                self.env.reset(Some(seed)).0
+                self.parts.env.reset(Some(seed)).0
             } else {
                 // A lost life inside an episode (EpisodicLife): the game goes on.
                 self.episode.soft_reset();
-                self.env.reset(None).0
+                self.parts.env.reset(None).0
             }
         } else {
             step.obs
@@ -173,7 +179,7 @@ impl<'a> Session<'a> {
     pub(super) fn update(&mut self, t: usize) -> Step {
         let o = self.opts;
         if !(t > o.learning_starts
-            && self.replay.host().len() >= o.min_fill()
+            && self.parts.replay.host().len() >= o.min_fill()
             && t.is_multiple_of(o.train_freq))
         {
             return Ok(());
@@ -212,9 +218,9 @@ impl<'a> Session<'a> {
     /// One update of the learner on a minibatch of `batch` transitions, drawn from the host
     /// buffer or its device copy (the same draw either way).
     fn update_once(&mut self, batch: usize) -> Result<UpdateMetrics, NonFinite> {
-        let drawn = self.replay.draw(batch, &mut self.rng);
+        let drawn = self.parts.replay.draw(batch, &mut self.rng);
         self.learner
-            .update(drawn.minibatch(), &self.learner_dev, &mut self.rng)
+            .update(drawn.minibatch(), &self.parts.learner_dev, &mut self.rng)
     }
 
     /// 3. Evaluate: every `eval_every` steps and at the last, `eval_episodes` greedy episodes on
@@ -269,11 +275,11 @@ impl<'a> Session<'a> {
         };
         let evaluation = evaluate(
             self.learner.as_ref(),
-            &mut self.eval_envs,
+            &mut self.parts.eval_envs,
             self.opts.eval_episodes,
             self.opts.seed.wrapping_add(1_000_000),
             self.opts.gamma,
-            &self.base,
+            &self.parts.base,
         )
         .map_err(|cause| {
             // A greedy action from broken weights fails in the env: a divergence too.
@@ -310,7 +316,7 @@ impl<'a> Session<'a> {
             mean,
             &format!(
                 "step {t:>8}: eval return {mean:10.2} +- {std:8.2}  ({speed}, {} transitions stored)",
-                self.replay.host().len()
+                self.parts.replay.host().len()
             ),
         );
         Ok(self.opts.stop_return.is_some_and(|goal| mean >= goal))
@@ -350,10 +356,10 @@ impl<'a> Session<'a> {
         let started = Instant::now();
         Snapshot {
             opts: self.opts,
-            identity: &self.identity,
+            identity: &self.parts.identity,
             run_dir: &self.run_dir,
             learner: self.learner.as_ref(),
-            buffer: self.replay.host(),
+            buffer: self.parts.replay.host(),
             rng: &self.rng,
             episode: &self.episode,
             eval_due: self.eval_due,
@@ -387,10 +393,10 @@ impl<'a> Session<'a> {
                 } = self;
                 let snapshot = Snapshot {
                     opts: self.opts,
-                    identity: &self.identity,
+                    identity: &self.parts.identity,
                     run_dir,
                     learner: self.learner.as_ref(),
-                    buffer: self.replay.host(),
+                    buffer: self.parts.replay.host(),
                     rng: &self.rng,
                     episode: &self.episode,
                     eval_due: self.eval_due,

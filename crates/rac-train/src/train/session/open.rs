@@ -19,12 +19,12 @@ use crate::train::session::env::make_env;
 use crate::train::session::episode_log::EpisodeLog;
 use crate::train::session::learner::{make_agent, stored_action_dim};
 use crate::train::session::progress::Progress;
+use crate::train::session::Parts;
 use crate::train::session::Session;
 use crate::train::settings::config::RunConfig;
 use crate::train::settings::save_buffer::SaveBuffer;
 use crate::train::Logger;
 use anyhow::{bail, Result};
-use burn::tensor::Device;
 use rac_agent::learner::agent::Agent;
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::{continuous_target, discrete_target, LambdaSetting};
@@ -62,7 +62,7 @@ impl<'a> Session<'a> {
             Restored::fresh(opts)
         };
         let (episode, obs) = start_env(
-            &mut built.env,
+            &mut built.parts.env,
             restored.episode.clone(),
             opts,
             restored.first_step,
@@ -75,27 +75,11 @@ impl<'a> Session<'a> {
             Some(loaded) => loaded,
             None => built.learner.take().expect("built"),
         };
-        let Built {
-            identity,
-            env,
-            eval_envs,
-            action_space,
-            base,
-            learner_dev,
-            replay,
-            ..
-        } = built;
         Ok(Session {
             opts,
             run_dir,
-            identity,
-            env,
-            eval_envs,
-            action_space,
-            base,
-            learner_dev,
+            parts: built.parts,
             learner,
-            replay,
             rng: restored.rng,
             log,
             eval_csv,
@@ -111,18 +95,12 @@ impl<'a> Session<'a> {
     }
 }
 
-/// What a run trains with, before any checkpoint is read: the envs, the learner as
-/// initialized from the seed, the replay buffer (and its device copy).
+/// What a run trains with, before any checkpoint is read: the parts the session keeps
+/// ([`Parts`]), the learner as initialized from the seed and its lambda.
 struct Built {
-    identity: RunIdentity,
-    env: RecordEpisodeStatistics<Box<dyn Env>>,
-    eval_envs: Vec<Box<dyn Env>>,
-    action_space: Space,
-    base: Device,
-    learner_dev: Device,
+    parts: Parts,
     lambda: LambdaSetting,
     learner: Option<Box<dyn Agent>>,
-    replay: Box<dyn Replay>,
 }
 
 impl Built {
@@ -161,15 +139,17 @@ impl Built {
             Placement::Host => Box::new(buffer),
         };
         Ok(Built {
-            identity,
-            env,
-            eval_envs,
-            action_space,
-            base,
-            learner_dev,
+            parts: Parts {
+                identity,
+                env,
+                eval_envs,
+                action_space,
+                base,
+                learner_dev,
+                replay,
+            },
             lambda,
             learner: Some(learner),
-            replay,
         })
     }
 }
@@ -217,7 +197,7 @@ impl Restored {
         checkpoint::recover(run_dir)?;
         let initial = built.learner.take().expect("built");
         let (mut learner, state) = checkpoint::load(run_dir, initial)?;
-        state.check_identity(&built.identity)?;
+        state.check_identity(&built.parts.identity)?;
         if let Some(recorded) = &state.settings {
             check_recorded(recorded, opts)?;
         }
@@ -230,8 +210,8 @@ impl Restored {
             bail!("the checkpoint is at step {} and total_steps is {}: pass a larger --total-steps to continue", state.step, opts.total_steps);
         }
         learner.set_updates(state.updates);
-        let refill = if checkpoint::load_buffer(run_dir, built.replay.host_mut())? {
-            format!("{} transitions restored", built.replay.host().len())
+        let refill = if checkpoint::load_buffer(run_dir, built.parts.replay.host_mut())? {
+            format!("{} transitions restored", built.parts.replay.host().len())
         } else {
             "the replay buffer was not saved: it refills first, so the run goes on from \
              here but not as it would have without the stop"
@@ -321,21 +301,22 @@ fn announce(run_dir: &Path, opts: &RunConfig, built: &Built, restored: &Restored
     }
     crate::note!(
         "training {} with {} (lambda {:?}) on {:?} for {} steps -> {} (replay buffer {:.1} MB)",
-        built.env.id(),
+        built.parts.env.id(),
         opts.reg,
         built.lambda,
         opts.device,
         opts.total_steps,
         run_dir.display(),
-        built.replay.host().bytes() as f64 / 1e6
+        built.parts.replay.host().bytes() as f64 / 1e6
     );
-    if opts.save_buffer == SaveBuffer::Auto && !opts.save_buffer.saves(built.replay.host().bytes())
+    if opts.save_buffer == SaveBuffer::Auto
+        && !opts.save_buffer.saves(built.parts.replay.host().bytes())
     {
         crate::note!(
             "note: the replay buffer ({:.1} GB) is over the 2 GB of save_buffer = auto: \
              checkpoints leave it out, so a resumed run refills it (--save-buffer always \
              keeps it)",
-            built.replay.host().bytes() as f64 / 1e9
+            built.parts.replay.host().bytes() as f64 / 1e9
         );
     }
 }
