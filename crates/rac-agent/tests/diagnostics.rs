@@ -15,7 +15,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 mod support;
-use support::Data;
+use rac_agent::learner::agent::HostRows;
+use support::data;
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f64> {
     t.into_data().convert::<f64>().try_to_vec::<f64>().unwrap()
@@ -36,7 +37,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
     let _generator = hold();
     let dev = Device::flex().autodiff();
     let plain = dev.clone().inner();
-    let data = Data::new(16);
+    let data = data(16);
     let b = 16;
     for reg in ["shannon", "tsallis"] {
         let mut rac = discrete(reg, &dev);
@@ -83,7 +84,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
 
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         rac.request_diagnostics();
-        let m = Learner::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
+        let m = Learner::update(&mut rac, data.batch().into(), &dev, &mut rng).unwrap();
         let d = m.diagnostics;
         // f32 networks against f64 sums here: 1e-4 relative.
         let close = |name: &str, got: Option<f64>, want: f64| {
@@ -107,7 +108,7 @@ fn the_discrete_diagnostics_are_the_values_of_the_networks_before_the_step() {
             );
         }
         // The next update was not asked: nothing measured.
-        let m = Learner::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
+        let m = Learner::update(&mut rac, data.batch().into(), &dev, &mut rng).unwrap();
         assert!(
             m.diagnostics.named().is_empty(),
             "{reg}: {:?}",
@@ -121,8 +122,8 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
     let _generator = hold();
     let dev = Device::flex().autodiff();
     let plain = dev.clone().inner();
-    let data = Data::new(32);
-    let probe = Tensor::<1>::from_floats(data.obs.as_slice(), &plain).reshape([32, 4]);
+    let rows = data(32);
+    let probe = Tensor::<1>::from_floats(rows.obs.as_slice(), &plain).reshape([32, 4]);
     // Discrete (tsallis: the sparse head) and continuous, 5 updates each, diagnostics on every
     // update of one learner and on none of the other.
     let mut finals = Vec::new();
@@ -133,7 +134,7 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
             if diagnose {
                 rac.request_diagnostics();
             }
-            Learner::update(&mut rac, data.host().into(), &dev, &mut rng).unwrap();
+            Learner::update(&mut rac, rows.batch().into(), &dev, &mut rng).unwrap();
         }
         let q = values(rac.state.critic.valid().min_q(probe.clone()));
         finals.push((values(rac.state.actor.valid_probs(probe.clone())), q));
@@ -143,9 +144,9 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
         "discrete: diagnostics changed the update"
     );
 
-    let continuous = Data {
+    let continuous = HostRows {
         action: (0..64).map(|k| (k as f32 * 0.71).sin() * 0.9).collect(),
-        ..Data::new(32)
+        ..data(32)
     };
     let mut finals = Vec::new();
     for diagnose in [false, true] {
@@ -163,7 +164,7 @@ fn asking_for_diagnostics_leaves_the_updates_bit_for_bit_the_same() {
                 rac.request_diagnostics();
             }
             last =
-                Some(Learner::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap());
+                Some(Learner::update(&mut rac, continuous.batch().into(), &dev, &mut rng).unwrap());
         }
         let d = last.unwrap().diagnostics;
         assert_eq!(d.entropy.is_some(), diagnose);

@@ -22,8 +22,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 mod support;
+use rac_agent::learner::agent::HostRows;
 use rac_agent::nets::init::hold;
-use support::Data;
+use support::data;
 
 fn config(optimizer: Placement) -> RacConfig {
     RacConfig {
@@ -56,9 +57,9 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
         target: -2.0,
     };
     let wave = |k: usize| (k as f32 * 0.71).sin();
-    let continuous = Data {
+    let continuous = HostRows {
         action: (0..32 * 2).map(wave).collect(),
-        ..Data::new(32)
+        ..data(32)
     };
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for lambda in [LambdaSetting::Fixed(0.2), auto] {
@@ -83,7 +84,7 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
                 (Placement::Device, _) => [0, 0, 0, 1, 0, 0, 0, 1].map(|r| (r, 1)).to_vec(),
             };
             assert_eq!(
-                transfers_per_update(&mut rac, continuous.host().into(), 8),
+                transfers_per_update(&mut rac, continuous.batch().into(), 8),
                 want,
                 "{placement} {lambda:?}"
             );
@@ -92,7 +93,7 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
                 rac.request_diagnostics();
                 let before = host_reads();
                 let m =
-                    Learner::update(&mut rac, continuous.host().into(), &dev, &mut rng).unwrap();
+                    Learner::update(&mut rac, continuous.batch().into(), &dev, &mut rng).unwrap();
                 assert!(m.measured && m.critic_loss.is_finite());
                 assert!(host_reads() - before >= 2);
             }
@@ -108,17 +109,17 @@ fn the_device_update_reads_nothing_back_and_uploads_its_batch_once() {
         &dev,
     );
     assert_eq!(
-        transfers_per_update(&mut rac, Data::new(32).host().into(), 8),
+        transfers_per_update(&mut rac, data(32).batch().into(), 8),
         [0, 0, 0, 1, 0, 0, 0, 1].map(|r| (r, 1)).to_vec()
     );
     // A minibatch already on the device (a device replay buffer's gather): the discrete update
     // uploads nothing, the continuous one its noise alone.
-    let on_device = Data::new(32).host().upload(&[], &dev).batch;
+    let on_device = data(32).batch().upload(&[], &dev).batch;
     assert_eq!(
         transfers_per_update(&mut rac, Minibatch::Device(&on_device), 4),
         [0, 0, 0, 1].map(|r| (r, 0)).to_vec()
     );
-    let on_device = continuous.host().upload(&[], &dev).batch;
+    let on_device = continuous.batch().upload(&[], &dev).batch;
     let mut rac = ContinuousRac::new(
         4,
         2,

@@ -26,7 +26,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 mod support;
-use support::Data;
+use rac_agent::learner::agent::HostRows;
+use support::data;
 
 const UPDATES: usize = 20;
 const TOL: f64 = 1e-4;
@@ -89,7 +90,7 @@ fn same_run(
     what: &str,
     mut flex: Box<dyn Agent>,
     wgpu_agent: Box<dyn Agent>,
-    batch: &Data,
+    batch: &HostRows,
     probe: &[f32],
     rows: usize,
     actions: &[f32],
@@ -105,7 +106,7 @@ fn same_run(
         // Measure every update on both (the device path reads nothing otherwise).
         flex.request_diagnostics();
         wgpu_agent.request_diagnostics();
-        let mb = || Minibatch::from(batch.host());
+        let mb = || Minibatch::from(batch.batch());
         let f = flex.update(mb(), devs.0, &mut rf).unwrap();
         let w = wgpu_agent.update(mb(), devs.1, &mut rw).unwrap();
         close_metrics(&format!("{what} update {step}"), &f, &w);
@@ -147,9 +148,9 @@ fn the_wgpu_learners_give_flex_s_numbers() {
     let flex = Device::flex().autodiff();
     let wgpu = wgpu();
     let wave = |k: usize| (k as f32 * 0.71).sin();
-    let continuous = Data {
+    let continuous = HostRows {
         action: (0..64 * 2).map(wave).collect(),
-        ..Data::new(64)
+        ..data(64)
     };
     let probe: Vec<f32> = (0..8 * 4).map(|k| (k as f32 * 0.29).cos()).collect();
     let probe_actions: Vec<f32> = (0..8 * 2).map(|k| (k as f32 * 0.41).sin()).collect();
@@ -187,7 +188,7 @@ fn the_wgpu_learners_give_flex_s_numbers() {
             &format!("discrete tsallis {placement}"),
             Box::new(build(&flex)),
             Box::new(build(&wgpu)),
-            &Data::new(64),
+            &data(64),
             &probe,
             8,
             &discrete_actions,

@@ -3,7 +3,7 @@
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::Tensor;
-use rac_agent::learner::agent::HostBatch;
+use rac_agent::learner::agent::HostRows;
 
 /// Every float parameter of a module, flattened, in visiting order.
 struct Flat(Vec<f32>);
@@ -23,34 +23,14 @@ pub fn flat<M: Module>(m: &M) -> Vec<f32> {
 }
 
 /// A batch of `b` CartPole-sized transitions (obs 4, actions 0-2 as floats), every fourth
-/// terminal.
-pub struct Data {
-    pub obs: Vec<f32>,
-    pub action: Vec<f32>,
-    pub reward: Vec<f32>,
-    pub next_obs: Vec<f32>,
-    pub terminated: Vec<f32>,
-}
-
-impl Data {
-    pub fn new(b: usize) -> Data {
-        let wave = |k: usize, s: f32| (k as f32 * s).sin();
-        Data {
-            obs: (0..b * 4).map(|k| wave(k, 0.37)).collect(),
-            action: (0..b).map(|i| (i % 3) as f32).collect(),
-            reward: (0..b).map(|i| 0.1 * i as f32).collect(),
-            next_obs: (0..b * 4).map(|k| wave(k, 0.53)).collect(),
-            terminated: (0..b).map(|i| (i % 4 == 0) as u8 as f32).collect(),
-        }
-    }
-
-    pub fn host(&self) -> HostBatch<'_> {
-        HostBatch {
-            obs: &self.obs,
-            action: &self.action,
-            reward: &self.reward,
-            next_obs: &self.next_obs,
-            terminated: &self.terminated,
-        }
+/// terminal, in the learner's host row format.
+pub fn data(b: usize) -> HostRows {
+    let wave = |k: usize, s: f32| (k as f32 * s).sin();
+    HostRows {
+        obs: (0..b * 4).map(|k| wave(k, 0.37)).collect(),
+        action: (0..b).map(|i| (i % 3) as f32).collect(),
+        reward: (0..b).map(|i| 0.1 * i as f32).collect(),
+        next_obs: (0..b * 4).map(|k| wave(k, 0.53)).collect(),
+        terminated: (0..b).map(|i| (i % 4 == 0) as u8 as f32).collect(),
     }
 }
