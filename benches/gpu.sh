@@ -9,7 +9,8 @@
 #     learning phase (the wall of the random steps alone subtracted), with the replay buffer on
 #     the host and with its copy on the device (--replay device);
 #  2. a population of K = 1, 8, 64 (and 256 with POP256=1) Hopper members on cuda, envs on the
-#     host's cores: member-steps per second;
+#     host's cores, each member its own learner and all stacked into one update (--stacked):
+#     member-steps per second;
 #  3. Breakout-dqn (`--features atari`, configs/atari-breakout.toml: the Nature CNN, batch 32
 #     every 4 steps) for 5000 learning steps on cuda and 500 on flex: likewise;
 #  4. the update at Hopper sizes (256-256, twin critics), batch 256, 1024 and 4096, on cuda,
@@ -167,22 +168,25 @@ sps=$(learning_sps "$HOP_WARM" "$HOP_STEPS" --env Hopper --reg shannon --lambda 
   --device "$hop_device" --replay device "${QUIET[@]}")
 row "| Hopper-v5 training, $hop_device, replay device | ${sps:-failed} steps/s | the $HOP_STEPS learning steps after $HOP_WARM random |"
 
-# 2. Populations on the GPU.
+# 2. Populations on the GPU: K members training through the loop, each its own learner on
+#    threads (`--jobs K`), and stacked (`--stacked`: K envs stepped together on the host, one
+#    batched update on the device, rac-train's train::session::stacked). Without a GPU, K = 2
+#    on flex, so that both rows are tested.
 ks="1 8 64"
 [ "${POP256:-0}" = 1 ] && ks="$ks 256"
-if [ "$main" != flex ]; then
-  for k in $ks; do
-    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device "$main" --seeds "0..$k" --jobs "$k" \
+[ "$main" = flex ] && { ks="2"; usable cuda; row "| population, Hopper, cuda | skipped: $why | |"; }
+for k in $ks; do
+  for how in separate stacked; do
+    pack=(--jobs "$k"); [ "$how" = stacked ] && pack=(--stacked)
+    t=$(wall --env Hopper --reg shannon --lambda 0.1 --device "$main" --seeds "0..$k" "${pack[@]}" \
       --total-steps "$POP_STEPS" --learning-starts "$WARM" "${QUIET[@]}")
     if [ -n "$t" ]; then
-      row "| population, Hopper, $main, K = $k | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
+      row "| population, Hopper, $main, K = $k, $how | $(python3 -c "print(f'{$k * $POP_STEPS / $t:.0f}')") member-steps/s | $POP_STEPS steps each, $WARM random |"
     else
-      row "| population, Hopper, $main, K = $k | failed | |"
+      row "| population, Hopper, $main, K = $k, $how | failed | |"
     fi
   done
-else
-  usable cuda; row "| population, Hopper, cuda | skipped: $why | |"
-fi
+done
 
 # 3. Breakout-dqn on the GPU and on flex (flex: DQN_FLEX_STEPS, ~13 steps/s on 2 cores).
 devices="$main flex"

@@ -224,10 +224,91 @@ fn learners_a_stack_cannot_hold_are_refused_with_the_reason() {
     let a = learner("shannon", 0.2.into(), 1, cfg.clone(), &dev);
     let b = learner("shannon", 0.2.into(), 2, other_lr, &dev);
     assert!(why(&[a, b]).contains("member 1's settings differ"));
-    let mut trained = learner("shannon", 0.2.into(), 1, cfg.clone(), &dev);
+    let fresh = learner("shannon", 0.2.into(), 1, cfg.clone(), &dev);
+    let mut trained = learner("shannon", 0.2.into(), 2, cfg.clone(), &dev);
     dev.seed(3);
     trained
         .update_with_noise(&batch(&dev, 1.0), noise(&dev), noise(&dev))
         .unwrap();
-    assert!(why(&[trained]).contains("stack fresh learners"));
+    assert!(why(&[fresh, trained]).contains("stand at one update"));
+}
+
+/// Trained learners (a resumed population's) stack with their Adam moments and update count,
+/// and come back out as they went in: member `k` written back into a fresh learner holds
+/// exactly learner `k`'s networks. Trained on, stack and learners stay within the tolerance of
+/// the first test; moments lost in the stack would break it (Adam's bias correction alone
+/// scales the first steps of fresh moments several times over).
+#[test]
+fn trained_learners_stack_with_their_moments_and_come_back_out_unchanged() {
+    let _generator = hold();
+    let dev = Device::flex().autodiff();
+    for placement in [Placement::Host, Placement::Device] {
+        let cfg = config(placement, 1);
+        let mut separate = members(&cfg, &dev);
+        dev.seed(21);
+        for _ in 0..5 {
+            for m in separate.iter_mut() {
+                m.update_with_noise(&batch(&dev, 1.0), noise(&dev), noise(&dev))
+                    .unwrap();
+            }
+        }
+        let refs: Vec<&ContinuousRac> = separate.iter().collect();
+        let mut stacked = StackedRac::stack(&refs).unwrap();
+        assert_eq!(stacked.updates(), 5);
+        let fresh = |k: usize| {
+            let (spec, lambda, seed) = MEMBERS[k];
+            learner(spec, lambda.into(), seed + 100, cfg.clone(), &dev)
+        };
+        for (k, m) in separate.iter().enumerate() {
+            let mut out = fresh(k);
+            stacked.write_member(k, &mut out);
+            assert_eq!(
+                flat(&out.state.actor),
+                flat(&m.state.actor),
+                "{placement}: member {k}"
+            );
+            assert_eq!(flat(&out.state.critic), flat(&m.state.critic));
+            assert_eq!(flat(&out.state.critic_target), flat(&m.state.critic_target));
+            assert_eq!(out.state.updates, m.state.updates);
+        }
+        for _ in 0..10 {
+            let batches: Vec<Batch> = (0..4).map(|_| batch(&dev, 1.0)).collect();
+            let e1: Vec<Tensor<2>> = (0..4).map(|_| noise(&dev)).collect();
+            let e2: Vec<Tensor<2>> = (0..4).map(|_| noise(&dev)).collect();
+            for (k, m) in separate.iter_mut().enumerate() {
+                m.update_with_noise(&batches[k], e1[k].clone(), e2[k].clone())
+                    .unwrap();
+            }
+            stacked
+                .update_with_noise(
+                    &StackedBatch::stack(&batches),
+                    stack_noise(&e1),
+                    stack_noise(&e2),
+                )
+                .unwrap();
+        }
+        for (k, m) in separate.iter_mut().enumerate() {
+            let mut out = fresh(k);
+            stacked.write_member(k, &mut out);
+            for (name, own, theirs) in [
+                ("actor", flat(&out.state.actor), flat(&m.state.actor)),
+                ("critic", flat(&out.state.critic), flat(&m.state.critic)),
+            ] {
+                let d = relative_difference(&own, &theirs);
+                assert!(
+                    d <= 1e-5,
+                    "{placement}: member {k}'s {name} differs by {d:e}"
+                );
+            }
+            // Written back, the member trains on as its own learner: one more update each.
+            let (b, e1, e2) = (batch(&dev, 1.0), noise(&dev), noise(&dev));
+            out.update_with_noise(&b, e1.clone(), e2.clone()).unwrap();
+            m.update_with_noise(&b, e1, e2).unwrap();
+            let d = relative_difference(&flat(&out.state.actor), &flat(&m.state.actor));
+            assert!(
+                d <= 1e-5,
+                "{placement}: member {k} written back then updated: {d:e}"
+            );
+        }
+    }
 }

@@ -52,8 +52,13 @@ pub struct TrainArgs {
     #[arg(long, value_name = "START..END", value_parser = crate::sweep::population::parse_seeds, conflicts_with_all = ["resume", "seed"])]
     pub seeds: Option<std::ops::Range<u64>>,
     /// Population members trained at once [default: one per two cores].
-    #[arg(long, value_name = "N", value_parser = positive_count)]
+    #[arg(long, value_name = "N", value_parser = positive_count, conflicts_with = "stacked")]
     pub jobs: Option<usize>,
+    /// Train the population as one stack: all members stepped together, one batched update
+    /// of stacked networks (for a GPU; slower on the CPU). Continuous-action envs and fixed
+    /// lambdas; its runs carry their own numerics (`.../stacked`). docs/training.md.
+    #[arg(long)]
+    pub stacked: bool,
     /// Every setting (configs/README.md lists them).
     #[command(flatten)]
     pub settings: crate::train::SettingFlags,
@@ -116,6 +121,10 @@ pub enum Command {
         /// `--index I`, the I-th group of K.
         #[arg(long, value_name = "K", conflicts_with = "list", value_parser = positive_count)]
         population: Option<usize>,
+        /// With --population: train each population as one stack (one batched update of
+        /// stacked networks for all its members; for a GPU). docs/training.md.
+        #[arg(long, requires = "population")]
+        stacked: bool,
         /// With `--emit slurm`: the partition (`#SBATCH --partition`; default: the cluster's
         /// default partition, checked with `sinfo` where it runs).
         #[arg(long, requires = "emit")]
@@ -199,20 +208,27 @@ pub fn run(cli: Cli) -> Result<(), crate::Error> {
 
 /// [`run`], its errors as one chain.
 fn run_command(cli: Cli) -> Result<()> {
+    use crate::sweep::population::Update;
     let Some(command) = cli.command else {
-        let (seeds, jobs) = (cli.train.seeds.clone(), cli.train.jobs);
+        let (seeds, jobs, stacked) = (cli.train.seeds.clone(), cli.train.jobs, cli.train.stacked);
         let (config, start) = resolve(cli.train)?;
         let population = seeds.is_some() || config.lambda.values().len() > 1;
+        if stacked && !population {
+            anyhow::bail!("--stacked trains a population: give its members with --seeds START..END or --lambda A,B,...");
+        }
         if population {
             if start != crate::train::Start::Fresh {
                 anyhow::bail!("--resume and --overwrite take one run: to resume a population, run the same command again (finished members are skipped, the others resume)");
             }
             let root = config.run_dir.clone().unwrap_or_else(|| "runs".into());
             let sweep = crate::sweep::population_of(&config, seeds, root)?;
-            return crate::sweep::run_population(
-                &sweep,
-                jobs.unwrap_or_else(crate::sweep::population::default_jobs),
-            );
+            let update = match stacked {
+                true => Update::Stacked,
+                false => Update::Separate {
+                    jobs: jobs.unwrap_or_else(crate::sweep::population::default_jobs),
+                },
+            };
+            return crate::sweep::run_population(&sweep, update);
         }
         let reg = crate::spec::parse_regularizer(&config.reg)?;
         return crate::train::train_in(&config, reg, start);
@@ -234,10 +250,15 @@ fn run_command(cli: Cli) -> Result<()> {
             list,
             set,
             population,
+            stacked,
             partition,
             time,
             cpus_per_task,
         } => {
+            let update = |k| match stacked {
+                true => Update::Stacked,
+                false => Update::Separate { jobs: k },
+            };
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
                 for (i, p) in sweep.points.iter().enumerate() {
@@ -249,6 +270,7 @@ fn run_command(cli: Cli) -> Result<()> {
                     partition,
                     time,
                     cpus_per_task,
+                    stacked,
                 };
                 let path = crate::sweep::emit_slurm(&sweep, jobs, population, &options)?;
                 crate::say!(
@@ -259,11 +281,18 @@ fn run_command(cli: Cli) -> Result<()> {
                 )?;
                 Ok(())
             } else if let (Some(i), Some(k)) = (index, population) {
-                crate::sweep::run_population(&crate::sweep::population::group(&sweep, k, i)?, k)
+                let group = crate::sweep::population::group(&sweep, k, i)?;
+                crate::sweep::run_population(&group, update(k))
             } else if let Some(i) = index {
                 Ok(crate::sweep::run_one(&sweep, i)?)
+            } else if let (Some(k), true) = (population, stacked) {
+                // Stacks of K, one after another.
+                (0..sweep.points.len().div_ceil(k)).try_for_each(|i| {
+                    let group = crate::sweep::population::group(&sweep, k, i)?;
+                    crate::sweep::run_population(&group, Update::Stacked)
+                })
             } else if let Some(k) = population {
-                crate::sweep::run_population(&sweep, k)
+                crate::sweep::run_population(&sweep, update(k))
             } else {
                 crate::sweep::run_local(&sweep, jobs)
             }

@@ -33,7 +33,7 @@ use crate::learner::losses::{discount, policy_loss, soft_target, twin_critic_los
 use crate::learner::state::LearnerState;
 use crate::learner::steps::steps_side_by_side;
 use crate::learner::threads::side_by_side;
-use crate::learner::update::UpdateCounter;
+use crate::learner::update::values;
 use crate::optim::adam::AdamConstants;
 use crate::optim::optimizer::Optimizer;
 use burn::module::Module;
@@ -104,6 +104,18 @@ impl std::fmt::Display for BatchError {
 
 impl std::error::Error for BatchError {}
 
+/// What one stacked update measured, per member (index `k` is member `k`), when asked for
+/// ([`StackedRac::request_metrics`]): the numbers a single learner's `UpdateMetrics` reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StackedMetrics {
+    /// `L_Q^k`.
+    pub critic_loss: Vec<f64>,
+    /// `J_pi^k`.
+    pub actor_loss: Vec<f64>,
+    /// The batch's mean Q, `(E[Q_1] + E[Q_2]) / 2`.
+    pub q_mean: Vec<f64>,
+}
+
 /// Everything an update changes, what the guard keeps and puts back: a learner's training state
 /// with stacked networks and no temperature (the members' fixed lambdas are in [`MemberPhis`]).
 type State = LearnerState<StackedActor, StackedTwinQ, ()>;
@@ -114,6 +126,8 @@ pub struct StackedRac {
     phis: MemberPhis,
     config: RacConfig,
     guard: Guard<State>,
+    /// Whether the next update reads its [`StackedMetrics`] back (cleared by that update).
+    report: bool,
 }
 
 fn unstackable<T>(why: String) -> Result<T, BatchError> {
@@ -121,9 +135,10 @@ fn unstackable<T>(why: String) -> Result<T, BatchError> {
 }
 
 impl StackedRac {
-    /// The population of `members`, fresh learners (no update yet) with the same
-    /// [`RacConfig`], shapes and a fixed lambda each; their regularizers and lambdas may differ.
-    /// Member `k` of the stack starts from exactly `members[k]`'s networks.
+    /// The population of `members`, learners with the same [`RacConfig`], shapes, update count
+    /// and a fixed lambda each; their regularizers and lambdas may differ. Member `k` of the
+    /// stack starts from exactly `members[k]`'s training state: its networks, target critics
+    /// and Adam moments (a resumed population stacks the learners its checkpoints hold).
     pub fn stack(members: &[&ContinuousRac]) -> Result<Self, BatchError> {
         let Some(first) = members.first() else {
             return unstackable("a population has at least one member".into());
@@ -141,10 +156,10 @@ impl StackedRac {
                     "member {k}'s networks differ in shape from member 0's"
                 ));
             }
-            if m.state.updates.done != 0 {
+            if m.state.updates.done != first.state.updates.done {
                 return unstackable(format!(
-                    "member {k} has been updated ({} updates): stack fresh learners",
-                    m.state.updates.done
+                    "member {k} has done {} updates and member 0 {}: a stack's members stand at one update",
+                    m.state.updates.done, first.state.updates.done
                 ));
             }
             if m.state.temperature.target().is_some() {
@@ -172,20 +187,30 @@ impl StackedRac {
         let critic = StackedTwinQ::stack(&critics);
         let adam = AdamConstants::new(config.adam_eps);
         let place = config.optimizer;
+        let opts = |f: fn(&ContinuousRac) -> &Optimizer| members.iter().map(|m| f(m)).collect();
+        let (actor_opts, critic_opts): (Vec<&Optimizer>, Vec<&Optimizer>) =
+            (opts(|m| &m.state.actor_opt), opts(|m| &m.state.critic_opt));
+        let (Some(actor_opt), Some(critic_opt)) = (
+            Optimizer::stack(&actor, &actor_opts, adam, place, &device),
+            Optimizer::stack(&critic, &critic_opts, adam, place, &device),
+        ) else {
+            return unstackable("the members' optimizers stand at different steps".into());
+        };
         let state = State {
-            actor_opt: Optimizer::new(&actor, adam, place, &device),
-            critic_opt: Optimizer::new(&critic, adam, place, &device),
+            actor_opt,
+            critic_opt,
             critic_target: StackedTwinQ::stack(&targets),
             actor,
             critic,
             temperature: (),
-            updates: UpdateCounter::default(),
+            updates: first.state.updates,
         };
         Ok(StackedRac {
             guard: Guard::new(config.sync_every, state.clone()),
             phis: MemberPhis::new(phis, &lambdas, &device),
             state,
             config,
+            report: false,
         })
     }
 
@@ -219,17 +244,57 @@ impl StackedRac {
         )
     }
 
+    /// Writes member `k`'s training state (networks, target critics, Adam moments, update
+    /// count) into `learner`, the learner it was stacked from (or one like it): afterwards that
+    /// learner acts, evaluates and saves a checkpoint as member `k` stands, the checkpoint of a
+    /// separate learner.
+    pub fn write_member(&self, k: usize, learner: &mut ContinuousRac) {
+        let (actor, critic, critic_target) = self.member(k);
+        let (count, adam, place) = (
+            self.members(),
+            AdamConstants::new(self.config.adam_eps),
+            self.config.optimizer,
+        );
+        let device = actor.net().layers()[0].weight.val().device();
+        let s = &mut learner.state;
+        s.actor_opt = self
+            .state
+            .actor_opt
+            .member(k, count, &actor, adam, place, &device);
+        s.critic_opt = self
+            .state
+            .critic_opt
+            .member(k, count, &critic, adam, place, &device);
+        (s.actor, s.critic, s.critic_target) = (actor, critic, critic_target);
+        s.updates = self.state.updates;
+        learner.reset_guard();
+    }
+
+    /// Exploration actions of every member, one observation each: `obs` `[K, 1, obs_dim]` and
+    /// the standard-normal `eps` `[K, 1, act_dim]` (member `k`'s slice is what its own
+    /// learner's exploring `act` draws), on the plain device; returns `tanh(mu + sigma eps)`,
+    /// `[K * act_dim]` on the host, member by member.
+    pub fn explore(&self, obs: Tensor<3>, eps: Tensor<3>) -> Vec<f64> {
+        values(self.state.actor.valid().sample_with(obs, eps).action)
+    }
+
+    /// The next update reads its per-member losses and mean Q back ([`StackedMetrics`]).
+    pub fn request_metrics(&mut self) {
+        self.report = true;
+    }
+
     /// One update of every member (see the module doc), with the standard-normal noise of the
     /// two reparameterized samples given, `[K, batch, act_dim]` each on the plain device:
     /// `eps_next` for `a' ~ pi(.|s')`, `eps_pi` for `a ~ pi(.|s)` (member `k`'s slice is what
     /// its own learner's `update_with_noise` would take). Nothing is read back, except every
-    /// `sync_every`-th update, whose check may find members that diverged.
+    /// `sync_every`-th update, whose check may find members that diverged, and the metrics of
+    /// an update they were asked for on ([`Self::request_metrics`]), returned.
     pub fn update_with_noise(
         &mut self,
         batch: &StackedBatch,
         eps_next: Tensor<3>,
         eps_pi: Tensor<3>,
-    ) -> Result<(), BatchError> {
+    ) -> Result<Option<StackedMetrics>, BatchError> {
         let (gamma, lr, phis) = (self.config.gamma, self.config.lr, &self.phis);
         let [k, b] = batch.reward.dims();
         // The critic half, eq. (9), for every member.
@@ -243,9 +308,13 @@ impl StackedRac {
             let y = soft_target(batch.reward.clone().inner(), disc, soft).autodiff();
             // L_Q^k = E[(Q_1 - y)^2] + E[(Q_2 - y)^2], per member.
             let (q1, q2) = critic.forward(batch.obs.clone(), batch.action.clone());
+            let q_mean = (q1.clone().inner() + q2.clone().inner())
+                .mean_dim(1)
+                .mul_scalar(0.5)
+                .reshape([k]);
             let per = twin_critic_loss(q1, q2, y, |t| t.mean_dim(1)).reshape([k]);
             let grads = GradientsParams::from_grads(per.clone().sum().backward(), critic);
-            (grads, per.inner())
+            (grads, per.inner(), q_mean)
         };
         // The actor half, eq. (10), for every member, through constant critics.
         let actor_half = |actor: &StackedActor, critic: &StackedTwinQ| {
@@ -260,7 +329,7 @@ impl StackedRac {
             (grads, per.inner())
         };
         let s = &mut self.state;
-        let ((critic_grads, loss_q), (actor_grads, loss_pi)) = side_by_side(
+        let ((critic_grads, loss_q, q_mean), (actor_grads, loss_pi)) = side_by_side(
             || critic_half(&s.critic, &s.critic_target, &s.actor),
             || actor_half(&s.actor, &s.critic),
         );
@@ -279,6 +348,11 @@ impl StackedRac {
             lr,
             tau,
         );
+        let metrics = std::mem::take(&mut self.report).then(|| StackedMetrics {
+            critic_loss: values(loss_q.clone()),
+            actor_loss: values(loss_pi.clone()),
+            q_mean: values(q_mean),
+        });
         // Flags: entry k for member k's critic loss, entry K + k for its policy loss.
         self.guard.record(Tensor::cat(
             vec![non_finite(loss_q), non_finite(loss_pi)],
@@ -287,7 +361,7 @@ impl StackedRac {
         if self.guard.due() {
             self.check()?;
         }
-        Ok(())
+        Ok(metrics)
     }
 
     /// The guard's check now (one read of the flags): all finite since the last check, or the

@@ -309,6 +309,15 @@ pub trait Checkpointed {
 
 /// A RAC learner as the training loop sees it: a [`Policy`], a [`Learner`] and
 /// [`Checkpointed`]. Every type with the three is one.
-pub trait Agent: Policy + Learner + Checkpointed + Send {}
+pub trait Agent: Policy + Learner + Checkpointed + Send {
+    /// This learner as its own type, where the caller knows it: a stacked population
+    /// (`crate::batched`) takes its members' continuous learners into one stack and writes
+    /// each member's state back into its learner.
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
+}
 
-impl<T: Policy + Learner + Checkpointed + Send> Agent for T {}
+impl<T: Policy + Learner + Checkpointed + Send + 'static> Agent for T {
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+}

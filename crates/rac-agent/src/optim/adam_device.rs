@@ -116,9 +116,22 @@ impl DeviceAdam {
         name: &str,
     ) -> Result<(), crate::learner::checkpoint::CheckpointError> {
         let record = crate::learner::checkpoint::load_module(self.record(), dir, name)?;
-        for (i, (m, v, time)) in record.into_parts().into_iter().enumerate() {
+        self.set_parts(record.into_parts());
+        Ok(())
+    }
+
+    /// Each parameter's `(m, v, time)`, flattened, in visiting order (on this optimizer's
+    /// device).
+    pub(crate) fn parts(&self) -> Vec<(Tensor<1>, Tensor<1>, i64)> {
+        self.record().into_parts()
+    }
+
+    /// Replaces the moments with `parts` (as [`Self::parts`] gives them, of the same sizes),
+    /// moved to this optimizer's device.
+    pub(crate) fn set_parts(&mut self, parts: Vec<(Tensor<1>, Tensor<1>, i64)>) {
+        for (i, (m, v, time)) in parts.into_iter().enumerate() {
+            let (m, v) = (m.to_device(&self.device), v.to_device(&self.device));
             self.moments[i] = Moments { m, v, time };
         }
-        Ok(())
     }
 }

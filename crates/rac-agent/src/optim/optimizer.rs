@@ -8,7 +8,7 @@ use crate::optim::adam::{AdamConstants, FusedAdam};
 use crate::optim::adam_device::DeviceAdam;
 use burn::module::Module;
 use burn::optim::GradientsParams;
-use burn::tensor::Device;
+use burn::tensor::{Device, Tensor};
 use std::path::Path;
 
 /// Adam on the host or on the device.
@@ -57,6 +57,76 @@ impl Optimizer {
             Optimizer::Host(adam) => adam.save(dir, name),
             Optimizer::Device(adam) => adam.save(dir, name),
         }
+    }
+
+    /// Each parameter's `(m, v, time)`, flattened, in visiting order.
+    fn parts(&self) -> Vec<(Tensor<1>, Tensor<1>, i64)> {
+        match self {
+            Optimizer::Host(adam) => adam.parts(),
+            Optimizer::Device(adam) => adam.parts(),
+        }
+    }
+
+    fn set_parts(&mut self, parts: Vec<(Tensor<1>, Tensor<1>, i64)>) {
+        match self {
+            Optimizer::Host(adam) => adam.set_parts(parts),
+            Optimizer::Device(adam) => adam.set_parts(parts),
+        }
+    }
+
+    /// The optimizer of a stack of modules (`stacked`, whose every parameter is the members'
+    /// parameters stacked along a new first axis, as `crate::nets::stacked` builds them) from
+    /// the members' optimizers, in member order: each parameter's moments are the members'
+    /// moments concatenated. Adam is elementwise, so the stack steps each member as its own
+    /// optimizer would. `None` where the members' step counts differ.
+    pub fn stack<M: Module>(
+        stacked: &M,
+        members: &[&Optimizer],
+        constants: AdamConstants,
+        placement: Placement,
+        device: &Device,
+    ) -> Option<Self> {
+        let parts: Vec<_> = members.iter().map(|m| m.parts()).collect();
+        let first = parts.first()?;
+        let mut joined = Vec::with_capacity(first.len());
+        for i in 0..first.len() {
+            let time = first[i].2;
+            if parts.iter().any(|p| p[i].2 != time) {
+                return None;
+            }
+            let cat = |f: fn(&(Tensor<1>, Tensor<1>, i64)) -> &Tensor<1>| {
+                Tensor::cat(parts.iter().map(|p| f(&p[i]).clone()).collect(), 0)
+            };
+            joined.push((cat(|p| &p.0), cat(|p| &p.1), time));
+        }
+        let mut opt = Optimizer::new(stacked, constants, placement, device);
+        opt.set_parts(joined);
+        Some(opt)
+    }
+
+    /// Member `k`'s optimizer, of `count` stacked by [`Self::stack`], for `member` (member
+    /// `k`'s module as the stack cuts it out).
+    pub fn member<M: Module>(
+        &self,
+        k: usize,
+        count: usize,
+        member: &M,
+        constants: AdamConstants,
+        placement: Placement,
+        device: &Device,
+    ) -> Self {
+        let cut = |t: Tensor<1>| {
+            let n = t.dims()[0] / count;
+            t.narrow(0, k * n, n)
+        };
+        let parts = self
+            .parts()
+            .into_iter()
+            .map(|(m, v, time)| (cut(m), cut(v), time))
+            .collect();
+        let mut opt = Optimizer::new(member, constants, placement, device);
+        opt.set_parts(parts);
+        opt
     }
 
     /// Loads what either placement's `save` wrote.

@@ -176,20 +176,33 @@ fn run_point(sweep: &Sweep, index: usize) -> Result<()> {
             sweep.points.len().saturating_sub(1)
         );
     };
-    point.write_run_file()?;
-    // The sweep owns its directories: a point with no checkpoint starts over.
-    let start = match point.status() {
-        Status::Done => {
-            crate::note!("{}: finished already, skipped", point.label());
-            return Ok(());
-        }
-        Status::Resume => crate::train::Start::Resume,
-        Status::Fresh => crate::train::Start::Overwrite,
+    let Some(start) = start_of(point)? else {
+        return Ok(());
     };
     let result = crate::spec::parse_regularizer(&point.config.reg)
         .and_then(|reg| crate::train::train_in(&point.config, reg, start));
-    // As in a local sweep, a run that diverged is a result: the task succeeds (a Slurm array
-    // does not mark it failed) and the sweep skips it when it runs again.
+    settle(point, result)
+}
+
+/// How `point` starts in this process, its `run.toml` written: `None` (said) when it is
+/// finished already; resumed where it has a checkpoint; else afresh (the sweep owns its
+/// directories: a point with no checkpoint starts over).
+pub(super) fn start_of(point: &Point) -> Result<Option<crate::train::Start>> {
+    point.write_run_file()?;
+    Ok(match point.status() {
+        Status::Done => {
+            crate::note!("{}: finished already, skipped", point.label());
+            None
+        }
+        Status::Resume => Some(crate::train::Start::Resume),
+        Status::Fresh => Some(crate::train::Start::Overwrite),
+    })
+}
+
+/// `point`'s outcome as a sweep counts it: as in a local sweep, a run that diverged is a
+/// result (a Slurm array does not mark its task failed, and the sweep skips it when it runs
+/// again).
+pub(super) fn settle(point: &Point, result: Result<()>) -> Result<()> {
     match (result, point.diverged()) {
         (Err(e), Some(step)) => {
             crate::note!("{e:#}");

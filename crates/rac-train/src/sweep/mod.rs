@@ -25,6 +25,7 @@
 mod exec;
 pub mod population;
 pub mod slurm;
+pub mod stacked;
 
 pub use exec::{run_local, run_one};
 pub use population::{population_of, run_population};

@@ -46,10 +46,32 @@ pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| (n.get() / 2).max(1))
 }
 
-/// Trains every point of `sweep` not done yet in this process, `jobs` at a time, then prints
+/// How a population's members update: each its own learner on threads of its own, or all
+/// as one stack (`--stacked`, [`super::stacked`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Update {
+    /// Separate learners, `jobs` at a time.
+    Separate {
+        /// Members trained at once.
+        jobs: usize,
+    },
+    /// One stacked update for all members.
+    Stacked,
+}
+
+/// Trains every point of `sweep` not done yet in this process, as `update` says, then prints
 /// one line per member. An interrupted member makes the whole an [`Interrupted`] (exit 3, the
 /// same command resumes every member); a failed one an error naming it, after all have run.
-pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
+pub fn run_population(sweep: &Sweep, update: Update) -> Result<()> {
+    let outcomes = match update {
+        Update::Separate { jobs } => train_separately(sweep, jobs)?,
+        Update::Stacked => super::stacked::train_stacked(sweep)?,
+    };
+    report(sweep, outcomes)
+}
+
+/// Every member not done yet on threads, `jobs` at a time; each member's outcome by index.
+fn train_separately(sweep: &Sweep, jobs: usize) -> Result<Vec<(usize, Result<(), crate::Error>)>> {
     let n = sweep.points.len();
     let configs: Vec<&RunConfig> = sweep.points.iter().map(|p| &p.config).collect();
     crate::train::check_population_memory(&configs, jobs)?;
@@ -72,7 +94,12 @@ pub fn run_population(sweep: &Sweep, jobs: usize) -> Result<()> {
             });
         }
     });
-    let mut outcomes = outcomes.into_inner().expect("no member panics");
+    Ok(outcomes.into_inner().expect("no member panics"))
+}
+
+/// One line per member's outcome (`(index, outcome)`), then the population's: failed where a
+/// member failed, [`Interrupted`] where one was interrupted.
+fn report(sweep: &Sweep, mut outcomes: Vec<(usize, Result<(), crate::Error>)>) -> Result<()> {
     outcomes.sort_by_key(|(i, _)| *i);
     let (mut failed, mut interrupted) = (Vec::new(), None);
     for (i, result) in outcomes {

@@ -45,6 +45,8 @@ pub struct SlurmOptions {
     pub time: Option<String>,
     /// `#SBATCH --cpus-per-task`; none: 2 per run of a task (a run keeps about 1.76 cores busy).
     pub cpus_per_task: Option<usize>,
+    /// Each task trains its population as one stack (`--stacked`; with a population only).
+    pub stacked: bool,
 }
 
 /// Seconds before the time limit at which Slurm warns a task (`--signal=B:USR1@120`).
@@ -172,9 +174,10 @@ pub fn emit_slurm(
     }
     check_options(options, cpus)?;
     let tasks = sweep.points.len().div_ceil(k);
-    let pack = match population {
-        Some(k) => format!(" --population {k}"),
-        None => String::new(),
+    let pack = match (population, options.stacked) {
+        (Some(k), false) => format!(" --population {k}"),
+        (Some(k), true) => format!(" --population {k} --stacked"),
+        (None, _) => String::new(),
     };
     let exe = super::exec::rac_binary()?;
     let cwd = std::env::current_dir()?;

@@ -36,6 +36,7 @@ pub use logs::finished::{read_finished, Finished, Reason};
 use logs::logger::Logger;
 pub use logs::{event_files, events};
 pub use session::run::{check_config, train, train_in, train_with};
+pub use session::stacked::{train_stacked, StackedMember};
 pub use session::stop::{self, Interrupted, EXIT_INTERRUPTED};
 pub use settings::config::{
     absent_value as absent_config_value, saved_format as saved_config_format, CONFIG_FORMAT,

@@ -88,6 +88,29 @@ impl Provenance {
     }
 }
 
+/// The suffix of the numerics of a run trained as a member of a stacked population
+/// (`rac-train sweep --population K --stacked`): one batched update for all members, whose
+/// sums round in another order than the member's own learner's, so its numbers are other
+/// numbers (within float tolerance of its own learner's, tested), not the same.
+pub const STACKED: &str = "/stacked";
+
+impl Provenance {
+    /// This provenance for a member of a stacked population (`numerics` + [`STACKED`]).
+    pub fn stacked(mut self) -> Self {
+        self.numerics.push_str(STACKED);
+        self
+    }
+}
+
+/// What a resume that changes between a stacked population and a run's own learner must do.
+fn stacked_hint(recorded: &str, current: &str) -> &'static str {
+    match (recorded.ends_with(STACKED), current.ends_with(STACKED)) {
+        (true, false) => " (it was trained in a stacked population: resume it with --stacked)",
+        (false, true) => " (it was trained by its own learner: resume it without --stacked)",
+        _ => "",
+    }
+}
+
 /// `rac-<version>/<kernels>`: the numerics of this binary on `device`.
 pub fn numerics(device: DeviceArg) -> String {
     format!("rac-{NUMERICS_VERSION}/{}", kernels(device))
@@ -159,13 +182,14 @@ pub fn check_resume(run_dir: &Path, current: &Provenance) -> Result<()> {
     match read(run_dir)? {
         Some(p) if p.numerics == current.numerics => Ok(()),
         Some(p) => bail!(
-            "{} was computed with numerics {} (commit {}) and this binary computes {}: a resume \
-             would mix two numerics in one run; resume it with a binary of its numerics (on a \
-             CPU of the same kernels), or start it afresh with --overwrite",
+            "{} was computed with numerics {} (commit {}) and this binary computes {}{}: a \
+             resume would mix two numerics in one run; resume it with a binary of its numerics \
+             (on a CPU of the same kernels), or start it afresh with --overwrite",
             run_dir.display(),
             p.numerics,
             p.commit,
-            current.numerics
+            current.numerics,
+            stacked_hint(&p.numerics, &current.numerics)
         ),
         None => bail!(
             "{} has no {FILE} (a binary older than numerics records started it): a resume would \

@@ -12,6 +12,7 @@ pub(crate) mod learner;
 mod open;
 pub(crate) mod progress;
 pub(crate) mod run;
+pub mod stacked;
 pub mod stop;
 
 use crate::stats::mean_std;
@@ -49,6 +50,10 @@ pub(super) enum End {
     StopReturn(usize),
     /// Ctrl-C after step `.0`.
     Interrupted(usize),
+    /// A member of a stacked population that stopped at step `.0` because another member
+    /// halted: its state there is not saved (the stack went back with the failing member), its
+    /// last checkpoint is kept and resumes it (`stacked`).
+    Abandoned(usize),
 }
 
 /// Why a step could not go on.
@@ -122,7 +127,13 @@ impl<'a> Session<'a> {
     ///    the policy), step the env, store the transition with `terminated` (a truncation still
     ///    bootstraps), reset at the end of an episode.
     pub(super) fn collect(&mut self, t: usize) -> Step {
-        let action = if t <= self.opts.learning_starts {
+        let action = self.action(t)?;
+        self.take(t, action)
+    }
+
+    /// The action of step `t`: uniform random during the warm-up, else a sample of the policy.
+    fn action(&mut self, t: usize) -> Step<Action> {
+        Ok(if t <= self.opts.learning_starts {
             random_action(&self.parts.action_space, &mut self.rng)
         } else {
             self.learner
@@ -132,7 +143,11 @@ impl<'a> Session<'a> {
                     weights_finite: false,
                     cause: cause.into(),
                 })?
-        };
+        })
+    }
+
+    /// The rest of step 1 with `action`: checked, played, stored, the episode's end handled.
+    fn take(&mut self, t: usize, action: Action) -> Step {
         check_action(&action).map_err(|cause| Halt::Diverged {
             step: t,
             weights_finite: false,
@@ -178,13 +193,10 @@ impl<'a> Session<'a> {
     ///    halts the run.
     pub(super) fn update(&mut self, t: usize) -> Step {
         let o = self.opts;
-        if !(t > o.learning_starts
-            && self.parts.replay.host().len() >= o.min_fill()
-            && t.is_multiple_of(o.train_freq))
-        {
+        if !self.update_due(t) {
             return Ok(());
         }
-        let logged = t % 1000 < o.train_freq;
+        let logged = o.logged_update(t);
         for _ in 0..o.gradient_steps {
             if logged {
                 self.learner.request_diagnostics();
@@ -206,13 +218,27 @@ impl<'a> Session<'a> {
                 if let Some(sparsity) = m.sparsity {
                     self.log.scalar("train/policy_sparsity", t, sparsity)?;
                 }
-                self.log.scalar("train/critic_loss", t, m.critic_loss)?;
-                self.log.scalar("train/actor_loss", t, m.actor_loss)?;
-                self.log.scalar("train/q_mean", t, m.q_mean)?;
-                self.log.scalar("train/lambda", t, m.lambda)?;
+                self.log_losses(t, [m.critic_loss, m.actor_loss, m.q_mean, m.lambda])?;
             }
         }
         Ok(())
+    }
+
+    /// Whether step `t` updates: after `learning_starts`, with the buffer holding what updates
+    /// wait for, every `train_freq` steps.
+    fn update_due(&self, t: usize) -> bool {
+        let o = self.opts;
+        t > o.learning_starts
+            && self.parts.replay.host().len() >= o.min_fill()
+            && t.is_multiple_of(o.train_freq)
+    }
+
+    /// `train/critic_loss`, `train/actor_loss`, `train/q_mean` and `train/lambda` of step `t`.
+    fn log_losses(&mut self, t: usize, [critic, actor, q_mean, lambda]: [f64; 4]) -> Result<()> {
+        self.log.scalar("train/critic_loss", t, critic)?;
+        self.log.scalar("train/actor_loss", t, actor)?;
+        self.log.scalar("train/q_mean", t, q_mean)?;
+        self.log.scalar("train/lambda", t, lambda)
     }
 
     /// One update of the learner on a minibatch of `batch` transitions, drawn from the host
@@ -238,7 +264,7 @@ impl<'a> Session<'a> {
             self.log.scalar("perf/sps", t, sps)?;
         }
         self.progress.step(t, sps);
-        if !(t.is_multiple_of(self.opts.eval_every) || t == self.opts.total_steps) {
+        if !self.opts.evaluation_due(t) {
             return Ok(false);
         }
         self.evaluate_now(t)
@@ -325,7 +351,7 @@ impl<'a> Session<'a> {
     /// 4. Checkpoint: every `checkpoint_every` steps, at the last step and when `force`d (the run
     ///    ends here). Broken weights never replace a good checkpoint: they halt the run.
     pub(super) fn checkpoint(&mut self, t: usize, force: bool) -> Step {
-        if !(force || t.is_multiple_of(self.opts.checkpoint_every) || t == self.opts.total_steps) {
+        if !(force || self.opts.checkpoint_due(t)) {
             return Ok(());
         }
         // The device path's divergence check runs now, so that only checked weights are saved.
@@ -428,6 +454,20 @@ impl<'a> Session<'a> {
                 self.progress.finish();
                 self.log.flush()?;
                 write_finished(&self.run_dir, t, Reason::StopReturn)
+            }
+            End::Abandoned(t) => {
+                let step = self.last_saved.unwrap_or(0);
+                self.progress.println(&format!(
+                    "step {t}: the stacked population stopped (another member halted); this run keeps its checkpoint of step {step}"
+                ));
+                self.log.flush()?;
+                self.progress.finish();
+                Err(Interrupted {
+                    step,
+                    run_dir: self.run_dir.clone(),
+                    population: false,
+                }
+                .into())
             }
             End::Interrupted(t) => {
                 // Never replace a good checkpoint with broken weights.

@@ -41,12 +41,14 @@ impl<'a> Session<'a> {
     /// restores it from `RUN_DIR/checkpoint/`. The directory's lock is taken first, and every
     /// check (a run already there, the checkpoint's files, its env and spaces, its step against
     /// `total_steps`) comes before anything in the directory is written. `fixed_lambda` is the
-    /// checked `--lambda` (`None`: auto).
+    /// checked `--lambda` (`None`: auto); `provenance` the numerics the run is computed with
+    /// (recorded in a fresh run, checked against the recorded ones on resume).
     pub(in crate::train) fn open(
         opts: &'a RunConfig,
         reg: SharedRegularizer,
         fixed_lambda: Option<f64>,
         start: Start,
+        provenance: Provenance,
     ) -> Result<Self> {
         let run_dir = opts.resolved_run_dir();
         let lock = RunLock::acquire(&run_dir)?;
@@ -55,7 +57,6 @@ impl<'a> Session<'a> {
             prepare_fresh(&run_dir, start == Start::Overwrite)?;
         }
         let mut built = Built::new(opts, reg, fixed_lambda)?;
-        let provenance = Provenance::current(opts.device);
         let mut restored = if resume {
             Restored::from_checkpoint(&run_dir, opts, &mut built, &provenance)?
         } else {

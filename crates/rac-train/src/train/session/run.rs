@@ -2,6 +2,7 @@
 //! end.
 
 use crate::spec::{check_lambda, parse_regularizer};
+use crate::train::checkpoint::numerics::Provenance;
 use crate::train::checkpoint::run_dir::Start;
 use crate::train::session::env::make_env;
 use crate::train::session::stop::{install_stop_handler, stop_requested};
@@ -13,7 +14,7 @@ use rac_core::{RegularizerExt, SharedRegularizer};
 /// The settings checked before anything is built: every row of the settings table against its
 /// rule ([`RunConfig::check_rows`]), then what ties rows together: a fixed lambda, and a buffer
 /// that can hold what updates wait for. Returns the fixed lambda (`None`: learned).
-fn validate(opts: &RunConfig) -> Result<Option<f64>> {
+pub(super) fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     opts.check_rows()?;
     let fixed_lambda = opts.lambda.fixed()?;
     if let Some(lambda) = fixed_lambda {
@@ -54,7 +55,8 @@ pub fn train_in(opts: &RunConfig, reg: SharedRegularizer, start: Start) -> Resul
     install_stop_handler();
     reg.validate()?;
     let fixed_lambda = validate(opts)?;
-    let mut session = Session::open(opts, reg, fixed_lambda, start)?;
+    let provenance = Provenance::current(opts.device);
+    let mut session = Session::open(opts, reg, fixed_lambda, start, provenance)?;
     let outcome = run_steps(&mut session, opts.total_steps);
     session.finish(outcome)
 }

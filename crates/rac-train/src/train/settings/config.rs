@@ -106,6 +106,21 @@ impl RunConfig {
         self.batch_size.min(self.learning_starts).max(1)
     }
 
+    /// Whether step `t`'s updates log their losses (one step in every 1000).
+    pub fn logged_update(&self, t: usize) -> bool {
+        t % 1000 < self.train_freq
+    }
+
+    /// Whether step `t` evaluates: every `eval_every` steps and at the last.
+    pub fn evaluation_due(&self, t: usize) -> bool {
+        t.is_multiple_of(self.eval_every) || t == self.total_steps
+    }
+
+    /// Whether step `t` saves a checkpoint: every `checkpoint_every` steps and at the last.
+    pub fn checkpoint_due(&self, t: usize) -> bool {
+        t.is_multiple_of(self.checkpoint_every) || t == self.total_steps
+    }
+
     /// The transitions the replay buffer holds: `buffer_size`, but no more than the run has
     /// steps (a buffer larger than the run would never fill), at least 1.
     pub fn buffer_capacity(&self) -> usize {

@@ -1,0 +1,361 @@
+//! A population trained stacked: K continuous-action runs stepped together, their updates one
+//! batched update of stacked networks ([`rac_agent::batched::StackedRac`]), so that every
+//! matmul of an update serves all K members (one kernel launch instead of K on a GPU).
+//!
+//! Each member is an ordinary run: its own [`Session`] (env, replay buffer, generator, logs,
+//! run directory, lock and checkpoints), and only the networks live in the stack. Per step `t`:
+//!
+//! 1. collect: every member acts (its own uniform warm-up, then one stacked forward pass of
+//!    the actors on the K observations with each member's noise drawn from its own generator,
+//!    as its own learner's `act` draws it), steps its env and stores its transition;
+//! 2. update: each member draws its minibatch and the noise of its two samples from its own
+//!    generator, as its own learner does, and the stack takes one update for all (eq. (9) and
+//!    (10) per member, `learner::losses`); on the logged updates each member logs its
+//!    `train/*` losses (a stacked update measures no `diag/*`);
+//! 3. evaluate and 4. checkpoint, when due: each member's state is cut out of the stack into
+//!    its own learner ([`StackedRac::write_member`]), which evaluates and saves as a separate
+//!    run would, so a member's checkpoint is an ordinary one.
+//!
+//! So member `k` draws exactly the random numbers its separate run draws; only the stacked
+//! sums round in another order, and its numbers equal the separate run's within float
+//! tolerance (`tests/stacked_population.rs`), under their own numerics (`.../stacked`,
+//! `checkpoint::numerics::STACKED`), so that a comparison never mixes the two by accident.
+//!
+//! The members share every setting but `seed`, `lambda`, `reg` and `run_dir`, and take fixed
+//! lambdas and no `stop_return` (the stack steps every member to `total_steps`). A resumed
+//! population restacks its members' checkpoints, which must stand at one step. When a member
+//! halts (a divergence), the population stops: that member ends as a separate run would, the
+//! others keep their last checkpoint (the stack went back with the failing member) and resume
+//! from it when the same command runs again.
+
+use crate::train::checkpoint::numerics::Provenance;
+use crate::train::checkpoint::run_dir::Start;
+use crate::train::session::env::make_env;
+use crate::train::session::run::validate;
+use crate::train::session::stop::{install_stop_handler, stop_requested};
+use crate::train::session::{End, Halt, Session, Step};
+use crate::train::settings::config::RunConfig;
+use anyhow::{anyhow, bail, Result};
+use burn::tensor::Tensor;
+use rac_agent::batched::{BatchError, StackedBatch, StackedRac};
+use rac_agent::continuous::ContinuousRac;
+use rac_agent::learner::agent::{normal, normal_values, obs_row};
+use rac_agent::learner::config::UpdateOrder;
+use rac_core::{RegularizerExt, SharedRegularizer};
+use rac_envs::{Action, Space};
+
+/// One member of a stacked population: its settings, its regularizer and how it starts.
+pub struct StackedMember<'a> {
+    /// The member's settings.
+    pub opts: &'a RunConfig,
+    /// Its regularizer (`opts.reg` parsed).
+    pub reg: SharedRegularizer,
+    /// Fresh, resumed or overwriting.
+    pub start: Start,
+}
+
+/// The settings in which a stack's members may differ.
+const OWN_SETTINGS: [&str; 4] = ["seed", "lambda", "reg", "run_dir"];
+
+/// Trains `members` stacked (see the module doc). `Err`: the population could not start (its
+/// members cannot be stacked, or a member's run does not open), nothing trained; else each
+/// member's outcome, in order, as [`crate::train::train_in`] would return it.
+pub fn train_stacked(members: &[StackedMember]) -> Result<Vec<Result<()>>> {
+    install_stop_handler();
+    let lambdas = check_members(members)?;
+    let mut sessions = Vec::with_capacity(members.len());
+    for (m, &lambda) in members.iter().zip(&lambdas) {
+        let provenance = Provenance::current(m.opts.device).stacked();
+        sessions.push(Session::open(
+            m.opts,
+            m.reg.clone(),
+            Some(lambda),
+            m.start,
+            provenance,
+        )?);
+    }
+    let mut population = Stacked::new(sessions, lambdas)?;
+    let outcomes = population.run();
+    Ok(population
+        .sessions
+        .into_iter()
+        .zip(outcomes)
+        .map(|(session, outcome)| session.finish(outcome))
+        .collect())
+}
+
+/// The members' fixed lambdas, after the checks a stack needs before any run opens: each
+/// member's own (its regularizer, its settings), a fixed lambda, no `stop_return`, and every
+/// setting but [`OWN_SETTINGS`] the same as the first member's.
+fn check_members(members: &[StackedMember]) -> Result<Vec<f64>> {
+    let Some(first) = members.first() else {
+        bail!("a stacked population has at least one member");
+    };
+    let shared = |opts: &RunConfig| -> Result<toml::Table> {
+        let mut table = match toml::Value::try_from(opts)? {
+            toml::Value::Table(t) => t,
+            _ => unreachable!("a struct serializes to a table"),
+        };
+        for key in OWN_SETTINGS {
+            table.remove(key);
+        }
+        Ok(table)
+    };
+    let first_shared = shared(first.opts)?;
+    let mut lambdas = Vec::with_capacity(members.len());
+    for m in members {
+        let dir = m.opts.resolved_run_dir();
+        m.reg.validate()?;
+        let Some(lambda) = validate(m.opts)? else {
+            bail!(
+                "{}: lambda = auto: a stacked population takes fixed lambdas (give each member a number, e.g. --lambda 0.1,0.2), or train it without --stacked",
+                dir.display()
+            );
+        };
+        if !matches!(make_env(&m.opts.env)?.action_space(), Space::Box(_)) {
+            bail!(
+                "{}: {} has discrete actions: a stacked population takes continuous-action envs; train it without --stacked",
+                dir.display(),
+                m.opts.env
+            );
+        }
+        if m.opts.update_order != UpdateOrder::SideBySide {
+            bail!(
+                "{}: update_order = critic-first: a stacked population updates side by side (the default order); train it without --stacked",
+                dir.display()
+            );
+        }
+        if m.opts.stop_return.is_some() {
+            bail!(
+                "{}: stop_return is set: a stacked population steps every member to total_steps; drop stop_return or train without --stacked",
+                dir.display()
+            );
+        }
+        let own = shared(m.opts)?;
+        if let Some(key) = first_shared
+            .iter()
+            .find(|(k, v)| own.get(*k) != Some(*v))
+            .map(|(k, _)| k.clone())
+            .or_else(|| own.keys().find(|k| !first_shared.contains_key(*k)).cloned())
+        {
+            bail!(
+                "{}: setting `{key}` differs from {}'s: a stacked population's members differ only in {}; train them without --stacked",
+                dir.display(),
+                first.opts.resolved_run_dir().display(),
+                OWN_SETTINGS.join(", ")
+            );
+        }
+        lambdas.push(lambda);
+    }
+    Ok(lambdas)
+}
+
+/// Why the population stopped at step `step`: the members that halted, with why.
+struct Stopped {
+    step: usize,
+    halts: Vec<(usize, Halt)>,
+}
+
+/// The open members and their stack.
+struct Stacked<'a> {
+    sessions: Vec<Session<'a>>,
+    stack: StackedRac,
+    lambdas: Vec<f64>,
+}
+
+/// The continuous learner a session holds (a stack takes no other).
+fn continuous<'s>(session: &'s mut Session) -> Result<&'s mut ContinuousRac> {
+    let dir = session.run_dir.display().to_string();
+    session
+        .learner
+        .as_any_mut()
+        .downcast_mut::<ContinuousRac>()
+        .ok_or_else(|| {
+            anyhow!("{dir}: a discrete-action env: a stacked population takes continuous-action envs; train it without --stacked")
+        })
+}
+
+impl<'a> Stacked<'a> {
+    /// The stack of the opened `sessions`, which must stand at one step.
+    fn new(mut sessions: Vec<Session<'a>>, lambdas: Vec<f64>) -> Result<Self> {
+        let first = sessions[0].first_step;
+        if let Some(s) = sessions.iter().find(|s| s.first_step != first) {
+            bail!(
+                "{} resumes at step {} and {} at step {first}: a stacked population steps its members together; resume them without --stacked",
+                s.run_dir.display(),
+                s.first_step,
+                sessions[0].run_dir.display()
+            );
+        }
+        let mut learners = Vec::with_capacity(sessions.len());
+        for s in sessions.iter_mut() {
+            learners.push(&*continuous(s)?);
+        }
+        let stack = StackedRac::stack(&learners).map_err(|e| anyhow!("{e}"))?;
+        Ok(Stacked {
+            sessions,
+            stack,
+            lambdas,
+        })
+    }
+
+    /// Every member's outcome: the population's end for all, or the halts of the members that
+    /// halted and [`End::Abandoned`] for the others.
+    fn run(&mut self) -> Vec<Step<End>> {
+        let n = self.sessions.len();
+        match self.steps() {
+            Ok(end) => (0..n).map(|_| Ok(end)).collect(),
+            Err(Stopped { step, halts }) => {
+                let mut outcomes: Vec<Step<End>> =
+                    (0..n).map(|_| Ok(End::Abandoned(step))).collect();
+                for (k, halt) in halts {
+                    outcomes[k] = Err(halt);
+                }
+                outcomes
+            }
+        }
+    }
+
+    /// Steps 1-4 of every member for every step, as `run::run_steps` does for one run.
+    fn steps(&mut self) -> Result<End, Stopped> {
+        let (first, opts) = (self.sessions[0].first_step, self.sessions[0].opts);
+        if self.sessions.iter().any(|s| s.eval_due) {
+            self.each(first - 1, |s| match s.eval_due {
+                true => s.evaluate_due().map(|_| ()),
+                false => Ok(()),
+            })?;
+            if stop_requested() {
+                return Ok(End::Interrupted(first - 1));
+            }
+        }
+        for t in first..=opts.total_steps {
+            self.collect(t)?;
+            self.update(t)?;
+            if opts.evaluation_due(t) || opts.checkpoint_due(t) {
+                self.write_members(t)?;
+            }
+            self.each(t, |s| s.evaluate(t).map(|_| ()))?;
+            self.each(t, |s| s.checkpoint(t, false))?;
+            if stop_requested() {
+                self.write_members(t)?;
+                return Ok(End::Interrupted(t));
+            }
+        }
+        Ok(End::TotalSteps)
+    }
+
+    /// `f` on every member; the members that halted stop the population at step `t`.
+    fn each(&mut self, t: usize, mut f: impl FnMut(&mut Session) -> Step) -> Result<(), Stopped> {
+        let halts: Vec<(usize, Halt)> = self
+            .sessions
+            .iter_mut()
+            .enumerate()
+            .filter_map(|(k, s)| f(s).err().map(|halt| (k, halt)))
+            .collect();
+        match halts.is_empty() {
+            true => Ok(()),
+            false => Err(Stopped { step: t, halts }),
+        }
+    }
+
+    /// Step 1 for every member: the warm-up's own uniform actions, then the stacked actors'
+    /// samples, each member's noise from its own generator.
+    fn collect(&mut self, t: usize) -> Result<(), Stopped> {
+        if t <= self.sessions[0].opts.learning_starts {
+            return self.each(t, |s| s.collect(t));
+        }
+        let (mut obs, mut eps) = (Vec::new(), Vec::new());
+        for s in self.sessions.iter_mut() {
+            let act_dim = s.parts.action_space.flat_dim();
+            obs.push(obs_row(&s.obs, &s.parts.base));
+            eps.push(normal(&mut s.rng, 1, act_dim, &s.parts.base));
+        }
+        let actions = self
+            .stack
+            .explore(Tensor::stack(obs, 0), Tensor::stack(eps, 0));
+        let act_dim = actions.len() / self.sessions.len();
+        let mut rows = actions.chunks(act_dim);
+        self.each(t, |s| {
+            let row = rows.next().expect("one row per member");
+            s.take(t, Action::Continuous(row.to_vec()))
+        })
+    }
+
+    /// Step 2: when due, `gradient_steps` stacked updates, each member on its own minibatch and
+    /// noise; the logged ones log each member's losses.
+    fn update(&mut self, t: usize) -> Result<(), Stopped> {
+        let opts = self.sessions[0].opts;
+        if !self.sessions[0].update_due(t) {
+            return Ok(());
+        }
+        for _ in 0..opts.gradient_steps {
+            if opts.logged_update(t) {
+                self.stack.request_metrics();
+            }
+            let (mut batches, mut eps_next, mut eps_pi) = (Vec::new(), Vec::new(), Vec::new());
+            for s in self.sessions.iter_mut() {
+                let drawn = s.parts.replay.draw(opts.batch_size, &mut s.rng);
+                let minibatch = drawn.minibatch();
+                let n = minibatch.len() * s.parts.action_space.flat_dim();
+                let (next, pi) = (normal_values(&mut s.rng, n), normal_values(&mut s.rng, n));
+                let up = minibatch.on_device(&[&next, &pi], &s.parts.learner_dev);
+                let mut noise = up.extra.into_iter().map(Tensor::inner);
+                eps_next.push(noise.next().expect("two"));
+                eps_pi.push(noise.next().expect("two"));
+                batches.push(up.batch);
+            }
+            let batch = StackedBatch::stack(&batches);
+            let eps = (Tensor::stack(eps_next, 0), Tensor::stack(eps_pi, 0));
+            match self.stack.update_with_noise(&batch, eps.0, eps.1) {
+                Ok(Some(m)) => {
+                    let lambdas = self.lambdas.clone();
+                    let mut k = 0;
+                    self.each(t, |s| {
+                        let losses = [m.critic_loss[k], m.actor_loss[k], m.q_mean[k], lambdas[k]];
+                        k += 1;
+                        s.log_losses(t, losses).map_err(Halt::Error)
+                    })?;
+                }
+                Ok(None) => {}
+                Err(e) => return Err(self.diverged(t, e)),
+            }
+        }
+        Ok(())
+    }
+
+    /// The stack's divergence check, then every member's state cut out into its own learner
+    /// (before an evaluation, a checkpoint or a stop).
+    fn write_members(&mut self, t: usize) -> Result<(), Stopped> {
+        if let Err(e) = self.stack.check() {
+            return Err(self.diverged(t, e));
+        }
+        for (k, s) in self.sessions.iter_mut().enumerate() {
+            let learner = continuous(s).expect("a stack holds continuous learners");
+            self.stack.write_member(k, learner);
+        }
+        Ok(())
+    }
+
+    /// The halts of the members the stack's check found diverged at step `t`.
+    fn diverged(&self, t: usize, e: BatchError) -> Stopped {
+        let members = match &e {
+            BatchError::Diverged { members, .. } => members.clone(),
+            BatchError::Unstackable(_) => (0..self.sessions.len()).collect(),
+        };
+        let halts = members
+            .into_iter()
+            .map(|k| {
+                let cause = anyhow!("{e} (member {k} of the stacked population is this run)");
+                (
+                    k,
+                    Halt::Diverged {
+                        step: t,
+                        weights_finite: false,
+                        cause,
+                    },
+                )
+            })
+            .collect();
+        Stopped { step: t, halts }
+    }
+}
