@@ -15,9 +15,11 @@
 //!   finiteness check of parameters, K MLPs stacked as one.
 //! - [`optim`]: Adam (fused on the host, or as device tensor ops, placed by
 //!   [`learner::config::Placement`]) and Polyak averaging.
-//! - [`batched`]: K continuous learners batched into one update on stacked networks (one way
-//!   to train a population; rac-train's populations keep K separate learners on threads,
-//!   faster on the CPU backends).
+//! - [`replay`]: the replay buffer (host, or with a copy of its rows on the learner's device)
+//!   behind one trait, with the row formats the learners read, and its checkpoint file.
+//! - [`batched`]: K continuous learners batched into one update on stacked networks (a
+//!   stacked population, rac-train's `--stacked`; by default its populations keep K separate
+//!   learners on threads, faster on the CPU backends).
 
 #![warn(missing_docs)]
 
@@ -27,3 +29,4 @@ pub mod discrete;
 pub mod learner;
 pub mod nets;
 pub mod optim;
+pub mod replay;

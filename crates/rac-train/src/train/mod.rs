@@ -21,8 +21,8 @@
 //! measurement), `eval` (greedy evaluation), [`checkpoint`] (checkpoints, the run directory and
 //! its lock, the numerics identity) and `buffer` (the replay buffer).
 
-mod buffer;
-pub use buffer::check_population_memory;
+mod budget;
+pub use budget::check_population_memory;
 pub mod checkpoint;
 mod eval;
 pub mod logs;

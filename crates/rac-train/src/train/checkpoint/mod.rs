@@ -10,10 +10,10 @@ pub(crate) mod lock;
 pub mod numerics;
 pub mod run_dir;
 
-use crate::train::buffer::ReplayBuffer;
 use crate::train::session::episode_log::EpisodeLog;
 use anyhow::{Context, Result};
 use rac_agent::learner::agent::Agent;
+use rac_agent::replay::ReplayBuffer;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};

@@ -4,7 +4,6 @@
 use crate::train::checkpoint;
 use crate::train::logs::finished::{write_finished, Reason};
 use crate::train::session::progress::Progress;
-use crate::train::Logger;
 use anyhow::{anyhow, Result};
 use rac_envs::Action;
 use std::path::Path;
@@ -20,36 +19,30 @@ pub fn check_action(action: &Action) -> Result<()> {
 }
 
 /// Ends a run that diverged at step `t` (`cause` says how) and returns the error to report.
-/// `save` is given for a refused update (a non-finite loss changes nothing) whose learner still
-/// holds finite weights: it writes that state as the checkpoint of step `t - 1`, the state the
-/// failure came from. Otherwise (broken weights: a non-finite action, or a weight itself) the
-/// last checkpoint (`last_saved`) is kept as it was. `finished.json` records `non_finite`, so
-/// a sweep counts the run as a result. The logs are flushed and the progress bar closed first.
+/// `saved` is given for a refused update (a non-finite loss changes nothing) whose learner
+/// still holds finite weights: the outcome of writing that state as the checkpoint of step
+/// `t - 1`, the state the failure came from (the caller flushed the logs first). Otherwise
+/// (broken weights: a non-finite action, or a weight itself) the last checkpoint (`last_saved`)
+/// is kept as it was. `finished.json` records `non_finite`, so a sweep counts the run as a
+/// result. The progress bar is closed first.
 pub fn stop_diverged(
-    (log, progress): (&mut Logger, &Progress),
+    progress: &Progress,
     run_dir: &Path,
-    save: Option<&dyn Fn(usize) -> Result<()>>,
+    saved: Option<Result<()>>,
     t: usize,
     last_saved: Option<usize>,
     cause: anyhow::Error,
 ) -> anyhow::Error {
-    if let Err(e) = log.flush() {
-        return e.context(format!("step {t}: training diverged ({cause:#})"));
-    }
     progress.finish();
     let dir = checkpoint::checkpoint_dir(run_dir);
     let resume = format!("resume with --resume {}", run_dir.display());
-    let kept = match (save, last_saved) {
-        (Some(save), _) => {
-            if let Err(e) = save(t - 1) {
-                return e.context(format!("step {t}: training diverged ({cause:#})"));
-            }
-            format!(
-                "the state before this step (step {}) is saved in {} ({resume})",
-                t - 1,
-                dir.display()
-            )
-        }
+    let kept = match (saved, last_saved) {
+        (Some(Err(e)), _) => return e.context(format!("step {t}: training diverged ({cause:#})")),
+        (Some(Ok(())), _) => format!(
+            "the state before this step (step {}) is saved in {} ({resume})",
+            t - 1,
+            dir.display()
+        ),
         (None, Some(step)) => format!(
             "the networks of this step cannot be saved, so the checkpoint of step {step} in {} is kept as it was ({resume})",
             dir.display()

@@ -16,7 +16,6 @@ pub mod stacked;
 pub mod stop;
 
 use crate::stats::mean_std;
-use crate::train::buffer::{Replay, ReplayBuffer, Transition};
 use crate::train::checkpoint::run_dir::RunLock;
 use crate::train::checkpoint::RunIdentity;
 use crate::train::checkpoint::{self, LoopState};
@@ -34,6 +33,7 @@ use anyhow::Result;
 use burn::tensor::Device;
 use rac_agent::learner::agent::Agent;
 use rac_agent::learner::update::{NonFinite, UpdateMetrics};
+use rac_agent::replay::{Replay, ReplayBuffer, Transition};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Action, Env, Obs, Space};
 use rand::Rng;
@@ -380,17 +380,7 @@ impl<'a> Session<'a> {
         self.lock.check_held()?;
         self.log.flush()?;
         let started = Instant::now();
-        Snapshot {
-            opts: self.opts,
-            identity: &self.parts.identity,
-            run_dir: &self.run_dir,
-            learner: self.learner.as_ref(),
-            buffer: self.parts.replay.host(),
-            rng: &self.rng,
-            episode: &self.episode,
-            eval_due: self.eval_due,
-        }
-        .save(t)?;
+        self.snapshot().save(t)?;
         let seconds = started.elapsed().as_secs_f64();
         let bytes = dir_bytes(&checkpoint::checkpoint_dir(&self.run_dir));
         self.log.scalar("perf/checkpoint_seconds", t, seconds)?;
@@ -410,32 +400,17 @@ impl<'a> Session<'a> {
                 weights_finite,
                 cause,
             }) => {
-                let Session {
-                    ref mut log,
-                    ref progress,
-                    ref run_dir,
-                    last_saved,
-                    ..
-                } = self;
-                let snapshot = Snapshot {
-                    opts: self.opts,
-                    identity: &self.parts.identity,
-                    run_dir,
-                    learner: self.learner.as_ref(),
-                    buffer: self.parts.replay.host(),
-                    rng: &self.rng,
-                    episode: &self.episode,
-                    eval_due: self.eval_due,
-                };
-                let save_before = |s| snapshot.save(s);
-                let keep: Option<&dyn Fn(usize) -> Result<()>> =
-                    weights_finite.then_some(&save_before);
+                // The logs first, so that a saved state covers every row before it.
+                if let Err(e) = self.log.flush() {
+                    return Err(e.context(format!("step {step}: training diverged ({cause:#})")));
+                }
+                let saved = weights_finite.then(|| self.snapshot().save(step - 1));
                 return Err(stop_diverged(
-                    (log, progress),
-                    run_dir,
-                    keep,
+                    &self.progress,
+                    &self.run_dir,
+                    saved,
                     step,
-                    last_saved,
+                    self.last_saved,
                     cause,
                 ));
             }
@@ -505,7 +480,23 @@ fn dir_bytes(dir: &std::path::Path) -> u64 {
         .unwrap_or(0)
 }
 
-/// What a checkpoint holds, borrowed from a [`Session`].
+impl Session<'_> {
+    /// What a checkpoint of this session holds, borrowed.
+    fn snapshot(&self) -> Snapshot<'_> {
+        Snapshot {
+            opts: self.opts,
+            identity: &self.parts.identity,
+            run_dir: &self.run_dir,
+            learner: self.learner.as_ref(),
+            buffer: self.parts.replay.host(),
+            rng: &self.rng,
+            episode: &self.episode,
+            eval_due: self.eval_due,
+        }
+    }
+}
+
+/// What a checkpoint holds, borrowed from a [`Session`] ([`Session::snapshot`]).
 struct Snapshot<'s> {
     opts: &'s RunConfig,
     identity: &'s RunIdentity,

@@ -3,9 +3,7 @@
 //! checkpoint on resume ([`Restored::from_checkpoint`]) after every check, bring the env to
 //! where the run stands ([`start_env`]), and only then write the directory ([`write_start`]).
 
-use crate::train::buffer::{
-    check_device_copy, check_network_memory, DeviceReplay, Replay, ReplayBuffer,
-};
+use crate::train::budget::{buffer_for_space, check_device_copy, check_network_memory};
 use crate::train::checkpoint::numerics::{self, Provenance};
 use crate::train::checkpoint::run_dir::{
     check_recorded, check_run_files, prepare_fresh, RunLock, Start,
@@ -28,6 +26,7 @@ use anyhow::{bail, Result};
 use rac_agent::learner::agent::Agent;
 use rac_agent::learner::config::Placement;
 use rac_agent::learner::temperature::{continuous_target, discrete_target, LambdaSetting};
+use rac_agent::replay::{DeviceReplay, Replay};
 use rac_core::{DensityPhi, SharedRegularizer};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Env, Obs, Space};
@@ -134,7 +133,7 @@ impl Built {
         if opts.replay.replay() == Placement::Device && opts.device.is_cpu() {
             check_device_copy(capacity, env.observation_space(), act_dim)?;
         }
-        let buffer = ReplayBuffer::for_space(capacity, env.observation_space(), act_dim)?;
+        let buffer = buffer_for_space(capacity, env.observation_space(), act_dim)?;
         let replay: Box<dyn Replay> = match opts.replay.replay() {
             Placement::Device => Box::new(DeviceReplay::new(buffer, &base)?),
             Placement::Host => Box::new(buffer),

@@ -3,7 +3,7 @@
 //! - `optimizer`: the update's Adam, Polyak and lambda steps. `auto` (the default) is `host` on
 //!   the CPU backends (flex, ndarray), where the fused host Adam is the faster, and `device` on
 //!   the GPU backends (wgpu, cuda), where every read back to the host is a synchronization.
-//! - `replay`: the replay buffer's rows (`buffer::DeviceRows`). `auto` is `host` on every
+//! - `replay`: the replay buffer's rows (`rac_agent::replay::DeviceRows`). `auto` is `host` on every
 //!   backend: on flex the device copy measured no faster (docs/benchmarks.md), and no GPU has
 //!   measured it yet.
 

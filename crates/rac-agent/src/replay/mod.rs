@@ -1,35 +1,47 @@
-//! The replay buffer: preallocated flat storage (one allocation per field), ring overwrite,
-//! uniform sampling. It stores `terminated`, not "done", so a time-limit truncation still
-//! bootstraps from the next state. Memory is the raw bytes of the transitions:
+//! The replay buffer, with the row formats it fills (one crate: the learner reads what it
+//! draws). Preallocated flat storage (one allocation per field), ring overwrite, uniform
+//! sampling. It stores `terminated`, not "done", so a time-limit truncation still bootstraps
+//! from the next state. Memory is the raw bytes of the transitions:
 //! `capacity * 4 * (2 obs_dim + act_dim + 2)` (a 1e6 Hopper buffer: 1e6 * 4 * 27 = 108 MB);
 //! observations of bytes (Atari, MinAtar) take 1 byte per value instead of 4 (`rows.rs`).
 //! The storage is written once when it is allocated, so all of it is resident from the start:
 //! the memory of a run is known at step 0 (benches/memory.sh measures it), and a machine without
 //! enough memory fails at once rather than when the buffer fills, hours into the run.
+//!
+//! - [`placement`]: the [`Replay`] trait the loop draws through, on the host ([`ReplayBuffer`])
+//!   or with a copy of the rows on the learner's device ([`DeviceReplay`], [`device`]);
+//! - [`io`]: the buffer in a checkpoint ([`ReplayError`] for what cannot be read).
 
-use rac_agent::learner::agent::HostRows;
+use crate::learner::agent::HostRows;
 use rand::Rng;
 
-mod budget;
-pub use budget::{check_device_copy, check_network_memory, check_population_memory};
-mod device;
-pub use device::DeviceRows;
-mod io;
-mod replay;
-pub use replay::{DeviceReplay, Replay};
+pub mod device;
+pub mod error;
+pub mod io;
+pub mod placement;
 mod rows;
 
+pub use device::DeviceRows;
+pub use error::ReplayError;
+pub use placement::{DeviceReplay, Drawn, Replay};
 use rows::{resident, Rows};
 
 /// One transition, as the loop stores it.
 pub struct Transition<'a> {
+    /// `s`.
     pub obs: &'a [f64],
+    /// `a` (the index, as a float, for a discrete action).
     pub action: &'a [f64],
+    /// `r`.
     pub reward: f64,
+    /// `s'`.
     pub next_obs: &'a [f64],
+    /// Whether `s'` is terminal (a truncation is not: it still bootstraps).
     pub terminated: bool,
 }
 
+/// The host replay buffer: a ring of `capacity` transitions in flat storage (see the module
+/// doc).
 pub struct ReplayBuffer {
     obs_dim: usize,
     act_dim: usize,
@@ -47,7 +59,6 @@ pub struct ReplayBuffer {
 
 impl ReplayBuffer {
     /// `f32` observations.
-    #[cfg(test)]
     pub fn new(capacity: usize, obs_dim: usize, act_dim: usize) -> Self {
         Self::with_obs_storage(capacity, obs_dim, act_dim, false)
     }
@@ -75,10 +86,12 @@ impl ReplayBuffer {
         }
     }
 
+    /// Transitions stored.
     pub fn len(&self) -> usize {
         self.len
     }
 
+    /// Whether none is stored.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
@@ -121,7 +134,14 @@ impl ReplayBuffer {
     }
 
     /// [`Self::push`] of a saved row (loading a saved buffer).
-    fn push_raw(&mut self, obs: &[f64], next_obs: &[f64], action: &[f32], reward: f32, term: f32) {
+    pub(crate) fn push_raw(
+        &mut self,
+        obs: &[f64],
+        next_obs: &[f64],
+        action: &[f32],
+        reward: f32,
+        term: f32,
+    ) {
         let (i, o, a) = (self.next, self.obs_dim, self.act_dim);
         self.obs.put(i * o, obs);
         self.next_obs.put(i * o, next_obs);
@@ -144,12 +164,11 @@ impl ReplayBuffer {
         (0..batch).map(|_| rng.random_range(0..self.len)).collect()
     }
 
-    /// Rows `range` of the storage packed as `s | a | r | s' | d` (`rac_agent::learner::update::
-    /// Batch::from_packed`), row-major `f32`.
+    /// Rows `range` of the storage packed as `s | a | r | s' | d`
+    /// (`crate::learner::update::Batch::from_packed`), row-major `f32`.
     pub fn packed_rows(&self, range: std::ops::Range<usize>) -> Vec<f32> {
         let (o, a) = (self.obs_dim, self.act_dim);
-        let mut out =
-            Vec::with_capacity(range.len() * rac_agent::learner::update::packed_width(o, a));
+        let mut out = Vec::with_capacity(range.len() * crate::learner::update::packed_width(o, a));
         for i in range {
             self.obs.extend(i * o, o, &mut out);
             out.extend_from_slice(&self.action[i * a..(i + 1) * a]);

@@ -2,15 +2,15 @@
 //! transition, draw a minibatch in the form the learner takes ([`Drawn::minibatch`]), and the
 //! host buffer it keeps (checkpoints save it). [`ReplayBuffer`] draws on the host;
 //! [`DeviceReplay`] keeps the host buffer and its copy on the learner's device, and gathers the
-//! same draws there. The row format is the learner's (`rac_agent::learner::agent::HostRows` on
-//! the host, `Batch::from_packed`'s `s | a | r | s' | d` on the device, `f32`, `terminated` as
-//! 1 or 0); the buffer fills it, and the loop never builds a minibatch itself.
+//! same draws there. The row formats are the learner's, in this crate
+//! ([`crate::learner::agent::HostRows`] on the host, [`Batch::from_packed`]'s
+//! `s | a | r | s' | d` on the device, `f32`, `terminated` as 1 or 0); the buffer fills them,
+//! and the loop never builds a minibatch itself.
 
-use super::{DeviceRows, ReplayBuffer, Transition};
-use anyhow::Result;
+use super::{DeviceRows, ReplayBuffer, ReplayError, Transition};
+use crate::learner::agent::{HostRows, Minibatch};
+use crate::learner::update::Batch;
 use burn::tensor::Device;
-use rac_agent::learner::agent::{HostRows, Minibatch};
-use rac_agent::learner::update::Batch;
 use rand_chacha::ChaCha8Rng;
 
 /// Where the loop's minibatches come from.
@@ -73,7 +73,7 @@ pub struct DeviceReplay {
 
 impl DeviceReplay {
     /// `host` with an empty device copy on the plain device `dev`.
-    pub fn new(host: ReplayBuffer, dev: &Device) -> Result<Self> {
+    pub fn new(host: ReplayBuffer, dev: &Device) -> Result<Self, ReplayError> {
         let rows = DeviceRows::new(&host, dev)?;
         Ok(DeviceReplay { host, rows })
     }

@@ -2,8 +2,8 @@
 //! before allocating a buffer the machine cannot hold (all of it is written at allocation, so
 //! an oversized one would otherwise be killed by the OOM killer, or swap, at step 0).
 
-use crate::train::buffer::ReplayBuffer;
 use anyhow::{bail, Result};
+use rac_agent::replay::{DeviceRows, ReplayBuffer};
 use rac_envs::{DType, Space};
 
 /// `MemAvailable` of `/proc/meminfo`, in bytes (`None` where there is no such file).
@@ -26,27 +26,31 @@ pub fn byte_observations(space: &Space) -> bool {
     }
 }
 
-impl ReplayBuffer {
-    /// A buffer of `capacity` transitions for observations of `obs_space`, or an error naming
-    /// the memory it needs and the fix when that is more than 90% of the available memory.
-    pub fn for_space(capacity: usize, obs_space: &Space, act_dim: usize) -> Result<Self> {
-        let obs_dim = obs_space.flat_dim();
-        let bytes = byte_observations(obs_space);
-        let need = Self::bytes_for(capacity, obs_dim, act_dim, bytes);
-        if let Some(free) = available_memory() {
-            if need as f64 > 0.9 * free as f64 {
-                let per = Self::bytes_for(1, obs_dim, act_dim, bytes);
-                bail!(
+/// A buffer of `capacity` transitions for observations of `obs_space`, or an error naming the
+/// memory it needs and the fix when that is more than 90% of the available memory.
+pub fn buffer_for_space(
+    capacity: usize,
+    obs_space: &Space,
+    act_dim: usize,
+) -> Result<ReplayBuffer> {
+    let obs_dim = obs_space.flat_dim();
+    let bytes = byte_observations(obs_space);
+    let need = ReplayBuffer::bytes_for(capacity, obs_dim, act_dim, bytes);
+    if let Some(free) = available_memory() {
+        if need as f64 > 0.9 * free as f64 {
+            let per = ReplayBuffer::bytes_for(1, obs_dim, act_dim, bytes);
+            bail!(
                     "the replay buffer of {capacity} transitions needs {:.1} GB ({per} bytes each) and this machine \
                      has {:.1} GB available: lower buffer_size, e.g. --buffer-size {}",
                     need as f64 / 1e9,
                     free as f64 / 1e9,
                     (free / 2 / per.max(1)).max(1)
                 );
-            }
         }
-        Ok(Self::with_obs_storage(capacity, obs_dim, act_dim, bytes))
     }
+    Ok(ReplayBuffer::with_obs_storage(
+        capacity, obs_dim, act_dim, bytes,
+    ))
 }
 
 /// Refuses a device copy of the replay buffer (`replay = "device"`) on a CPU backend, whose
@@ -57,7 +61,7 @@ impl ReplayBuffer {
 pub fn check_device_copy(capacity: usize, obs_space: &Space, act_dim: usize) -> Result<()> {
     let obs_dim = obs_space.flat_dim();
     let host = ReplayBuffer::bytes_for(capacity, obs_dim, act_dim, byte_observations(obs_space));
-    let copy = crate::train::buffer::DeviceRows::bytes_for(capacity, obs_dim, act_dim);
+    let copy = DeviceRows::bytes_for(capacity, obs_dim, act_dim);
     if let Some(free) = available_memory() {
         if (host + copy) as f64 > 0.9 * free as f64 {
             bail!(
@@ -83,7 +87,7 @@ pub fn run_buffer_bytes(config: &crate::train::RunConfig) -> Result<usize> {
         && config.device.is_cpu();
     Ok(host
         + if copy {
-            crate::train::buffer::DeviceRows::bytes_for(capacity, obs.flat_dim(), act_dim)
+            DeviceRows::bytes_for(capacity, obs.flat_dim(), act_dim)
         } else {
             0
         })
@@ -152,9 +156,9 @@ mod tests {
         let frames = Space::Box(BoxSpace::uniform(0.0, 255.0, &[84, 84, 4], DType::Uint8));
         let floats = Space::Box(BoxSpace::uniform(-1.0, 1.0, &[3], DType::Float32));
         assert!(byte_observations(&frames) && !byte_observations(&floats));
-        let buf = ReplayBuffer::for_space(10, &frames, 1).unwrap();
+        let buf = buffer_for_space(10, &frames, 1).unwrap();
         assert_eq!(buf.bytes(), 10 * (2 * 28224 + 4 * 3));
-        let msg = ReplayBuffer::for_space(1 << 40, &frames, 1)
+        let msg = buffer_for_space(1 << 40, &frames, 1)
             .err()
             .expect("no machine has 60 PB")
             .to_string();

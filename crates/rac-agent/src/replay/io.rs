@@ -1,9 +1,8 @@
-//! Saving the replay buffer into a checkpoint (`save_buffer`, see `train::save_buffer`): `buffer.json` (shape and
+//! Saving the replay buffer into a checkpoint (rac-train's `save_buffer` setting): `buffer.json` (shape and
 //! ring position) and `buffer.bin` (the stored rows of each field, little-endian `f32`, in the
 //! order obs, next_obs, action, reward, terminated).
 
-use crate::train::buffer::ReplayBuffer;
-use anyhow::{bail, Context, Result};
+use crate::replay::{ReplayBuffer, ReplayError};
 use serde::{Deserialize, Serialize};
 use std::io::{Read, Write};
 use std::path::Path;
@@ -33,64 +32,75 @@ impl ReplayBuffer {
     }
 
     /// Writes the stored transitions into `dir`.
-    pub fn save(&self, dir: &Path) -> Result<()> {
-        std::fs::write(
-            dir.join("buffer.json"),
-            serde_json::to_string(&self.meta())?,
-        )?;
+    pub fn save(&self, dir: &Path) -> Result<(), ReplayError> {
+        let meta_path = dir.join("buffer.json");
+        let header = serde_json::to_string(&self.meta()).expect("a header serializes");
+        std::fs::write(&meta_path, header)
+            .map_err(ReplayError::file("cannot write", &meta_path))?;
         let path = dir.join("buffer.bin");
-        let file = std::fs::File::create(&path)
-            .with_context(|| format!("cannot create {}", path.display()))?;
+        let write = ReplayError::file("cannot write", &path);
+        let file =
+            std::fs::File::create(&path).map_err(ReplayError::file("cannot create", &path))?;
         let mut w = std::io::BufWriter::new(file);
         let (o, a, n) = (self.obs_dim, self.act_dim, self.len);
-        w.write_all(&self.obs.encode(n * o))?;
-        w.write_all(&self.next_obs.encode(n * o))?;
-        for (field, width) in [(&self.action, a), (&self.reward, 1), (&self.terminated, 1)] {
-            for v in &field[..n * width] {
-                w.write_all(&v.to_le_bytes())?;
+        let mut rows = || -> std::io::Result<()> {
+            w.write_all(&self.obs.encode(n * o))?;
+            w.write_all(&self.next_obs.encode(n * o))?;
+            for (field, width) in [(&self.action, a), (&self.reward, 1), (&self.terminated, 1)] {
+                for v in &field[..n * width] {
+                    w.write_all(&v.to_le_bytes())?;
+                }
             }
-        }
-        w.flush()?;
-        Ok(())
+            w.flush()
+        };
+        rows().map_err(write)
     }
 
     /// Reads what [`Self::save`] wrote into this empty buffer with the same field widths. Its
     /// capacity may differ (a resumed run with a larger `--total-steps`): the saved transitions
-    /// are replayed oldest first (with the same capacity the layout is kept as it was), so the newest ones are kept if it is smaller.
-    pub fn load(&mut self, dir: &Path) -> Result<()> {
+    /// are replayed oldest first (with the same capacity the layout is kept as it was), so the
+    /// newest ones are kept if it is smaller.
+    pub fn load(&mut self, dir: &Path) -> Result<(), ReplayError> {
         let meta_path = dir.join("buffer.json");
-        let meta: Meta = serde_json::from_str(
-            &std::fs::read_to_string(&meta_path)
-                .with_context(|| format!("cannot read {}", meta_path.display()))?,
-        )
-        .with_context(|| format!("{} is not a replay buffer header", meta_path.display()))?;
+        let text = std::fs::read_to_string(&meta_path)
+            .map_err(ReplayError::file("cannot read", &meta_path))?;
+        let meta: Meta = serde_json::from_str(&text).map_err(|source| ReplayError::Header {
+            path: meta_path.clone(),
+            source,
+        })?;
         let mine = self.meta();
         if (meta.obs_dim, meta.act_dim, meta.obs_bytes)
             != (mine.obs_dim, mine.act_dim, mine.obs_bytes)
             || meta.len > meta.capacity
             || (meta.len > 0 && meta.next >= meta.capacity)
         {
-            bail!(
-                "the saved replay buffer {meta:?} does not fit this run's {mine:?} (another env?)"
-            );
+            return Err(ReplayError::Mismatch {
+                saved: format!("{meta:?}"),
+                mine: format!("{mine:?}"),
+            });
         }
         let path = dir.join("buffer.bin");
-        let file = std::fs::File::open(&path)
-            .with_context(|| format!("cannot open {}", path.display()))?;
+        let file = std::fs::File::open(&path).map_err(ReplayError::file("cannot open", &path))?;
         let mut r = std::io::BufReader::new(file);
         let (o, a, n) = (meta.obs_dim, meta.act_dim, meta.len);
         let mut observations: Vec<Vec<f64>> = Vec::new();
         for _ in 0..2 {
             let mut bytes = vec![0u8; self.obs.encoded_len(n * o)];
             r.read_exact(&mut bytes)
-                .with_context(|| format!("{} is truncated", path.display()))?;
+                .map_err(|source| ReplayError::Truncated {
+                    path: path.clone(),
+                    source,
+                })?;
             observations.push(self.obs.decode(&bytes));
         }
         let mut fields: Vec<Vec<f32>> = Vec::new();
         for width in [a, 1, 1] {
             let mut bytes = vec![0u8; 4 * n * width];
             r.read_exact(&mut bytes)
-                .with_context(|| format!("{} is truncated", path.display()))?;
+                .map_err(|source| ReplayError::Truncated {
+                    path: path.clone(),
+                    source,
+                })?;
             fields.push(
                 bytes
                     .chunks_exact(4)
@@ -129,7 +139,7 @@ impl ReplayBuffer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::train::buffer::Transition;
+    use crate::replay::Transition;
     use rand::SeedableRng;
 
     #[test]
@@ -151,7 +161,9 @@ mod tests {
                 terminated: k == 3,
             });
         }
-        let dir = crate::scratch::Scratch::new(&format!("buffer-{bytes}"));
+        let dir =
+            std::env::temp_dir().join(format!("rac-agent-buffer-{bytes}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         buf.save(&dir).unwrap();
         let mut back = new(4, 2);
         back.load(&dir).unwrap();
@@ -178,5 +190,6 @@ mod tests {
         assert!(msg.contains("does not fit"), "{msg}");
         let mut other_storage = ReplayBuffer::with_obs_storage(4, 2, 1, !bytes);
         assert!(other_storage.load(&dir).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

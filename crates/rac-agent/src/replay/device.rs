@@ -11,10 +11,9 @@
 //! [`ReplayBuffer::indices`], the host sample's own draw, and hold the same `f32` values, so
 //! a run gives the same numbers with either replay.
 
-use crate::train::buffer::ReplayBuffer;
-use anyhow::{bail, Result};
+use crate::learner::update::{packed_width, upload, Batch};
+use crate::replay::{ReplayBuffer, ReplayError};
 use burn::tensor::{Device, Tensor};
-use rac_agent::learner::update::{packed_width, upload, Batch};
 use rand::Rng;
 use std::ops::Range;
 
@@ -25,13 +24,12 @@ pub const MAX_CAPACITY: usize = 1 << 24;
 const CHUNK_BYTES: usize = 64 << 20;
 
 /// An error naming the fix for a buffer of over [`MAX_CAPACITY`] transitions.
-fn check_capacity(capacity: usize) -> Result<()> {
+fn check_capacity(capacity: usize) -> Result<(), ReplayError> {
     if capacity > MAX_CAPACITY {
-        bail!(
-            "replay = device holds at most {MAX_CAPACITY} transitions (its row indices go to the \
-             device as f32) and the buffer has {capacity}: pass --replay host or a --buffer-size \
-             of at most {MAX_CAPACITY}"
-        );
+        return Err(ReplayError::DeviceCapacity {
+            capacity,
+            max: MAX_CAPACITY,
+        });
     }
     Ok(())
 }
@@ -53,7 +51,7 @@ impl DeviceRows {
     /// An empty copy of `buffer`'s shape on the plain device `dev` (the learner's device without
     /// autodiff): `capacity * (2 obs_dim + act_dim + 2) * 4` bytes there, written with zeros. A
     /// capacity over [`MAX_CAPACITY`] is an error naming the fix.
-    pub fn new(buffer: &ReplayBuffer, dev: &Device) -> Result<Self> {
+    pub fn new(buffer: &ReplayBuffer, dev: &Device) -> Result<Self, ReplayError> {
         check_capacity(buffer.capacity())?;
         let (o, a) = buffer.dims();
         let width = packed_width(o, a);
@@ -146,7 +144,7 @@ fn assign(rows: Tensor<2>, values: &Tensor<1>, span: Range<usize>, width: usize)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::train::buffer::Transition;
+    use crate::replay::Transition;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
