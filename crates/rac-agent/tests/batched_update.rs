@@ -93,6 +93,32 @@ fn members(cfg: &RacConfig, dev: &Device) -> Vec<ContinuousRac> {
         .collect()
 }
 
+/// `updates` updates of each learner of `separate` and of `stacked`, member `k` on the
+/// minibatch and noise learner `k` gets.
+fn train_both(
+    separate: &mut [ContinuousRac],
+    stacked: &mut StackedRac,
+    updates: usize,
+    dev: &Device,
+) {
+    for _ in 0..updates {
+        let batches: Vec<Batch> = (0..separate.len()).map(|_| batch(dev, 1.0)).collect();
+        let e1: Vec<Tensor<2>> = (0..separate.len()).map(|_| noise(dev)).collect();
+        let e2: Vec<Tensor<2>> = (0..separate.len()).map(|_| noise(dev)).collect();
+        for (k, m) in separate.iter_mut().enumerate() {
+            m.update_with_noise(&batches[k], e1[k].clone(), e2[k].clone())
+                .unwrap();
+        }
+        stacked
+            .update_with_noise(
+                &StackedBatch::stack(&batches),
+                stack_noise(&e1),
+                stack_noise(&e2),
+            )
+            .unwrap();
+    }
+}
+
 #[test]
 fn each_stacked_member_trains_as_its_own_learner_does() {
     let _generator = hold();
@@ -105,22 +131,7 @@ fn each_stacked_member_trains_as_its_own_learner_does() {
         assert_eq!(stacked.members(), 4);
         assert_eq!(stacked.regularizer_groups(), 3, "two members share shannon");
         dev.seed(11);
-        for _ in 0..20 {
-            let batches: Vec<Batch> = (0..4).map(|_| batch(&dev, 1.0)).collect();
-            let e1: Vec<Tensor<2>> = (0..4).map(|_| noise(&dev)).collect();
-            let e2: Vec<Tensor<2>> = (0..4).map(|_| noise(&dev)).collect();
-            for (k, m) in separate.iter_mut().enumerate() {
-                m.update_with_noise(&batches[k], e1[k].clone(), e2[k].clone())
-                    .unwrap();
-            }
-            stacked
-                .update_with_noise(
-                    &StackedBatch::stack(&batches),
-                    stack_noise(&e1),
-                    stack_noise(&e2),
-                )
-                .unwrap();
-        }
+        train_both(&mut separate, &mut stacked, 20, &dev);
         assert_eq!(stacked.updates(), 20);
         let mut worst = 0f64;
         for (k, m) in separate.iter().enumerate() {
@@ -271,22 +282,7 @@ fn trained_learners_stack_with_their_moments_and_come_back_out_unchanged() {
             assert_eq!(flat(&out.state.critic_target), flat(&m.state.critic_target));
             assert_eq!(out.state.updates, m.state.updates);
         }
-        for _ in 0..10 {
-            let batches: Vec<Batch> = (0..4).map(|_| batch(&dev, 1.0)).collect();
-            let e1: Vec<Tensor<2>> = (0..4).map(|_| noise(&dev)).collect();
-            let e2: Vec<Tensor<2>> = (0..4).map(|_| noise(&dev)).collect();
-            for (k, m) in separate.iter_mut().enumerate() {
-                m.update_with_noise(&batches[k], e1[k].clone(), e2[k].clone())
-                    .unwrap();
-            }
-            stacked
-                .update_with_noise(
-                    &StackedBatch::stack(&batches),
-                    stack_noise(&e1),
-                    stack_noise(&e2),
-                )
-                .unwrap();
-        }
+        train_both(&mut separate, &mut stacked, 10, &dev);
         for (k, m) in separate.iter_mut().enumerate() {
             let mut out = fresh(k);
             stacked.write_member(k, &mut out);

@@ -208,30 +208,8 @@ pub fn run(cli: Cli) -> Result<(), crate::Error> {
 
 /// [`run`], its errors as one chain.
 fn run_command(cli: Cli) -> Result<()> {
-    use crate::sweep::population::Update;
     let Some(command) = cli.command else {
-        let (seeds, jobs, stacked) = (cli.train.seeds.clone(), cli.train.jobs, cli.train.stacked);
-        let (config, start) = resolve(cli.train)?;
-        let population = seeds.is_some() || config.lambda.values().len() > 1;
-        if stacked && !population {
-            anyhow::bail!("--stacked trains a population: give its members with --seeds START..END or --lambda A,B,...");
-        }
-        if population {
-            if start != crate::train::Start::Fresh {
-                anyhow::bail!("--resume and --overwrite take one run: to resume a population, run the same command again (finished members are skipped, the others resume)");
-            }
-            let root = config.run_dir.clone().unwrap_or_else(|| "runs".into());
-            let sweep = crate::sweep::population_of(&config, seeds, root)?;
-            let update = match stacked {
-                true => Update::Stacked,
-                false => Update::Separate {
-                    jobs: jobs.unwrap_or_else(crate::sweep::population::default_jobs),
-                },
-            };
-            return crate::sweep::run_population(&sweep, update);
-        }
-        let reg = crate::spec::parse_regularizer(&config.reg)?;
-        return crate::train::train_in(&config, reg, start);
+        return train_command(cli.train);
     };
     match command {
         Command::Tabular { command } => crate::commands::tabular::run(command),
@@ -255,10 +233,6 @@ fn run_command(cli: Cli) -> Result<()> {
             time,
             cpus_per_task,
         } => {
-            let update = |k| match stacked {
-                true => Update::Stacked,
-                false => Update::Separate { jobs: k },
-            };
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
                 for (i, p) in sweep.points.iter().enumerate() {
@@ -280,23 +254,63 @@ fn run_command(cli: Cli) -> Result<()> {
                     path.display()
                 )?;
                 Ok(())
-            } else if let (Some(i), Some(k)) = (index, population) {
-                let group = crate::sweep::population::group(&sweep, k, i)?;
-                crate::sweep::run_population(&group, update(k))
-            } else if let Some(i) = index {
-                Ok(crate::sweep::run_one(&sweep, i)?)
-            } else if let (Some(k), true) = (population, stacked) {
-                // Stacks of K, one after another.
-                (0..sweep.points.len().div_ceil(k)).try_for_each(|i| {
-                    let group = crate::sweep::population::group(&sweep, k, i)?;
-                    crate::sweep::run_population(&group, Update::Stacked)
-                })
-            } else if let Some(k) = population {
-                crate::sweep::run_population(&sweep, update(k))
             } else {
-                crate::sweep::run_local(&sweep, jobs)
+                run_sweep(&sweep, jobs, index, population, stacked)
             }
         }
         Command::Envs { json, command } => crate::commands::envs::run(json, command),
+    }
+}
+
+/// `rac-train` without a subcommand: one run, or a population (`--seeds`, a list of lambdas).
+fn train_command(train: TrainArgs) -> Result<()> {
+    use crate::sweep::population::Update;
+    let (seeds, jobs, stacked) = (train.seeds.clone(), train.jobs, train.stacked);
+    let (config, start) = resolve(train)?;
+    let population = seeds.is_some() || config.lambda.values().len() > 1;
+    if stacked && !population {
+        anyhow::bail!("--stacked trains a population: give its members with --seeds START..END or --lambda A,B,...");
+    }
+    if !population {
+        let reg = crate::spec::parse_regularizer(&config.reg)?;
+        return crate::train::train_in(&config, reg, start);
+    }
+    if start != crate::train::Start::Fresh {
+        anyhow::bail!("--resume and --overwrite take one run: to resume a population, run the same command again (finished members are skipped, the others resume)");
+    }
+    let root = config.run_dir.clone().unwrap_or_else(|| "runs".into());
+    let sweep = crate::sweep::population_of(&config, seeds, root)?;
+    let update = match stacked {
+        true => Update::Stacked,
+        false => Update::Separate {
+            jobs: jobs.unwrap_or_else(crate::sweep::population::default_jobs),
+        },
+    };
+    crate::sweep::run_population(&sweep, update)
+}
+
+/// `rac-train sweep` that trains here: point `index` alone, or the `index`-th group of
+/// `population`, or every point (local jobs, one population, or stacks of `population` one
+/// after another).
+fn run_sweep(
+    sweep: &crate::sweep::Sweep,
+    jobs: usize,
+    index: Option<usize>,
+    population: Option<usize>,
+    stacked: bool,
+) -> Result<()> {
+    use crate::sweep::population::{group, Update};
+    let update = |k| match stacked {
+        true => Update::Stacked,
+        false => Update::Separate { jobs: k },
+    };
+    match (index, population) {
+        (Some(i), Some(k)) => crate::sweep::run_population(&group(sweep, k, i)?, update(k)),
+        (Some(i), None) => Ok(crate::sweep::run_one(sweep, i)?),
+        // Stacks of K, one after another.
+        (None, Some(k)) if stacked => (0..sweep.points.len().div_ceil(k))
+            .try_for_each(|i| crate::sweep::run_population(&group(sweep, k, i)?, Update::Stacked)),
+        (None, Some(k)) => crate::sweep::run_population(sweep, update(k)),
+        (None, None) => crate::sweep::run_local(sweep, jobs),
     }
 }

@@ -12,13 +12,14 @@ pub(crate) mod learner;
 mod open;
 pub(crate) mod progress;
 pub(crate) mod run;
+mod snapshot;
 pub mod stacked;
 pub mod stop;
 
 use crate::stats::mean_std;
+use crate::train::checkpoint;
 use crate::train::checkpoint::run_dir::RunLock;
 use crate::train::checkpoint::RunIdentity;
-use crate::train::checkpoint::{self, LoopState};
 use crate::train::eval::evaluate;
 use crate::train::logs::csv::Csv;
 use crate::train::logs::finished::{write_finished, Reason};
@@ -33,7 +34,7 @@ use anyhow::Result;
 use burn::tensor::Device;
 use rac_agent::learner::agent::Agent;
 use rac_agent::learner::update::{NonFinite, UpdateMetrics};
-use rac_agent::replay::{Replay, ReplayBuffer, Transition};
+use rac_agent::replay::{Replay, Transition};
 use rac_envs::wrappers::RecordEpisodeStatistics;
 use rac_envs::{Action, Env, Obs, Space};
 use rand::Rng;
@@ -382,7 +383,7 @@ impl<'a> Session<'a> {
         let started = Instant::now();
         self.snapshot().save(t)?;
         let seconds = started.elapsed().as_secs_f64();
-        let bytes = dir_bytes(&checkpoint::checkpoint_dir(&self.run_dir));
+        let bytes = snapshot::dir_bytes(&checkpoint::checkpoint_dir(&self.run_dir));
         self.log.scalar("perf/checkpoint_seconds", t, seconds)?;
         self.log.scalar("perf/checkpoint_mb", t, bytes as f64 / 1e6)
     }
@@ -435,14 +436,7 @@ impl<'a> Session<'a> {
                 self.progress.println(&format!(
                     "step {t}: the stacked population stopped (another member halted); this run keeps its checkpoint of step {step}"
                 ));
-                self.log.flush()?;
-                self.progress.finish();
-                Err(Interrupted {
-                    step,
-                    run_dir: self.run_dir.clone(),
-                    population: false,
-                }
-                .into())
+                self.stopped_at(step)
             }
             End::Interrupted(t) => {
                 // Never replace a good checkpoint with broken weights.
@@ -453,81 +447,21 @@ impl<'a> Session<'a> {
                     crate::note!("a network weight is not finite: the last checkpoint is kept");
                     self.last_saved.unwrap_or(0)
                 };
-                self.log.flush()?;
-                self.progress.finish();
-                Err(Interrupted {
-                    step,
-                    run_dir: self.run_dir.clone(),
-                    population: false,
-                }
-                .into())
+                self.stopped_at(step)
             }
         }
     }
-}
 
-/// The bytes of the files in `dir` (not recursive: a checkpoint is flat).
-fn dir_bytes(dir: &std::path::Path) -> u64 {
-    std::fs::read_dir(dir)
-        .map(|entries| {
-            entries
-                .flatten()
-                .filter_map(|e| e.metadata().ok())
-                .filter(|m| m.is_file())
-                .map(|m| m.len())
-                .sum()
-        })
-        .unwrap_or(0)
-}
-
-impl Session<'_> {
-    /// What a checkpoint of this session holds, borrowed.
-    fn snapshot(&self) -> Snapshot<'_> {
-        Snapshot {
-            opts: self.opts,
-            identity: &self.parts.identity,
-            run_dir: &self.run_dir,
-            learner: self.learner.as_ref(),
-            buffer: self.parts.replay.host(),
-            rng: &self.rng,
-            episode: &self.episode,
-            eval_due: self.eval_due,
+    /// The end of a run stopped before its end with its checkpoint of `step`: the logs flushed,
+    /// the progress bar closed, and [`Interrupted`] (the same command resumes it).
+    fn stopped_at(&mut self, step: usize) -> Result<()> {
+        self.log.flush()?;
+        self.progress.finish();
+        Err(Interrupted {
+            step,
+            run_dir: self.run_dir.clone(),
+            population: false,
         }
-    }
-}
-
-/// What a checkpoint holds, borrowed from a [`Session`] ([`Session::snapshot`]).
-struct Snapshot<'s> {
-    opts: &'s RunConfig,
-    identity: &'s RunIdentity,
-    run_dir: &'s PathBuf,
-    learner: &'s dyn Agent,
-    buffer: &'s ReplayBuffer,
-    rng: &'s ChaCha8Rng,
-    episode: &'s EpisodeLog,
-    eval_due: bool,
-}
-
-impl Snapshot<'_> {
-    /// Writes `RUN_DIR/checkpoint/` as of step `t` (the buffer too with `save_buffer`).
-    fn save(&self, t: usize) -> Result<()> {
-        let state = LoopState::capture(
-            t,
-            self.learner,
-            self.rng,
-            self.identity,
-            self.episode,
-            self.eval_due,
-            crate::train::checkpoint::run_dir::defining_settings(self.opts),
-        );
-        checkpoint::save(
-            self.run_dir,
-            self.learner,
-            &state,
-            self.opts
-                .save_buffer
-                .saves(self.buffer.bytes())
-                .then_some(self.buffer),
-        )
+        .into())
     }
 }
