@@ -52,9 +52,27 @@ pub fn draw(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Result<(
         let root = SVGBackend::new(path, size).into_drawing_area();
         draw_on(root, path, title, panels, (rows, cols))
     } else {
-        let root = BitMapBackend::new(path, size).into_drawing_area();
-        draw_on(root, path, title, panels, (rows, cols))
+        let mut pixels = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        draw_on(root, path, title, panels, (rows, cols))?;
+        write_png(path, size, &pixels)
     }
+}
+
+/// `pixels` (8-bit RGB, row-major, `width x height`) as a PNG at `path`, with adaptive filters
+/// and high compression: the figures are committed, and plotters' own PNG encoder writes them
+/// about 2.5 times as large.
+fn write_png(path: &Path, (width, height): (u32, u32), pixels: &[u8]) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| anyhow!("writing {}: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::High);
+    encoder.set_filter(png::Filter::Adaptive);
+    let mut writer = encoder.write_header().map_err(|e| err(&e))?;
+    writer.write_image_data(pixels).map_err(|e| err(&e))?;
+    writer.finish().map_err(|e| err(&e))
 }
 
 fn draw_on<DB: DrawingBackend>(
@@ -309,6 +327,24 @@ mod tests {
         assert!(width(long, 18) > 520, "the long title overflows at 18 px");
         let px = super::caption_size(long, &area);
         assert!(px < 18 && width(long, px) + 20 <= 520, "{px} px");
+    }
+
+    /// The PNG the figures are written as decodes to the pixels drawn (lossless, 8-bit RGB).
+    #[test]
+    fn a_written_png_holds_exactly_the_drawn_pixels() {
+        let (w, h) = (64u32, 48u32);
+        let pixels: Vec<u8> = (0..w * h * 3).map(|i| (i * 7 % 251) as u8).collect();
+        let dir = crate::scratch::Scratch::new("chart-png");
+        let path = dir.join("t.png");
+        super::write_png(&path, (w, h), &pixels).unwrap();
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()));
+        let mut reader = decoder.read_info().unwrap();
+        let mut back = vec![0u8; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut back).unwrap();
+        assert_eq!((info.width, info.height), (w, h));
+        assert_eq!(info.color_type, png::ColorType::Rgb);
+        assert_eq!(&back[..info.buffer_size()], &pixels[..]);
     }
 
     #[test]
