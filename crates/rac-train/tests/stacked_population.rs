@@ -3,7 +3,8 @@
 //! members trained by their own learners within float tolerance (the stacked sums round in
 //! another order, nothing else differs: every random number is the member's own); each
 //! member's checkpoint is cut out of the stack, so a stopped stacked population resumes bit for
-//! bit; its runs carry their own numerics; bad input is a one-line error.
+//! bit; members resumed at different steps train as one stack per step; its runs carry their
+//! own numerics; bad input is a one-line error.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -191,6 +192,66 @@ fn a_stopped_stacked_population_resumes_bit_for_bit_and_only_stacked() {
     let out = rac(&["eval", "--checkpoint", dir, "--episodes", "1"]);
     ok(&out);
     assert!(String::from_utf8_lossy(&out.stdout).contains("mean_return"));
+}
+
+/// `rac-train` population arguments for Pendulum seeds `seeds`, stacked, `steps` long, in `dir`.
+fn seeds_population(dir: &Path, seeds: &str, steps: &str) -> Vec<String> {
+    let args = [
+        "--env",
+        "Pendulum",
+        "--lambda",
+        "0.2",
+        "--learning-starts",
+        "200",
+        "--batch-size",
+        "32",
+        "--hidden",
+        "32,32",
+        "--eval-every",
+        "300",
+        "--eval-episodes",
+        "1",
+        "--stacked",
+        "--seeds",
+        seeds,
+        "--total-steps",
+        steps,
+        "--run-dir",
+        dir.to_str().unwrap(),
+    ];
+    args.map(String::from).to_vec()
+}
+
+#[test]
+fn members_at_different_steps_train_as_one_stack_per_step() {
+    let (mixed, alone) = (scratch("stacked_mixed"), scratch("stacked_alone"));
+    // Seed 0 to step 600 first; then seeds 0 and 1 to 1000: seed 0 resumes at 601, seed 1
+    // starts at 1, so they cannot step together: two stacks, one after the other.
+    run(&seeds_population(&mixed, "0..1", "600"));
+    let out = rac(&seeds_population(&mixed, "0..2", "1000")
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    for seed in [0, 1] {
+        let dir = mixed.join(format!("Pendulum/shannon-l0.2-s{seed}"));
+        assert!(
+            err.contains(&format!("member {}: final eval return", dir.display())),
+            "{err}"
+        );
+        let finished = std::fs::read_to_string(dir.join("finished.json")).unwrap();
+        assert!(finished.contains("\"step\":1000"), "{finished}");
+    }
+    // Seed 1's stack held seed 1 alone: byte for byte the stack of seed 1 alone.
+    run(&seeds_population(&alone, "1..2", "1000"));
+    for f in ["eval.csv", "metrics.csv"] {
+        let (a, b) = (
+            std::fs::read(mixed.join("Pendulum/shannon-l0.2-s1").join(f)).unwrap(),
+            std::fs::read(alone.join("Pendulum/shannon-l0.2-s1").join(f)).unwrap(),
+        );
+        assert!(a == b, "{f} of seed 1 differs from its stack alone");
+    }
 }
 
 #[test]

@@ -23,7 +23,9 @@
 //!
 //! The members share every setting but `seed`, `lambda`, `reg` and `run_dir`, and take fixed
 //! lambdas and no `stop_return` (the stack steps every member to `total_steps`). A resumed
-//! population restacks its members' checkpoints, which must stand at one step. When a member
+//! population restacks its members' checkpoints; members whose checkpoints stand at different
+//! steps (a kill between two members' saves) train as one stack per step, one after another.
+//! When a member
 //! halts (a divergence), the population stops: that member ends as a separate run would, the
 //! others keep their last checkpoint (the stack went back with the failing member) and resume
 //! from it when the same command runs again.
@@ -43,6 +45,7 @@ use rac_agent::learner::agent::{normal, normal_values, obs_row};
 use rac_agent::learner::config::UpdateOrder;
 use rac_core::{RegularizerExt, SharedRegularizer};
 use rac_envs::{Action, Space};
+use std::collections::BTreeMap;
 
 /// One member of a stacked population: its settings, its regularizer and how it starts.
 pub struct StackedMember<'a> {
@@ -74,13 +77,28 @@ pub fn train_stacked(members: &[StackedMember]) -> Result<Vec<Result<()>>> {
             provenance,
         )?);
     }
-    let mut population = Stacked::new(sessions, lambdas)?;
-    let outcomes = population.run();
-    Ok(population
-        .sessions
+    // Members resumed from checkpoints of different steps (a kill between two members' saves)
+    // are stacked by step, one stack after another.
+    let mut by_step: BTreeMap<usize, Vec<(usize, Session, f64)>> = BTreeMap::new();
+    for (k, (session, lambda)) in sessions.into_iter().zip(lambdas).enumerate() {
+        by_step
+            .entry(session.first_step)
+            .or_default()
+            .push((k, session, lambda));
+    }
+    let mut outcomes: Vec<Option<Result<()>>> = (0..members.len()).map(|_| None).collect();
+    for group in by_step.into_values() {
+        let (ks, (sessions, lambdas)): (Vec<usize>, (Vec<Session>, Vec<f64>)) =
+            group.into_iter().map(|(k, s, l)| (k, (s, l))).unzip();
+        let mut population = Stacked::new(sessions, lambdas)?;
+        let ends = population.run();
+        for ((k, session), end) in ks.into_iter().zip(population.sessions).zip(ends) {
+            outcomes[k] = Some(session.finish(end));
+        }
+    }
+    Ok(outcomes
         .into_iter()
-        .zip(outcomes)
-        .map(|(session, outcome)| session.finish(outcome))
+        .map(|o| o.expect("every member in one stack"))
         .collect())
 }
 
@@ -176,17 +194,11 @@ fn continuous<'s>(session: &'s mut Session) -> Result<&'s mut ContinuousRac> {
 }
 
 impl<'a> Stacked<'a> {
-    /// The stack of the opened `sessions`, which must stand at one step.
+    /// The stack of the opened `sessions`, which stand at one step.
     fn new(mut sessions: Vec<Session<'a>>, lambdas: Vec<f64>) -> Result<Self> {
-        let first = sessions[0].first_step;
-        if let Some(s) = sessions.iter().find(|s| s.first_step != first) {
-            bail!(
-                "{} resumes at step {} and {} at step {first}: a stacked population steps its members together; resume them without --stacked",
-                s.run_dir.display(),
-                s.first_step,
-                sessions[0].run_dir.display()
-            );
-        }
+        debug_assert!(sessions
+            .iter()
+            .all(|s| s.first_step == sessions[0].first_step));
         let mut learners = Vec::with_capacity(sessions.len());
         for s in sessions.iter_mut() {
             learners.push(&*continuous(s)?);
