@@ -255,6 +255,56 @@ fn members_at_different_steps_train_as_one_stack_per_step() {
 }
 
 #[test]
+fn a_member_that_diverges_ends_alone_and_the_others_resume_from_their_checkpoint() {
+    // exp's raw phi overflows on HalfCheetah's first batch (tests/support/cli.rs); shannon does
+    // not. Their stack checks every 10 updates.
+    let root = scratch("stacked_diverge");
+    std::fs::create_dir_all(&root).unwrap();
+    let file = root.join("grid.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "out = \"{}\"\n[run]\nenv = \"HalfCheetah\"\nlambda = 0.1\nseed = 3\nlearning_starts = 100\ntotal_steps = 400\neval_every = 200\neval_episodes = 1\ncheckpoint_every = 100\ndensity_extension = \"raw\"\nsync_every = 10\n[grid]\nreg = [\"exp\", \"shannon\"]\n",
+            root.join("runs").display()
+        ),
+    )
+    .unwrap();
+    let args = [
+        "sweep",
+        "--config",
+        file.to_str().unwrap(),
+        "--population",
+        "2",
+        "--stacked",
+    ];
+    let out = rac(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "the others stopped, resumable: {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    let dir = |reg: &str| root.join(format!("runs/HalfCheetah/{reg}-l0.1-s3"));
+    let finished = std::fs::read_to_string(dir("exp").join("finished.json")).unwrap();
+    assert!(finished.contains("non_finite"), "{finished}");
+    assert!(err.contains("member 0 of the stacked population"), "{err}");
+    assert!(
+        !dir("shannon").join("finished.json").exists(),
+        "shannon did not diverge: it is not finished"
+    );
+    assert!(
+        err.contains("this run keeps its checkpoint of step 100"),
+        "{err}"
+    );
+    // The same command again: exp is a result (skipped), shannon resumes alone and finishes.
+    let out = rac(&args);
+    ok(&out);
+    let finished = std::fs::read_to_string(dir("shannon").join("finished.json")).unwrap();
+    assert!(finished.contains("\"step\":400"), "{finished}");
+}
+
+#[test]
 fn what_a_stack_cannot_train_is_a_one_line_error() {
     let dir = scratch("stacked_bad");
     let d = dir.join("runs");
