@@ -255,6 +255,26 @@ fn members_at_different_steps_train_as_one_stack_per_step() {
 }
 
 #[test]
+fn a_stack_on_the_device_replay_trains_as_on_the_host_replay() {
+    let (host, device) = (
+        scratch("stacked_replay_host"),
+        scratch("stacked_replay_device"),
+    );
+    run(&seeds_population(&host, "0..2", "700"));
+    let mut args = seeds_population(&device, "0..2", "700");
+    args.extend(["--replay", "device"].map(String::from));
+    run(&args);
+    for seed in [0, 1] {
+        for f in ["eval.csv", "metrics.csv"] {
+            let run = format!("Pendulum/shannon-l0.2-s{seed}");
+            let a = std::fs::read(host.join(&run).join(f)).unwrap();
+            let b = std::fs::read(device.join(&run).join(f)).unwrap();
+            assert!(a == b, "seed {seed}: {f} differs between the replays");
+        }
+    }
+}
+
+#[test]
 fn a_member_that_diverges_ends_alone_and_the_others_resume_from_their_checkpoint() {
     // exp's raw phi overflows on HalfCheetah's first batch (tests/support/cli.rs); shannon does
     // not. Their stack checks every 10 updates.

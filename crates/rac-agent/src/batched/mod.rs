@@ -19,14 +19,17 @@
 //! a failure puts the whole population back to its last good state and names the members that
 //! failed. lambda is fixed per member (the paper's setting).
 
+pub mod batch;
 pub mod networks;
 pub mod phi;
+
+pub use self::batch::StackedBatch;
 
 use self::networks::{StackedActor, StackedTwinQ};
 use self::phi::MemberPhis;
 use crate::continuous::actor::TanhGaussianActor;
 use crate::continuous::critic::TwinQ;
-use crate::continuous::{Batch, ContinuousRac};
+use crate::continuous::ContinuousRac;
 use crate::learner::config::{RacConfig, UpdateOrder};
 use crate::learner::guard::{non_finite, Check, Guard};
 use crate::learner::losses::{discount, policy_loss, soft_target, twin_critic_loss};
@@ -40,40 +43,6 @@ use burn::module::Module;
 use burn::optim::GradientsParams;
 use burn::tensor::Tensor;
 use rac_core::DensityPhi;
-
-/// K minibatches stacked, one per member, on the learner's autodiff device.
-#[derive(Debug, Clone)]
-pub struct StackedBatch {
-    /// `[K, batch, obs_dim]`.
-    pub obs: Tensor<3>,
-    /// `[K, batch, act_dim]`.
-    pub action: Tensor<3>,
-    /// `[K, batch]`.
-    pub reward: Tensor<2>,
-    /// `[K, batch, obs_dim]`.
-    pub next_obs: Tensor<3>,
-    /// 1 for a terminal transition, else 0, `[K, batch]`.
-    pub terminated: Tensor<2>,
-}
-
-impl StackedBatch {
-    /// Member `k` trains on `batches[k]` (all of one size).
-    pub fn stack(batches: &[Batch]) -> Self {
-        fn cat<const D: usize, const E: usize>(parts: Vec<Tensor<D>>) -> Tensor<E> {
-            Tensor::cat(
-                parts.into_iter().map(|t| t.unsqueeze_dim::<E>(0)).collect(),
-                0,
-            )
-        }
-        StackedBatch {
-            obs: cat(batches.iter().map(|b| b.obs.clone()).collect()),
-            action: cat(batches.iter().map(|b| b.action.clone()).collect()),
-            reward: cat(batches.iter().map(|b| b.reward.clone()).collect()),
-            next_obs: cat(batches.iter().map(|b| b.next_obs.clone()).collect()),
-            terminated: cat(batches.iter().map(|b| b.terminated.clone()).collect()),
-        }
-    }
-}
 
 /// Why learners cannot be stacked, or why a stacked update failed.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -38,11 +38,13 @@ use crate::train::session::stop::{install_stop_handler, stop_requested};
 use crate::train::session::{End, Halt, Session, Step};
 use crate::train::settings::config::RunConfig;
 use anyhow::{anyhow, bail, Result};
-use burn::tensor::Tensor;
+use rac_agent::batched::batch::{upload_noise, StackedNoise};
 use rac_agent::batched::{BatchError, StackedBatch, StackedRac};
-use rac_agent::continuous::ContinuousRac;
-use rac_agent::learner::agent::{normal, normal_values, obs_row};
+use rac_agent::continuous::{Batch, ContinuousRac};
+use rac_agent::learner::agent::{f32_row, normal_values, HostBatch};
 use rac_agent::learner::config::UpdateOrder;
+use rac_agent::learner::update::upload;
+use rac_agent::replay::Drawn;
 use rac_core::{RegularizerExt, SharedRegularizer};
 use rac_envs::{Action, Space};
 use std::collections::BTreeMap;
@@ -276,16 +278,16 @@ impl<'a> Stacked<'a> {
         if t <= self.sessions[0].opts.learning_starts {
             return self.each(t, |s| s.collect(t));
         }
+        // Every member's observation and noise, each in one upload.
+        let (k, base) = (self.sessions.len(), self.sessions[0].parts.base.clone());
+        let act_dim = self.sessions[0].parts.action_space.flat_dim();
         let (mut obs, mut eps) = (Vec::new(), Vec::new());
         for s in self.sessions.iter_mut() {
-            let act_dim = s.parts.action_space.flat_dim();
-            obs.push(obs_row(&s.obs, &s.parts.base));
-            eps.push(normal(&mut s.rng, 1, act_dim, &s.parts.base));
+            obs.extend(f32_row(&s.obs));
+            eps.extend(normal_values(&mut s.rng, act_dim));
         }
-        let actions = self
-            .stack
-            .explore(Tensor::stack(obs, 0), Tensor::stack(eps, 0));
-        let act_dim = actions.len() / self.sessions.len();
+        let rows = |v: Vec<f32>| upload(&v, &base).reshape([k as i32, 1, -1]);
+        let actions = self.stack.explore(rows(obs), rows(eps));
         let mut rows = actions.chunks(act_dim);
         self.each(t, |s| {
             let row = rows.next().expect("one row per member");
@@ -304,20 +306,7 @@ impl<'a> Stacked<'a> {
             if opts.logged_update(t) {
                 self.stack.request_metrics();
             }
-            let (mut batches, mut eps_next, mut eps_pi) = (Vec::new(), Vec::new(), Vec::new());
-            for s in self.sessions.iter_mut() {
-                let drawn = s.parts.replay.draw(opts.batch_size, &mut s.rng);
-                let minibatch = drawn.minibatch();
-                let n = minibatch.len() * s.parts.action_space.flat_dim();
-                let (next, pi) = (normal_values(&mut s.rng, n), normal_values(&mut s.rng, n));
-                let up = minibatch.on_device(&[&next, &pi], &s.parts.learner_dev);
-                let mut noise = up.extra.into_iter().map(Tensor::inner);
-                eps_next.push(noise.next().expect("two"));
-                eps_pi.push(noise.next().expect("two"));
-                batches.push(up.batch);
-            }
-            let batch = StackedBatch::stack(&batches);
-            let eps = (Tensor::stack(eps_next, 0), Tensor::stack(eps_pi, 0));
+            let (batch, eps) = self.draw(opts.batch_size);
             match self.stack.update_with_noise(&batch, eps.0, eps.1) {
                 Ok(Some(m)) => {
                     let lambdas = self.lambdas.clone();
@@ -333,6 +322,42 @@ impl<'a> Stacked<'a> {
             }
         }
         Ok(())
+    }
+
+    /// Every member's minibatch of `batch` rows and the noise of its two samples, drawn from
+    /// its own generator as its own learner draws them (the minibatch, then `eps_next`, then
+    /// `eps_pi`), on the learner's device: host rows in one upload for all, or a device
+    /// replay's gathers stacked with their noise in one upload.
+    fn draw(&mut self, batch: usize) -> (StackedBatch, StackedNoise) {
+        let dev = self.sessions[0].parts.learner_dev.clone();
+        let n = batch * self.sessions[0].parts.action_space.flat_dim();
+        let (mut drawn, mut noise) = (Vec::new(), Vec::new());
+        for s in self.sessions.iter_mut() {
+            drawn.push(s.parts.replay.draw(batch, &mut s.rng));
+            noise.push([normal_values(&mut s.rng, n), normal_values(&mut s.rng, n)]);
+        }
+        let noise: Vec<[&[f32]; 2]> = noise.iter().map(|[a, b]| [&a[..], &b[..]]).collect();
+        let host: Option<Vec<HostBatch>> = drawn
+            .iter()
+            .map(|d| match d {
+                Drawn::Host(rows) => Some(rows.batch()),
+                Drawn::Device(_) => None,
+            })
+            .collect();
+        if let Some(host) = host {
+            return StackedBatch::upload(&host, &noise, &dev);
+        }
+        let on_device: Vec<Batch> = drawn
+            .into_iter()
+            .map(|d| match d {
+                Drawn::Device(b) => b,
+                Drawn::Host(rows) => rows.batch().upload(&[], &dev).batch,
+            })
+            .collect();
+        (
+            StackedBatch::stack(&on_device),
+            upload_noise(&noise, batch, &dev),
+        )
     }
 
     /// The stack's divergence check, then every member's state cut out into its own learner
