@@ -124,7 +124,7 @@ mod tests {
         let dims = t.dims().to_vec();
         (
             dims,
-            t.into_data().convert::<f32>().to_vec::<f32>().unwrap(),
+            t.into_data().convert::<f32>().try_to_vec::<f32>().unwrap(),
         )
     }
 
