@@ -454,6 +454,25 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
         script.contains("--population 2 --index \"$SLURM_ARRAY_TASK_ID\""),
         "{script}"
     );
+    // With --stacked each task trains its pair as one stack.
+    ok(&rac_with_sinfo(
+        &outside,
+        &[
+            "sweep",
+            "--config",
+            file,
+            "--emit",
+            "slurm",
+            "--population",
+            "2",
+            "--stacked",
+        ],
+    ));
+    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
+    assert!(
+        script.contains("--population 2 --stacked --index \"$SLURM_ARRAY_TASK_ID\""),
+        "{script}"
+    );
     // Task 1 trains the second pair of points, in one process.
     ok(&rac(&[
         "sweep",

@@ -154,6 +154,18 @@ fn check_options(o: &SlurmOptions, cpus: usize) -> Result<()> {
     }
 }
 
+/// The `#SBATCH` lines of the options given (partition, time limit), one per line.
+fn directives(options: &SlurmOptions) -> String {
+    let mut lines = String::new();
+    if let Some(p) = &options.partition {
+        lines.push_str(&format!("#SBATCH --partition={p}\n"));
+    }
+    if let Some(t) = &options.time {
+        lines.push_str(&format!("#SBATCH --time={t}\n"));
+    }
+    lines
+}
+
 /// Writes `OUT/sweep.slurm` (and every run's `run.toml`); at most `jobs` tasks run at once.
 /// Returns the script's path. Slurm sends SIGUSR1 to the batch shell two minutes before a
 /// task's time limit (`--signal=B:USR1@120`), and SIGTERM on a preemption or `scancel`; the
@@ -190,13 +202,7 @@ pub fn emit_slurm(
         check_path(p, false)?;
     }
     sweep.write_run_files()?;
-    let mut directives = String::new();
-    if let Some(p) = &options.partition {
-        directives.push_str(&format!("#SBATCH --partition={p}\n"));
-    }
-    if let Some(t) = &options.time {
-        directives.push_str(&format!("#SBATCH --time={t}\n"));
-    }
+    let directives = directives(options);
     let mut listing = String::new();
     for (i, p) in sweep.points.iter().enumerate() {
         listing.push_str(&format!("#   {}: {}\n", i / k, p.dir.display()));
