@@ -7,7 +7,8 @@
 # and updates the study's entry in results/index.toml, re-plots the study, regenerates the
 # tables of docs/results.md and README.md, and commits those paths alone (`git commit --
 # PATHS`, so nothing else staged goes with it; GRID_COMMIT=0 leaves the commit to you), so that
-# no finished population is lost when a session ends.
+# no finished population is lost when a session ends. After the grid, the 1M calibration
+# (configs/sweep-calibration-1m.toml), committed the same way.
 #   nohup bash scripts/paper_grid.sh > runs/paper-grid.log 2>&1 &
 # RAC_TRAIN names the binary (default target/debug/rac-train; copy it elsewhere first if you
 # rebuild while the grid runs). Its numerics must be the grid's (results/index.toml).
@@ -45,3 +46,24 @@ for lam in 0.1 0.01 1.0; do
     done
   done
 done
+
+# Then issue 39's calibration (configs/sweep-calibration-1m.toml): shannon at 1M steps on
+# Hopper and HalfCheetah, seeds 0-1, one population of 4 into runs/calibration-1m, committed
+# as results/calibration-1m with its index entry (appended once from
+# scripts/calibration-index.toml, its facts filled in by commit_results.py) and docs/results.md's
+# calibration table.
+cal=runs/calibration-1m.toml
+sed 's|^out = "results/calibration-1m"|out = "runs/calibration-1m"|; s|^base = "hopper.toml"|base = "'"$root"'/configs/hopper.toml"|' \
+  configs/sweep-calibration-1m.toml > "$cal"
+echo "$(date -u +%FT%T) calibration-1m"
+nice -n 19 "$bin" sweep --config "$cal" --population 4 || exit $?
+grep -q '^dir = "calibration-1m"$' results/index.toml || cat scripts/calibration-index.toml >> results/index.toml
+python3 scripts/commit_results.py --collect runs/calibration-1m results/calibration-1m
+RAC_TRAIN="$bin" python3 scripts/replot_results.py calibration-1m
+python3 scripts/results_doc.py docs/results.md README.md
+if [ "${GRID_COMMIT:-1}" = 1 ]; then
+  paths=(results/calibration-1m results/index.toml docs/results.md README.md)
+  git add -- "${paths[@]}"
+  git diff --cached --quiet -- "${paths[@]}" \
+    || git commit -q -m "results: calibration-1m, rac's SAC at 1M steps on Hopper and HalfCheetah, 2 seeds (scripts/paper_grid.sh); index entry and docs/results.md table" -- "${paths[@]}"
+fi

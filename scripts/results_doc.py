@@ -21,6 +21,12 @@ A block is the text between a marker line and `<!-- end -->`:
     <!-- claim-verdicts: results/STUDY/summary-claims.json -->
         one line per claim: the paper's sentence and the verdict
 
+    <!-- calibration: results/calibration-1m/summary.json -->
+        per env and seed rac's final and best greedy evaluation at 1M steps beside Tianshou's
+        published SAC (the max over training, mean ± std over 10 seeds), and how many of
+        Tianshou's standard deviations rac's best lies from its mean; before the study lands,
+        a line saying that it has not run
+
     <!-- sparsity: results/tabular-sparsity/summary.json -->
         per regularizer the smallest lambda with full support over the random MDPs (geometric
         mean, log10 mean ± std [95% CI], range, how often last), and on seed 0's Gridworld
@@ -37,7 +43,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-MARK = re.compile(r"^<!-- (groups|comparisons|verdicts|sparsity|claims|claim-verdicts): (\S+)((?: \w+=\S+)*) -->$")
+MARK = re.compile(r"^<!-- (groups|comparisons|verdicts|sparsity|claims|claim-verdicts|calibration): (\S+)((?: \w+=\S+)*) -->$")
 END = "<!-- end -->"
 
 
@@ -189,10 +195,43 @@ def claim_verdicts(s):
     return rows
 
 
+# Tianshou's MuJoCo benchmark, SAC (examples/mujoco/README.md at commit e605bde): the max over
+# 1M steps of the average test return, mean and std over 10 seeds, on the -v3 tasks.
+TIANSHOU_SAC = {"Hopper": (3542.2, 51.5), "HalfCheetah": (12138.8, 1049.3)}
+
+
+def run_evals(study, group, seed):
+    """The eval.csv rows (after the header) of `group`'s run of `seed` in `study`, found by its
+    directory name `REG-lLAMBDA-sSEED` (LAMBDA as the sweep wrote it: 1.0 for the label 1)."""
+    for run in sorted((study / group["env"]).glob(f"{group['reg']}-l*-s{seed}")):
+        if float(run.name[len(group["reg"]) + 2:].rsplit("-s", 1)[0]) == float(group["lambda"]):
+            return (run / "eval.csv").read_text().strip().split("\n")[1:]
+    sys.exit(f"results_doc.py: no run of {group['env']} {group['reg']} lambda {group['lambda']} seed {seed} in {study}")
+
+
+def calibration_table(path):
+    full = ROOT / path
+    if not full.exists():
+        return [f"**Not run yet** (`{path}` is not there): `scripts/paper_grid.sh` runs it after the grid."]
+    s = load(path)
+    rows = ["| env | seed | final eval return | best eval return over training | Tianshou SAC (best, 10 seeds) | rac's best, in Tianshou's stds from its mean |",
+            "|---|---|---|---|---|---|"]
+    for g in s["groups"]:
+        ref = TIANSHOU_SAC.get(g["env"])
+        for seed, final in zip(g["seeds"], g["final"]["values"]):
+            best = max(float(line.split(",")[1]) for line in run_evals(full.parent, g, seed))
+            where = "-" if ref is None else f"{(best - ref[0]) / ref[1]:+.1f}"
+            published = "-" if ref is None else f"{ref[0]:.1f} ± {ref[1]:.1f}"
+            rows.append(f"| {g['env']} | {seed} | {num(final, digits(final))} | {num(best, digits(best))} | {published} | {where} |")
+    return rows
+
+
 def block(kind, path, args):
     filters = dict(a.split("=", 1) for a in args.split())
     if kind == "claims":
         return claim_section(path, filters)
+    if kind == "calibration":
+        return calibration_table(path)
     s = load(path)
     if kind == "sparsity":
         return sparsity_table(s, path)
