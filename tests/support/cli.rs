@@ -114,3 +114,18 @@ pub fn wait_for(what: &str, secs: u64, mut done: impl FnMut() -> bool) {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
 }
+
+/// A sweep file `root/grid.toml` whose runs go to `root/runs`, with the `[run]` and `[grid]`
+/// tables' lines given (`key = value` each, TOML); returns its path.
+pub fn write_sweep(root: &std::path::Path, run: &[&str], grid: &[&str]) -> std::path::PathBuf {
+    std::fs::create_dir_all(root).unwrap();
+    let file = root.join("grid.toml");
+    let text = format!(
+        "out = \"{}\"\n[run]\n{}\n[grid]\n{}\n",
+        root.join("runs").display(),
+        run.join("\n"),
+        grid.join("\n")
+    );
+    std::fs::write(&file, text).unwrap();
+    file
+}

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::{assert_one_line_error, ok, rac, scratch, terminate};
+use cli::{assert_one_line_error, ok, rac, scratch, terminate, write_sweep};
 
 /// A short Pendulum run's settings.
 const RUN: &[&str] = &[
@@ -156,16 +156,19 @@ fn sigterm_stops_every_member_and_the_same_command_resumes_them_bit_for_bit() {
 #[test]
 fn sweep_population_trains_the_points_in_one_process() {
     let root = scratch("population_sweep");
-    std::fs::create_dir_all(&root).unwrap();
-    let file = root.join("grid.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "out = \"{}\"\n[run]\nenv = \"Pendulum\"\ntotal_steps = 400\nlearning_starts = 200\nbatch_size = 32\nhidden = [16, 16]\neval_every = 200\neval_episodes = 1\n[grid]\nreg = [\"shannon\", \"tsallis\"]\nseed = [0]\n",
-            root.join("runs").display()
-        ),
-    )
-    .unwrap();
+    let file = write_sweep(
+        &root,
+        &[
+            "env = \"Pendulum\"",
+            "total_steps = 400",
+            "learning_starts = 200",
+            "batch_size = 32",
+            "hidden = [16, 16]",
+            "eval_every = 200",
+            "eval_episodes = 1",
+        ],
+        &["reg = [\"shannon\", \"tsallis\"]", "seed = [0]"],
+    );
     let out = rac(&[
         "sweep",
         "--config",

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 #[path = "../../../tests/support/cli.rs"]
 mod cli;
-use cli::{assert_one_line_error, ok, rac, scratch, terminate};
+use cli::{assert_one_line_error, ok, rac, scratch, terminate, write_sweep};
 
 /// The grid: two regularizers (grouped apart in the stack's `phi`) x two seeds, lambda 0.2.
 const MEMBERS: [(&str, u64); 4] = [
@@ -25,17 +25,21 @@ const MEMBERS: [(&str, u64); 4] = [
 /// A sweep file of a short Pendulum grid into `root/runs`, `steps` long: 400 updates (from
 /// step 600) with a logged one at step 1000.
 fn sweep_file(root: &Path, steps: usize) -> PathBuf {
-    std::fs::create_dir_all(root).unwrap();
-    let file = root.join("grid.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "out = \"{}\"\n[run]\nenv = \"Pendulum\"\nlambda = 0.2\ntotal_steps = {steps}\nlearning_starts = 600\nbatch_size = 32\nhidden = [32, 32]\neval_every = 500\neval_episodes = 2\n[grid]\nreg = [\"shannon\", \"tsallis\"]\nseed = [0, 1]\n",
-            root.join("runs").display()
-        ),
+    let steps = format!("total_steps = {steps}");
+    write_sweep(
+        root,
+        &[
+            "env = \"Pendulum\"",
+            "lambda = 0.2",
+            &steps,
+            "learning_starts = 600",
+            "batch_size = 32",
+            "hidden = [32, 32]",
+            "eval_every = 500",
+            "eval_episodes = 2",
+        ],
+        &["reg = [\"shannon\", \"tsallis\"]", "seed = [0, 1]"],
     )
-    .unwrap();
-    file
 }
 
 fn member(root: &Path, reg: &str, seed: u64) -> PathBuf {
@@ -279,16 +283,22 @@ fn a_member_that_diverges_ends_alone_and_the_others_resume_from_their_checkpoint
     // exp's raw phi overflows on HalfCheetah's first batch (tests/support/cli.rs); shannon does
     // not. Their stack checks every 10 updates.
     let root = scratch("stacked_diverge");
-    std::fs::create_dir_all(&root).unwrap();
-    let file = root.join("grid.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "out = \"{}\"\n[run]\nenv = \"HalfCheetah\"\nlambda = 0.1\nseed = 3\nlearning_starts = 100\ntotal_steps = 400\neval_every = 200\neval_episodes = 1\ncheckpoint_every = 100\ndensity_extension = \"raw\"\nsync_every = 10\n[grid]\nreg = [\"exp\", \"shannon\"]\n",
-            root.join("runs").display()
-        ),
-    )
-    .unwrap();
+    let file = write_sweep(
+        &root,
+        &[
+            "env = \"HalfCheetah\"",
+            "lambda = 0.1",
+            "seed = 3",
+            "learning_starts = 100",
+            "total_steps = 400",
+            "eval_every = 200",
+            "eval_episodes = 1",
+            "checkpoint_every = 100",
+            "density_extension = \"raw\"",
+            "sync_every = 10",
+        ],
+        &["reg = [\"exp\", \"shannon\"]"],
+    );
     let args = [
         "sweep",
         "--config",
