@@ -2,7 +2,8 @@
 //! regularizers) whose networks are stacked ([`networks`]), so that every matmul of an update
 //! serves all K members at once. On a GPU that is one kernel launch for K members instead of
 //! K; on the CPU backend K separate learners on threads are faster (docs/benchmarks.md), which
-//! is why `rac-train`'s populations keep separate learners there.
+//! is why `rac-train`'s populations keep separate learners by default and train a stack only
+//! with `--stacked` (its loop: rac-train's `train::session::stacked`).
 //!
 //! One update is Algorithm 1's inner step for every member `k` on its own minibatch:
 //! - the critic target `y_k = r + gamma (1 - d) (min_i Qbar_i^k(s', a') + lambda_k phi_k(pi_k(a'|s')))`

@@ -2,7 +2,7 @@
 //! and `H_phi`, how greedy it is, the spread and the disagreement of the critics, the TD error
 //! and both gradient norms. The training loop logs them as `diag/*` scalars every 1000 steps
 //! (docs/training.md lists them). They are computed only on the updates the loop asks for
-//! ([`crate::learner::agent::Agent::request_diagnostics`]): the gradient norms cost a pass over every
+//! ([`crate::learner::agent::Learner::request_diagnostics`]): the gradient norms cost a pass over every
 //! parameter. Reading them changes nothing in the update (a run is bit for bit the same).
 
 use burn::module::{Module, ModuleVisitor, Param};

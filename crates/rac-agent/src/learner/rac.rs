@@ -169,7 +169,7 @@ impl<A: Module + Sync, C: Module + Sync> Rac<A, C> {
     ///
     /// On the host path ([`Placement::Host`]) the losses are read back and checked before any
     /// step. On the device path nothing is read back unless the update was asked to measure
-    /// ([`crate::learner::agent::Agent::request_diagnostics`]), which also runs the guard's check, as
+    /// ([`crate::learner::agent::Learner::request_diagnostics`]), which also runs the guard's check, as
     /// does every `sync_every`-th update ([`Self::sync`]).
     pub(crate) fn update_with<FC, FA>(
         &mut self,

@@ -73,11 +73,11 @@ pub struct UpdateMetrics {
     /// of the policy); `None` for continuous actions.
     pub sparsity: Option<f64>,
     /// The diagnostics of this update: measured only when they were asked for
-    /// ([`crate::learner::agent::Agent::request_diagnostics`]), otherwise all `None`.
+    /// ([`crate::learner::agent::Learner::request_diagnostics`]), otherwise all `None`.
     pub diagnostics: crate::learner::diagnostics::Diagnostics,
     /// Whether the numbers above were measured. The host path measures every update; the
     /// device path (`crate::learner::config::Placement::Device`) only those asked to
-    /// ([`crate::learner::agent::Agent::request_diagnostics`]), and leaves the others NaN, so that an
+    /// ([`crate::learner::agent::Learner::request_diagnostics`]), and leaves the others NaN, so that an
     /// update reads nothing back.
     pub measured: bool,
 }

@@ -81,7 +81,7 @@ pub struct PlotArgs {
 
 /// Writes `curves.png`, `curves.svg`, `summary.md` and `summary.json` into `--out` (default:
 /// the runs directory) and prints the tables (`curves-train.png`, ... for [`Curve::Train`]).
-/// Runs that reached no step at or after `--min-steps` ([`Run::reached`]: unfinished ones) are
+/// Runs that reached no step at or after `--min-steps` ([`runs::Run::reached`]: unfinished ones) are
 /// left out and named on stderr; a finished run counts at its last step even when its last
 /// training episode ended before it (`--curve train`). A `--baseline` that no run has is an
 /// error; the default one missing is a note on stderr (no comparisons).

@@ -7,8 +7,9 @@
 //!
 //! Why threads and not one stacked network: on this CPU backend a stack of K networks
 //! (`rac_agent::nets::stacked`) is slower than K separate ones from K = 8 (its working set leaves the
-//! cache; docs/benchmarks.md), so each member keeps its own networks and the members run side by
-//! side, two threads each (the halves of an update).
+//! cache; docs/benchmarks.md), so by default each member keeps its own networks and the members
+//! run side by side, two threads each (the halves of an update); `--stacked` trains them as one
+//! stack instead, for a GPU ([`super::stacked`], `crate::train::session::stacked`).
 //!
 //! Two ways in: `rac-train --lambda A,B,... --seeds S..E` (one member per lambda and seed, under
 //! `--run-dir`, named as a sweep names its runs) and `rac-train sweep --population K`.

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The format of the checkpoints this binary writes, `state.json`'s `format`; it decides how a
-/// checkpoint is read ([`LoopState::check_format`]):
+/// checkpoint is read ([`LoopState::from_json`]):
 /// - 1 (no `format` key): every checkpoint before the key existed. Fields added over time
 ///   (`identity`, `episode`, `settings`, `updates`) may be absent and read as their defaults
 ///   (no identity or settings check, a new episode, 0 updates); `temperature.json` is not

@@ -56,7 +56,7 @@ impl RunConfig {
     }
 
     /// The saved config of a run (`RUN_DIR/config.json`), to resume or evaluate it, read by
-    /// its format ([`saved_value`]).
+    /// its format ([`saved_format`], [`absent_value`]).
     pub fn from_run_dir(run_dir: &Path) -> Result<Self> {
         let path = run_dir.join("config.json");
         let text = std::fs::read_to_string(&path).with_context(|| {
