@@ -435,9 +435,9 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
     let file = file.to_str().unwrap();
     // Written outside any cluster (this machine may run one whose nodes are small).
     let outside = fake_sinfo("sinfo_outside", None, "");
-    ok(&rac_with_sinfo(
-        &outside,
-        &[
+    // The script `sweep --emit slurm --population 2 EXTRA...` writes.
+    let script = |extra: &[&str]| {
+        let mut args = vec![
             "sweep",
             "--config",
             file,
@@ -445,33 +445,23 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
             "slurm",
             "--population",
             "2",
-        ],
-    ));
-    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
-    assert!(script.contains("#SBATCH --array=0-1%1"), "{script}");
-    assert!(script.contains("#SBATCH --cpus-per-task=4"), "{script}");
+        ];
+        args.extend_from_slice(extra);
+        ok(&rac_with_sinfo(&outside, &args));
+        std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap()
+    };
+    let plain = script(&[]);
+    assert!(plain.contains("#SBATCH --array=0-1%1"), "{plain}");
+    assert!(plain.contains("#SBATCH --cpus-per-task=4"), "{plain}");
     assert!(
-        script.contains("--population 2 --index \"$SLURM_ARRAY_TASK_ID\""),
-        "{script}"
+        plain.contains("--population 2 --index \"$SLURM_ARRAY_TASK_ID\""),
+        "{plain}"
     );
     // With --stacked each task trains its pair as one stack.
-    ok(&rac_with_sinfo(
-        &outside,
-        &[
-            "sweep",
-            "--config",
-            file,
-            "--emit",
-            "slurm",
-            "--population",
-            "2",
-            "--stacked",
-        ],
-    ));
-    let script = std::fs::read_to_string(root.join("runs/sweep.slurm")).unwrap();
+    let stacked = script(&["--stacked"]);
     assert!(
-        script.contains("--population 2 --stacked --index \"$SLURM_ARRAY_TASK_ID\""),
-        "{script}"
+        stacked.contains("--population 2 --stacked --index \"$SLURM_ARRAY_TASK_ID\""),
+        "{stacked}"
     );
     // Task 1 trains the second pair of points, in one process.
     ok(&rac(&[
