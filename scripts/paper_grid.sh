@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's MuJoCo grid (configs/sweep-paper-mujoco.toml), one population of 4 (one env's four
-# regularizers) at a time, niced, in the slice order the study wants (lambda 0.1, then 0.01,
-# then 1; seeds 0-4; Hopper, Walker2d, HalfCheetah, Ant). It trains into runs/paper-mujoco-100k
+# regularizers) at a time, niced: HalfCheetah at lambda 0.1 and 0.01 first, then the slice order
+# the study wants (lambda 0.1, then 0.01, then 1; seeds 0-4; Hopper, Walker2d, HalfCheetah, Ant). It trains into runs/paper-mujoco-100k
 # (ignored), skips what is finished and resumes what was cut (bit for bit), and after each
 # population copies the finished runs into results/paper-mujoco-100k in their committed form
 # and updates the study's entry in results/index.toml, re-plots the study, regenerates the
@@ -33,18 +33,30 @@ commit_population() {
   done
   echo "paper_grid.sh: could not commit the $1 population; commit it by hand" >&2
 }
+# The populations in order, "lambda seed group". HalfCheetah's lambda 0.1 and 0.01 cells (group
+# 2) come first: they re-make the HalfCheetah study with one numerics (results/
+# study-halfcheetah-100k, whose older runs mixed binaries). Then the slices in order.
+order=()
+for lam in 0.1 0.01; do
+  for seed in 0 1 2 3 4; do order+=("$lam $seed 2"); done
+done
 for lam in 0.1 0.01 1.0; do
   for seed in 0 1 2 3 4; do
     for idx in 0 1 2 3; do
-      echo "$(date -u +%FT%T) lambda=$lam seed=$seed group=$idx"
-      nice -n 19 "$bin" sweep --config "$cfg" --set "lambda=[$lam]" --set "seed=[$seed]" \
-        --population 4 --index "$idx" || exit $?
-      python3 scripts/commit_results.py --collect runs/paper-mujoco-100k results/paper-mujoco-100k
-      RAC_TRAIN="$bin" python3 scripts/replot_results.py paper-mujoco-100k
-      python3 scripts/results_doc.py docs/results.md README.md
-      commit_population "${envs[$idx]}" "$lam" "$seed"
+      [ "$idx" = 2 ] && [ "$lam" != 1.0 ] && continue
+      order+=("$lam $seed $idx")
     done
   done
+done
+for cell in "${order[@]}"; do
+  read -r lam seed idx <<< "$cell"
+  echo "$(date -u +%FT%T) lambda=$lam seed=$seed group=$idx"
+  nice -n 19 "$bin" sweep --config "$cfg" --set "lambda=[$lam]" --set "seed=[$seed]" \
+    --population 4 --index "$idx" || exit $?
+  python3 scripts/commit_results.py --collect runs/paper-mujoco-100k results/paper-mujoco-100k
+  RAC_TRAIN="$bin" python3 scripts/replot_results.py paper-mujoco-100k
+  python3 scripts/results_doc.py docs/results.md README.md
+  commit_population "${envs[$idx]}" "$lam" "$seed"
 done
 
 # Then issue 39's calibration (configs/sweep-calibration-1m.toml): shannon at 1M steps on
