@@ -2,6 +2,7 @@
 
     python3 scripts/commit_results.py results/STUDY [results/OTHER ...]
     python3 scripts/commit_results.py --collect runs/STUDY results/STUDY
+    python3 scripts/commit_results.py --copy results/FROM GLOB [GLOB ...] --into results/STUDY
 
 With --collect, the finished runs (finished.json present) of a study trained elsewhere (an
 ignored runs/ folder, so that results/ only ever holds finished runs) are copied into
@@ -10,6 +11,11 @@ logs), keeping their paths below the study folder; runs still going are left out
 facts of the study's entry in results/index.toml (envs, regularizers, lambdas, seeds, steps,
 runs, numerics) are rewritten from its runs, which crates/rac-train/tests/committed_results.rs
 checks.
+
+With --copy, the committed runs of results/FROM that match a GLOB (a run's path below FROM,
+e.g. 'HalfCheetah/*-l0.1-s*') replace the same-named runs of results/STUDY (a study that reuses
+another's runs, copied, never linked), and the entry's `copied_runs` names where each came from;
+then the facts are rewritten as with --collect.
 
 For every run directory (config.json and eval.csv) under each folder given:
 - metrics.csv -> metrics.csv.gz and perf.csv -> perf.csv.gz: every `rollout/ep_return` and
@@ -102,6 +108,50 @@ def collect(src, dest):
     print(f"{dest}: {copied} finished run(s) copied from {src}")
 
 
+def copy_runs(src, patterns, dest):
+    """Replaces dest's runs by copies of src's runs matching `patterns`; returns their names."""
+    names = sorted({d.relative_to(src).as_posix() for d in run_dirs(src)
+                    if any(d.relative_to(src).match(p) for p in patterns)})
+    if not names:
+        sys.exit(f"{src}: no run matches {' '.join(patterns)} (a run's path below the study)")
+    for name in names:
+        to = dest / name
+        if to.is_symlink() or to.is_file():
+            to.unlink()
+        elif to.is_dir():
+            shutil.rmtree(to)
+        to.mkdir(parents=True)
+        for f in COPY:
+            if (src / name / f).is_file():
+                shutil.copy2(src / name / f, to / f)
+    print(f"{dest}: {len(names)} run(s) copied from {src}")
+    return names
+
+
+def record_copies(study, src, names):
+    """Rewrites the `copied_runs` of `study`'s entry in results/index.toml: `names` come from
+    `src` (a study folder beside it); earlier entries for other runs stay."""
+    index = Path("results/index.toml")
+    lines = index.read_text().split("\n")
+    start = next((i for i, l in enumerate(lines) if l == f'dir = "{study.name}"'), None)
+    if start is None:
+        sys.exit(f"{study}: no entry in results/index.toml; add one (see the others)")
+    end = next((i for i in range(start + 1, len(lines)) if lines[i] == "[[study]]"), len(lines))
+    first = next((i for i in range(start, end) if lines[i].startswith("copied_runs = [")), None)
+    kept = []
+    if first is not None:
+        last = next(i for i in range(first, end) if lines[i] == "]")
+        kept = [l for l in lines[first + 1:last]
+                if l.split('"')[1] not in names]
+        del lines[first:last + 1]
+    else:
+        first = next((i for i in range(start, end) if lines[i].startswith("[[study.")), end)
+    new = [f'    {{ run = "{n}", from = "{src.name}/{n}" }},' for n in names]
+    body = sorted(kept + new, key=lambda l: l.split('"')[1])
+    lines[first:first] = ["copied_runs = ["] + body + ["]"]
+    index.write_text("\n".join(lines))
+
+
 def label(v):
     """A lambda as `rac-train plot` labels it (the shortest decimal; `auto` as it is)."""
     try:
@@ -147,7 +197,16 @@ def update_index(study):
 
 def main():
     args = sys.argv[1:]
-    if len(args) == 3 and args[0] == "--collect":
+    if len(args) >= 5 and args[0] == "--copy" and args[-2] == "--into":
+        src, dest = Path(args[1]), Path(args[-1])
+        for d in (src, dest):
+            if not d.is_dir():
+                sys.exit(f"{d}: not a directory (give study folders under results/)")
+        names = copy_runs(src, args[2:-2], dest)
+        record_copies(dest, src, names)
+        update_index(dest)
+        args = [args[-1]]
+    elif len(args) == 3 and args[0] == "--collect":
         src, dest = Path(args[1]), Path(args[2])
         if not src.is_dir():
             sys.exit(f"{src}: not a directory (the folder the sweep wrote)")
@@ -155,7 +214,8 @@ def main():
         update_index(dest)
         args = [args[2]]
     if not args:
-        sys.exit("usage: python3 scripts/commit_results.py results/STUDY [...] | --collect SRC DEST")
+        sys.exit("usage: python3 scripts/commit_results.py results/STUDY [...] | --collect SRC DEST"
+                 " | --copy FROM GLOB [...] --into STUDY")
     for arg in args:
         root = Path(arg)
         if not root.is_dir():
