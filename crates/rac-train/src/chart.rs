@@ -11,7 +11,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One curve of a panel.
 pub struct Series {
-    /// Legend name; it also picks the colour.
+    /// Legend name. Its part before any ` (` picks the colour, the same in every panel of a
+    /// figure: `cos (3 seeds)` and `cos (5 seeds)` are one colour ([`colour_key`]).
     pub name: String,
     /// The points `(x, y)`.
     pub points: Vec<(f64, f64)>,
@@ -88,7 +89,10 @@ fn draw_on<DB: DrawingBackend>(
         .titled(title, ("sans-serif", 26))
         .map_err(|e| err(&e))?;
     let names = series_names(panels);
-    let color = |name: &str| names.iter().position(|n| *n == name).unwrap_or(0);
+    let color = |name: &str| {
+        let key = colour_key(name);
+        names.iter().position(|n| *n == key).unwrap_or(0)
+    };
     let areas = root.split_evenly((rows, cols));
     for (panel, area) in panels.iter().zip(areas) {
         let (plot, legend) = area.split_horizontally(PLOT_W);
@@ -101,14 +105,22 @@ fn draw_on<DB: DrawingBackend>(
 
 /// Every curve name in `panels`, once, in order of first appearance: a name's index is its
 /// colour in every panel.
+/// The colour keys of a figure's curves ([`colour_key`]), in order of first appearance: a
+/// curve's colour is its key's index.
 fn series_names(panels: &[Panel]) -> Vec<&str> {
     let mut names: Vec<&str> = Vec::new();
     for s in panels.iter().flat_map(|p| &p.series) {
-        if !names.contains(&s.name.as_str()) {
-            names.push(&s.name);
+        if !names.contains(&colour_key(&s.name)) {
+            names.push(colour_key(&s.name));
         }
     }
     names
+}
+
+/// What picks a curve's colour: its name up to the first ` (` (a seed count or a note in
+/// brackets does not change it).
+pub fn colour_key(name: &str) -> &str {
+    name.split(" (").next().unwrap_or(name)
 }
 
 fn transform(v: f64, log: bool) -> Option<f64> {
@@ -372,14 +384,21 @@ mod tests {
             y_log: false,
             series: names.iter().map(|n| series(n)).collect(),
         };
-        // HalfCheetah has no exp curve, Hopper has: shannon is colour 1 in both.
+        // HalfCheetah has no exp curve, Hopper has, and their seed counts differ: shannon is
+        // colour 1 in both.
         let panels = [
-            panel(&["cos", "shannon", "tsallis"]),
-            panel(&["cos", "exp", "shannon", "tsallis"]),
+            panel(&["cos (3 seeds)", "shannon (3 seeds)", "tsallis (3 seeds)"]),
+            panel(&[
+                "cos (5 seeds)",
+                "exp (5 seeds)",
+                "shannon (4 seeds)",
+                "tsallis",
+            ]),
+            panel(&["tsallis bound (Thm 5)"]),
         ];
         assert_eq!(
             super::series_names(&panels),
-            ["cos", "shannon", "tsallis", "exp"]
+            ["cos", "shannon", "tsallis", "exp", "tsallis bound"]
         );
     }
 

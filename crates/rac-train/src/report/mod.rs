@@ -13,6 +13,7 @@
 
 mod band;
 mod claims;
+mod curves;
 #[cfg(test)]
 mod error_rate;
 mod group;
@@ -22,7 +23,7 @@ mod runs;
 mod summary;
 mod tables;
 
-use crate::chart::{draw, Panel, Series};
+use crate::chart::draw;
 use anyhow::{bail, Context, Result};
 pub use band::Band;
 pub use claims::ClaimSet;
@@ -124,10 +125,10 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
     let suffix = curve.file_suffix();
     let mut wrote = Vec::new();
     let title = format!("learning curves ({})", runs_dir.display());
-    let panels = curve_panels(&groups, args.smooth, curve, args.band);
+    let (panels, cols) = curves::panels(&groups, args.smooth, curve, args.band);
     for ext in ["png", "svg"] {
         let name = format!("curves{suffix}.{ext}");
-        draw(&out.join(&name), &title, &panels, 2)?;
+        draw(&out.join(&name), &title, &panels, cols)?;
         wrote.push(name);
     }
     if let Some(panels) = lambda::panels(&groups, curve.label(), args.band) {
@@ -228,86 +229,4 @@ fn check_baseline(groups: &[Group], baseline: &str, explicit: bool, dir: &Path) 
         dir.display()
     );
     Ok(())
-}
-
-/// One panel per env (per env and lambda for [`Curve::Paper`], the layout of the paper's
-/// Figures 2 and 5): each group's mean curve over seeds with its `band`.
-fn curve_panels(groups: &[Group], smooth: usize, curve: Curve, band: Band) -> Vec<Panel> {
-    let by_lambda = curve == Curve::Paper;
-    let key = |g: &Group| {
-        (
-            g.env.clone(),
-            if by_lambda {
-                g.lambda.clone()
-            } else {
-                String::new()
-            },
-        )
-    };
-    let mut keys: Vec<(String, String)> = groups.iter().map(key).collect();
-    keys.sort();
-    keys.dedup();
-    keys.iter()
-        .map(|k| Panel {
-            title: if by_lambda {
-                format!(
-                    "{} lambda={} (mean over seeds; {})",
-                    k.0,
-                    k.1,
-                    band.describe()
-                )
-            } else {
-                format!("{} (mean over seeds; {})", k.0, band.describe())
-            },
-            x_label: "env steps".into(),
-            y_label: curve.label().into(),
-            x_log: false,
-            y_log: false,
-            series: groups
-                .iter()
-                .filter(|g| key(g) == *k)
-                .map(|g| {
-                    let points = g.curve(smooth);
-                    Series {
-                        // One colour per regularizer across the panels when lambda is in the title.
-                        name: if by_lambda {
-                            format!("{} ({})", g.reg, seeds(g.runs.len()))
-                        } else {
-                            format!("{} lambda={} ({})", g.reg, g.lambda, seeds(g.runs.len()))
-                        },
-                        points: points
-                            .iter()
-                            .map(|(s, v)| (*s, crate::stats::mean(v)))
-                            .collect(),
-                        dashed: false,
-                        band: points
-                            .iter()
-                            .map(|(s, v)| {
-                                let (lo, hi) = band.at(v);
-                                (*s, lo, hi)
-                            })
-                            .collect(),
-                    }
-                })
-                .collect(),
-        })
-        .collect()
-}
-
-/// "1 seed", "2 seeds".
-fn seeds(n: usize) -> String {
-    match n {
-        1 => "1 seed".into(),
-        n => format!("{n} seeds"),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn legend_counts_seeds_in_english() {
-        assert_eq!([seeds(1), seeds(2)], ["1 seed", "2 seeds"]);
-    }
 }
