@@ -147,6 +147,31 @@ fn name_part(v: &toml::Value) -> String {
         .collect()
 }
 
+/// The grid's axes (`key = [values]`, each a non-empty list) in directory-name order: env,
+/// reg, lambda, the other keys alphabetically, seed last.
+fn grid_axes(path: &Path, grid: &toml::Table) -> Result<Vec<(String, Vec<toml::Value>)>> {
+    let mut axes: Vec<(String, Vec<toml::Value>)> = Vec::new();
+    for (key, values) in grid {
+        let toml::Value::Array(values) = values else {
+            bail!(
+                "sweep file {}: grid.{key} must be a list, e.g. {key} = [{values}]",
+                path.display()
+            );
+        };
+        if values.is_empty() {
+            bail!("sweep file {}: grid.{key} is an empty list", path.display());
+        }
+        axes.push((key.clone(), values.clone()));
+    }
+    let rank = |k: &str| match NAMED.iter().position(|n| *n == k) {
+        Some(i) => (i, String::new()),
+        None if k == "seed" => (NAMED.len() + 1, String::new()),
+        None => (NAMED.len(), k.to_string()),
+    };
+    axes.sort_by_key(|(k, _)| rank(k));
+    Ok(axes)
+}
+
 impl Sweep {
     /// Reads and expands `path`, checking every combination. `overrides` (`KEY=VALUE`, the
     /// value in TOML syntax or a bare word) replace `[run]` settings, e.g. `total_steps=20000`
@@ -200,26 +225,7 @@ impl Sweep {
                 );
             }
         }
-        let mut axes: Vec<(String, Vec<toml::Value>)> = Vec::new();
-        for (key, values) in &grid {
-            let toml::Value::Array(values) = values else {
-                bail!(
-                    "sweep file {}: grid.{key} must be a list, e.g. {key} = [{values}]",
-                    path.display()
-                );
-            };
-            if values.is_empty() {
-                bail!("sweep file {}: grid.{key} is an empty list", path.display());
-            }
-            axes.push((key.clone(), values.clone()));
-        }
-        // Directory-name order: env, reg, lambda, the other keys alphabetically; seed last.
-        let rank = |k: &str| match NAMED.iter().position(|n| *n == k) {
-            Some(i) => (i, String::new()),
-            None if k == "seed" => (NAMED.len() + 1, String::new()),
-            None => (NAMED.len(), k.to_string()),
-        };
-        axes.sort_by_key(|(k, _)| rank(k));
+        let axes = grid_axes(path, &grid)?;
         // Loop order: seed outermost, then the rest.
         let mut loop_axes = axes.clone();
         loop_axes.sort_by_key(|(k, _)| if k == "seed" { 0 } else { 1 });
