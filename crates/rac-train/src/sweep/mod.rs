@@ -35,6 +35,7 @@ use crate::train::settings::parse_override;
 use crate::train::{read_finished, Reason, RunConfig};
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// The sweep file as written.
@@ -231,6 +232,9 @@ impl Sweep {
         loop_axes.sort_by_key(|(k, _)| if k == "seed" { 0 } else { 1 });
 
         let mut points = Vec::new();
+        // Each run directory's index in `points`: a hash lookup, so that a grid of 10^5 runs
+        // expands in linear time.
+        let mut index_of_dir: HashMap<PathBuf, usize> = HashMap::new();
         for combo in product(&loop_axes) {
             let mut table = base.clone();
             for (k, v) in &combo {
@@ -256,7 +260,7 @@ impl Sweep {
                 let what: Vec<String> = combo.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 format!("sweep file {}: the run {}", path.display(), what.join(" "))
             })?;
-            if let Some(earlier) = points.iter().position(|p: &Point| p.dir == dir) {
+            if let Some(earlier) = index_of_dir.insert(dir.clone(), points.len()) {
                 bail!(
                     "{}: the runs {} and {} would both write {}: list each grid value once",
                     path.display(),
