@@ -52,6 +52,10 @@ if [ "$(cargo deny --version 2>/dev/null)" != "cargo-deny $deny_version" ]; then
   echo "setup: installing cargo-deny $deny_version (cargo install, once)"
   cargo install --locked --quiet cargo-deny --version "$deny_version"
 fi
+# cargo deny runs offline in that test, and its `cargo metadata` reads every crate of
+# Cargo.lock, those of other platforms too (wasip2, android_system_properties, ...), which a
+# build on this platform never downloads: fetch them all once.
+cargo fetch --locked --quiet
 # The Atari ROMs (ale-py ships them; ALE 0.6 plays 76 of them, see crates/rac-envs/src/atari/roms.rs).
 mkdir -p .ale/roms
 cp -f "$site"/ale_py/roms/*.bin .ale/roms/
