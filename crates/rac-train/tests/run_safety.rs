@@ -428,9 +428,26 @@ fn settings_out_of_range_are_one_line_errors() {
         ("--sync-every", "0", "sync_every must be at least 1"),
         // Updates wait for min(batch_size 256, learning_starts 5000) = 256 transitions.
         ("--buffer-size", "50", "no update would ever run"),
+        // f32's largest is about 3.4e38: 1e40 would enter the networks as infinity.
+        (
+            "--lambda",
+            "1e40",
+            "--lambda 1e40 does not fit the networks' f32 numbers",
+        ),
     ] {
         assert_one_line_error(&["--env", "CartPole", flag, value], needle);
     }
+    assert_one_line_error(
+        &[
+            "--env",
+            "CartPole",
+            "--lambda",
+            "auto",
+            "--lambda-init",
+            "1e39",
+        ],
+        "--lambda-init 1e39 does not fit the networks' f32 numbers",
+    );
     assert_one_line_error(
         &["eval", "--checkpoint", "/nonexistent", "--eval-batch", "0"],
         "--eval-batch must be at least 1",

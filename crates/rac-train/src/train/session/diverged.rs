@@ -53,7 +53,7 @@ pub fn stop_diverged(
         return e.context(format!("step {t}: training diverged ({cause:#})"));
     }
     cause.context(format!(
-        "step {t}: training stopped; {kept}. A lower --lr, a larger --lambda or another regularizer may avoid it"
+        "step {t}: training stopped; {kept}. A lower --lr, another --lambda or another regularizer may avoid it"
     ))
 }
 

@@ -20,6 +20,19 @@ pub(super) fn validate(opts: &RunConfig) -> Result<Option<f64>> {
     if let Some(lambda) = fixed_lambda {
         check_lambda(lambda)?;
     }
+    // The networks, their losses and the learned log-lambda are f32: a lambda beyond f32's
+    // range would enter them as infinity and the first update would be NaN.
+    let (flag, start) = match fixed_lambda {
+        Some(lambda) => ("--lambda", lambda),
+        None => ("--lambda-init", opts.lambda_init),
+    };
+    if start > f64::from(f32::MAX) {
+        bail!(
+            "{flag} {start:e} does not fit the networks' f32 numbers (at most {:e}): choose a \
+             lambda on the scale of the rewards, e.g. {flag} 0.1",
+            f32::MAX
+        );
+    }
     // A buffer smaller than what updates wait for never holds it: the run would only ever act
     // at random.
     let min_fill = opts.min_fill();
