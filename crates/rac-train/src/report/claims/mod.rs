@@ -438,6 +438,9 @@ fn decide(claims: &mut [Claim]) -> Family {
 fn verdict(c: &Claim) -> String {
     let count = |o: &str| c.tests.iter().filter(|t| t.outcome == o).count();
     match c.rule {
+        Rule::View if c.tests.iter().all(|t| t.p.is_nan()) => {
+            "not run yet (none of its tests ran: the grid lacks their cells)".into()
+        }
         Rule::View => format!(
             "{} better, {} worse, {} no detectable difference (of {})",
             count("better"),

@@ -136,12 +136,20 @@ fn too_few_seeds_leave_a_claim_not_decided_with_what_was_detectable() {
         (("Hopper", "tsallis", "0.1"), cell(vec![5.0, 6.0, 7.0], 1.0)),
         (("Hopper", "shannon", "0.1"), cell(vec![1.0, 2.0, 3.0], 1.0)),
     ]);
-    let mut one = vec![same_lambda::tsallis_better(&part, &empty_eval())];
+    let mut one = vec![
+        same_lambda::tsallis_better(&part, &empty_eval()),
+        best_lambda::at_best_lambda_with(&part, FAST),
+    ];
     decide(&mut one);
     assert!(
         one[0].verdict.contains("1 of 12 tests ran"),
         "{}",
         one[0].verdict
+    );
+    // The best-lambda view needs all three lambdas of an env: with one, it says it did not run.
+    assert_eq!(
+        one[1].verdict,
+        "not run yet (none of its tests ran: the grid lacks their cells)"
     );
 }
 
