@@ -457,6 +457,8 @@ fn verdict(c: &Claim) -> String {
                     ran,
                     needed
                 )
+            } else if ran == 0 && needed == 1 {
+                "not decided (its test did not run: the grid lacks its cells)".into()
             } else if ran == 0 {
                 format!("not decided (none of its {needed} tests ran: the grid lacks their cells)")
             } else if ran == needed && count("as claimed") == needed {

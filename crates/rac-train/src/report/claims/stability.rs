@@ -41,16 +41,19 @@ pub fn tsallis_thinner(cells: &Cells) -> Claim {
     }
     ns.sort();
     ns.dedup();
-    let test = Test::new(
-        format!(
-            "mean over {} cells of log(tsallis width / shannon width)",
-            logs.len()
-        ),
-        format!("{} cells of {}", logs.len(), ns.join(", ")),
-        Measured::one_sample(&logs),
-        Some(Direction::Below),
-        Scale::LogRatio,
-    );
+    // No cell with both bands: no test (the verdict says it did not run), not a test of 0 cells.
+    let tests = (!logs.is_empty()).then(|| {
+        Test::new(
+            format!(
+                "mean over {} cells of log(tsallis width / shannon width)",
+                logs.len()
+            ),
+            format!("{} cells of {}", logs.len(), ns.join(", ")),
+            Measured::one_sample(&logs),
+            Some(Direction::Below),
+            Scale::LogRatio,
+        )
+    });
     Claim {
         id: "tsallis-thinner",
         paper: "Tsallis is also more stable since its shaded area is thinner than shannon. \
@@ -62,7 +65,7 @@ pub fn tsallis_thinner(cells: &Cells) -> Claim {
                  ratio with its 95% interval: below 1 = thinner."
             .into(),
         details,
-        tests: vec![test],
+        tests: tests.into_iter().collect(),
         verdict: String::new(),
         needed: None,
         rule: Rule::All { needed: 1 },

@@ -139,8 +139,15 @@ fn too_few_seeds_leave_a_claim_not_decided_with_what_was_detectable() {
     let mut one = vec![
         same_lambda::tsallis_better(&part, &empty_eval()),
         best_lambda::at_best_lambda_with(&part, FAST),
+        stability::tsallis_thinner(&Cells::from_cells(Vec::new())),
     ];
     decide(&mut one);
+    // No cell with both bands: the band test is left out, not run on 0 cells.
+    assert!(one[2].tests.is_empty(), "{:?}", one[2].tests);
+    assert_eq!(
+        one[2].verdict,
+        "not decided (its test did not run: the grid lacks its cells)"
+    );
     assert!(
         one[0].verdict.contains("1 of 12 tests ran"),
         "{}",
