@@ -368,20 +368,30 @@ impl RunConfig {
             toml::Value::Table(t) => t,
             _ => unreachable!("a struct serializes to a table"),
         };
+        let mut read = self.clone();
         for text in overrides {
             let (key, value) = parse_override(text)?;
-            if !SETTINGS.iter().any(|s| s.key == key) {
+            let Some(setting) = SETTINGS.iter().find(|s| s.key == key) else {
                 let keys: Vec<_> = SETTINGS.iter().map(|s| s.key).collect();
                 bail!(
                     "--set {text}: `{key}` is not a setting (the settings: {})",
                     keys.join(", ")
                 );
-            }
+            };
             table.insert(key, value);
+            // Each override is read on its own, so that a bad value's error names it.
+            read = toml::Value::Table(table.clone())
+                .try_into()
+                .map_err(|e: toml::de::Error| {
+                    anyhow::anyhow!(
+                        "--set {text}: {} (`{}` takes a value like its default, {})",
+                        e.message(),
+                        setting.key,
+                        setting.default
+                    )
+                })?;
         }
-        *self = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| anyhow::anyhow!("--set: {}", e.message()))?;
+        *self = read;
         Ok(())
     }
 }

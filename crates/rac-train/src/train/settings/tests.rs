@@ -198,7 +198,17 @@ fn overrides_set_values_and_name_bad_keys() {
         "{:#}",
         c.apply_overrides(&["total_steps=lots".into()]).unwrap_err()
     );
-    assert!(msg.contains("--set"), "{msg}");
+    assert!(msg.contains("--set total_steps=lots"), "{msg}");
+    // A float for an integer setting: the error names the override and the kind of value.
+    let msg = format!(
+        "{:#}",
+        c.apply_overrides(&["seed=1".into(), "total_steps=1e5".into()])
+            .unwrap_err()
+    );
+    assert!(
+        msg.starts_with("--set total_steps=1e5: ") && msg.contains("its default, 1000000"),
+        "{msg}"
+    );
     let msg = format!(
         "{:#}",
         c.apply_overrides(&["total_steps".into()]).unwrap_err()
