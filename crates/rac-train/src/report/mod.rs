@@ -98,10 +98,20 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
             .into_iter()
             .partition(|r| counted(r, args.min_steps));
     for r in &unfinished {
+        let why = if r.eval.is_empty() {
+            match curve {
+                runs::Curve::Eval => "no evaluation in its eval.csv yet".to_string(),
+                _ => "no finished training episode in its metrics.csv yet".to_string(),
+            }
+        } else {
+            format!(
+                "run up to step {} < --min-steps {}",
+                r.reached(),
+                args.min_steps
+            )
+        };
         crate::note!(
-            "left out (run up to step {} < --min-steps {}): {} {} lambda={} seed {}",
-            r.reached(),
-            args.min_steps,
+            "left out ({why}): {} {} lambda={} seed {}",
             r.config.env,
             r.config.reg,
             r.lambda_label(),
@@ -110,7 +120,7 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
     }
     if runs.is_empty() {
         bail!(
-            "no runs under {} (a run directory holds config.json and eval.csv; pass the --run-dir parent; {} left out by --min-steps)",
+            "no runs under {} (a run directory holds config.json and eval.csv; pass the --run-dir parent; {} left out, each named above)",
             runs_dir.display(),
             unfinished.len()
         );

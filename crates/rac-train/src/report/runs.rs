@@ -272,7 +272,7 @@ fn read_log(path: &Path) -> Result<Option<String>> {
     if path.exists() {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read {}", path.display()))?;
-        return Ok(Some(text));
+        return Ok(Some(whole_rows(text, path)));
     }
     let gz = path.with_extension("csv.gz");
     if !gz.exists() {
@@ -282,17 +282,45 @@ fn read_log(path: &Path) -> Result<Option<String>> {
     let mut text = String::new();
     std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(file), &mut text)
         .with_context(|| format!("cannot read {} (not gzip-compressed text?)", gz.display()))?;
-    Ok(Some(text))
+    Ok(Some(whole_rows(text, &gz)))
+}
+
+/// `text` without a last row that lacks its line end: the run is writing it, or was cut while
+/// writing it (a full disk, a kill), so that its numbers may be cut short; it is left out with a
+/// note, never read as a value.
+fn whole_rows(mut text: String, path: &Path) -> String {
+    if text.is_empty() || text.ends_with('\n') {
+        return text;
+    }
+    let end = text.rfind('\n').map_or(0, |e| e + 1);
+    crate::note!(
+        "{}: its last row `{}` has no line end (being written, or cut mid-write): left out",
+        path.display(),
+        &text[end..]
+    );
+    text.truncate(end);
+    text
 }
 
 /// The `(step, mean_return)` rows of an `eval.csv`.
 fn read_eval(path: &Path) -> Result<Vec<(usize, f64)>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    text.lines()
-        .skip(1)
+    let text = whole_rows(text, path);
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let fields = header.split(',').count();
+    lines
         .filter(|l| !l.trim().is_empty())
         .map(|line| {
+            if line.split(',').count() != fields {
+                anyhow::bail!(
+                    "{}: row `{line}` has {} fields, its header `{header}` {fields}: the file \
+                     is damaged; mend or delete that row",
+                    path.display(),
+                    line.split(',').count()
+                );
+            }
             let mut f = line.split(',');
             let step = f.next().and_then(|s| s.parse().ok());
             let ret = f.next().and_then(|s| s.parse().ok());
@@ -400,6 +428,31 @@ mod tests {
         )
         .unwrap();
         let run = read_run(&dir, Curve::Eval).unwrap();
+        // A row of fewer fields than the header is an error naming it; a last row without its
+        // line end (cut mid-write) is left out.
+        std::fs::write(dir.join("eval.csv"), "step,mean_return\n5000,12.5\n10000\n").unwrap();
+        let err = format!("{:#}", read_run(&dir, Curve::Eval).err().unwrap());
+        assert!(err.contains("row `10000` has 1 fields"), "{err}");
+        std::fs::write(dir.join("eval.csv"), "step,mean_return\n5000,12.5\n10000,3").unwrap();
+        assert_eq!(
+            read_run(&dir, Curve::Eval).unwrap().eval,
+            vec![(5000, 12.5)]
+        );
+        std::fs::write(
+            dir.join("metrics.csv"),
+            "step,tag,value\n10,rollout/ep_return,4\n90,rollout/ep_return,1",
+        )
+        .unwrap();
+        assert_eq!(
+            read_run(&dir, Curve::Train).unwrap().eval,
+            vec![(5000, 4.0)]
+        );
+        std::fs::remove_file(dir.join("metrics.csv")).unwrap();
+        std::fs::write(
+            dir.join("eval.csv"),
+            "step,mean_return\n5000,12.5\n10000,30\n",
+        )
+        .unwrap();
         let split = find_runs(&dir, Curve::Eval, Some("update_order")).unwrap();
         assert_eq!(
             split[0].config.reg,

@@ -9,7 +9,10 @@ pub struct Csv(std::io::BufWriter<std::fs::File>);
 impl Csv {
     /// Opens `path` for appending (a resumed run), or creates it with `header`.
     pub fn open(path: PathBuf, header: &str, append: bool) -> Result<Self> {
-        if !(append && path.exists()) {
+        // An empty file (the run was killed before its first row reached the disk, and the
+        // header with it) gets its header again, so that no row is read as the header.
+        let empty = std::fs::metadata(&path).map_or(true, |m| m.len() == 0);
+        if !append || empty {
             return Self::create(path, header);
         }
         let file = std::fs::OpenOptions::new()
@@ -37,13 +40,15 @@ impl Csv {
 
 /// Cuts a run's CSV (`eval.csv`, `metrics.csv`: the step is the first field) back to the rows of
 /// steps up to `step`, so that a resumed run does not repeat the rows written after its
-/// checkpoint. Written to a temporary file, then renamed over the old one; a missing file is
-/// left missing.
+/// checkpoint. A last row without its line end (the run was cut while writing it) goes too: its
+/// numbers may be cut short. Written to a temporary file, then renamed over the old one; a
+/// missing file is left missing.
 pub fn cut_after(path: &Path, step: usize) -> Result<()> {
     let Ok(text) = std::fs::read_to_string(path) else {
         return Ok(());
     };
-    let mut lines = text.lines();
+    let whole = text.rfind('\n').map_or("", |end| &text[..=end]);
+    let mut lines = whole.lines();
     let mut kept = String::new();
     if let Some(header) = lines.next() {
         kept.push_str(header);
@@ -82,7 +87,31 @@ mod tests {
             std::fs::read_to_string(&path).unwrap(),
             "step,mean_return,std_return\n100,1,0\n200,2,0\n"
         );
+        // A row cut mid-write (no line end) is dropped, whatever its step reads.
+        std::fs::write(&path, "step,mean_return,std_return\n100,1,0\n20").unwrap();
+        cut_after(&path, 200).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,mean_return,std_return\n100,1,0\n"
+        );
         cut_after(&dir.join("missing.csv"), 5).unwrap();
         assert!(!dir.join("missing.csv").exists());
+    }
+
+    #[test]
+    fn an_empty_file_opened_to_append_gets_its_header() {
+        let dir = crate::scratch::Scratch::new("csv_empty");
+        let path = dir.join("eval.csv");
+        std::fs::write(&path, "").unwrap();
+        let mut csv = Csv::open(path.clone(), "step,mean_return", true).unwrap();
+        csv.row(format_args!("100,1")).unwrap();
+        drop(csv);
+        let mut csv = Csv::open(path.clone(), "step,mean_return", true).unwrap();
+        csv.row(format_args!("200,2")).unwrap();
+        drop(csv);
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,mean_return\n100,1\n200,2\n"
+        );
     }
 }
