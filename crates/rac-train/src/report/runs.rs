@@ -10,7 +10,9 @@
 //!   `"auto"`; a number written as a string is read as that number) and `seed` (an integer),
 //!   e.g. `{"env": "Hopper", "reg": "sb3-sac", "lambda": 0.1, "seed": 0}`. Optional:
 //!   `eval_every` (default 5000; only `--curve train` uses it). Every other key is ignored.
-//! - `eval.csv`: a header line, then `step,mean_return[,...]` rows in increasing step order.
+//! - `eval.csv`: a header line, then `step,mean_return[,...]` rows in increasing step order,
+//!   each with the header's number of fields and its line end (a last row without one is being
+//!   written, or was cut mid-write, and is left out with a note).
 //! - Optional: `perf.csv` or `metrics.csv`, either also as a gzip-compressed `*.csv.gz`
 //!   (`step,tag,value` rows: `perf/sps` gives steps/s,
 //!   `rollout/ep_return` the `--curve train` curve) and `finished.json` (a run that stopped
