@@ -370,7 +370,17 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
     }
     assert!(!root.join("runs").exists(), "nothing may be created");
     let ok = write("ok.toml", "[grid]\nenv = [\"Pendulum\"]\n");
-    assert_one_line_error(&["sweep", "--config", &ok, "--index", "5"], "out of range");
+    assert_one_line_error(
+        &["sweep", "--config", &ok, "--index", "5"],
+        "out of range: the sweep has 1 runs (indices 0 to 0)",
+    );
+    // An empty `out` would put the runs in the working folder: refused.
+    let empty = root.join("empty-out.toml");
+    std::fs::write(&empty, "out = \"\"\n[grid]\nenv = [\"Pendulum\"]\n").unwrap();
+    assert_one_line_error(
+        &["sweep", "--config", empty.to_str().unwrap()],
+        "out is empty",
+    );
     assert_one_line_error(
         &["sweep", "--config", &ok, "--set", "total_steps"],
         "KEY=VALUE",

@@ -171,7 +171,7 @@ pub fn run_one(sweep: &Sweep, index: usize) -> Result<(), crate::Error> {
 fn run_point(sweep: &Sweep, index: usize) -> Result<()> {
     let Some(point) = sweep.points.get(index) else {
         bail!(
-            "--index {index} is out of range: the sweep has {} runs (0..{})",
+            "--index {index} is out of range: the sweep has {} runs (indices 0 to {})",
             sweep.points.len(),
             sweep.points.len().saturating_sub(1)
         );

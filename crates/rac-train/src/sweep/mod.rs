@@ -188,6 +188,12 @@ impl Sweep {
                 e.message()
             )
         })?;
+        if file.out.as_os_str().is_empty() {
+            bail!(
+                "sweep file {}: out is empty: name the folder its runs go to, e.g. out = \"runs/my-sweep\"",
+                path.display()
+            );
+        }
         let mut base = match &file.base {
             Some(b) => {
                 // Relative to the sweep file's folder (`out` is relative to the working folder).

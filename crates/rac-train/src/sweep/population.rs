@@ -29,7 +29,7 @@ pub fn group(sweep: &Sweep, k: usize, index: usize) -> Result<Sweep> {
     let groups = sweep.points.len().div_ceil(k);
     if index >= groups {
         bail!(
-            "--index {index} is out of range: {} runs in groups of {k} make {groups} groups (0..{})",
+            "--index {index} is out of range: {} runs in groups of {k} make {groups} groups (indices 0 to {})",
             sweep.points.len(),
             groups.saturating_sub(1)
         );
