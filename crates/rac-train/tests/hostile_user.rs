@@ -342,6 +342,16 @@ fn a_corrupt_or_edited_checkpoint_is_named_as_such() {
         &["--resume", d, "--total-steps", "2000"],
         "buffer.bin is missing",
     );
+    // The manifest itself deleted: a format-2 save always writes one, so it is corrupt, not
+    // an old checkpoint to load unchecked.
+    let dir = finished("hostile_manifest");
+    let d = dir.to_str().unwrap();
+    std::fs::remove_file(dir.join("checkpoint/manifest.json")).unwrap();
+    assert_one_line_error(
+        &["--resume", d, "--total-steps", "2000"],
+        "manifest.json is missing",
+    );
+    assert_one_line_error(&["eval", "--checkpoint", d], "manifest.json is missing");
     let dir = finished("hostile_step");
     let d = dir.to_str().unwrap();
     let state = dir.join("checkpoint/state.json");

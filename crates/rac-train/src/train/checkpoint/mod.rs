@@ -348,12 +348,19 @@ fn write_manifest(dir: &Path) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// Checks every file [`MANIFEST`] lists against its recorded size and hash (a checkpoint saved
-/// before manifests existed has none and is not checked): a file missing, cut, edited or
-/// overwritten is named as corrupt before anything is loaded from it.
+/// Checks every file [`MANIFEST`] lists against its recorded size and hash: a file missing,
+/// cut, edited or overwritten is named as corrupt before anything is loaded from it. A format-1
+/// checkpoint may predate manifests and is not checked when it has none; every format-2 save
+/// wrote one (manifests came first), so a format-2 checkpoint without its manifest is refused.
 fn check_manifest(dir: &Path) -> Result<()> {
     let path = dir.join(MANIFEST);
     if !path.exists() {
+        if saved_format(dir) >= 2 {
+            anyhow::bail!(
+                "the checkpoint in {} is corrupt: {MANIFEST} is missing (every save of its format writes one): restore the checkpoint from a copy, or start the run afresh with --overwrite",
+                dir.display()
+            );
+        }
         return Ok(());
     }
     let text = read_bounded(&path, 1 << 20)?;
@@ -380,6 +387,20 @@ fn check_manifest(dir: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The `format` that `DIR/state.json` records, 1 where it records none or cannot be read (the
+/// loader then names what is wrong with it).
+fn saved_format(dir: &Path) -> u32 {
+    #[derive(Deserialize)]
+    struct Format {
+        #[serde(default = "format_1")]
+        format: u32,
+    }
+    read_bounded(&dir.join("state.json"), 64 << 20)
+        .ok()
+        .and_then(|text| serde_json::from_str::<Format>(&text).ok())
+        .map_or(1, |f| f.format)
 }
 
 /// The text of a small file, refused where it is not a regular file or larger than `limit`
