@@ -52,7 +52,7 @@ pub struct TrainArgs {
     #[arg(long, value_name = "START..END", value_parser = crate::sweep::population::parse_seeds, conflicts_with_all = ["resume", "seed"])]
     pub seeds: Option<std::ops::Range<u64>>,
     /// Population members trained at once [default: one per two cores].
-    #[arg(long, value_name = "N", value_parser = positive_count, conflicts_with = "stacked")]
+    #[arg(long, value_name = "N", value_parser = crate::spec::positive_count, conflicts_with = "stacked")]
     pub jobs: Option<usize>,
     /// Train the population as one stack: all members stepped together, one batched update
     /// of stacked networks (for a GPU; slower on the CPU). Continuous-action envs and fixed
@@ -100,7 +100,7 @@ pub enum Command {
         #[arg(long)]
         config: PathBuf,
         /// Runs at a time (local), or the array's concurrency limit (--emit slurm).
-        #[arg(long, default_value_t = 1, value_parser = positive_count)]
+        #[arg(long, default_value_t = 1, value_parser = crate::spec::positive_count)]
         jobs: usize,
         /// Write a job script (OUT/sweep.slurm) instead of running.
         #[arg(long, value_enum, conflicts_with_all = ["index", "list"])]
@@ -119,7 +119,7 @@ pub enum Command {
         /// one child process per run.
         /// With `--emit slurm`, each task trains K runs as a population (on 2K cores); with
         /// `--index I`, the I-th group of K.
-        #[arg(long, value_name = "K", conflicts_with = "list", value_parser = positive_count)]
+        #[arg(long, value_name = "K", conflicts_with = "list", value_parser = crate::spec::positive_count)]
         population: Option<usize>,
         /// With --population: train each population as one stack (one batched update of
         /// stacked networks for all its members; for a GPU). docs/training.md.
@@ -190,14 +190,6 @@ fn resolve(a: TrainArgs) -> Result<(crate::train::RunConfig, crate::train::Start
         anyhow::bail!("no environment: pass --env NAME (or `env = \"...\"` in the --config file); `rac-train envs` lists them");
     }
     Ok((c, start))
-}
-
-/// A count of runs or members (`--jobs`, `--population`): a whole number of at least 1.
-fn positive_count(text: &str) -> Result<usize, String> {
-    match text.trim().parse::<usize>() {
-        Ok(n) if n >= 1 => Ok(n),
-        _ => Err(format!("{text}: want a whole number of at least 1, e.g. 4")),
-    }
 }
 
 /// Runs what the command line asks for: training, or a subcommand; how it ended, typed

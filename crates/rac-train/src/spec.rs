@@ -1,5 +1,6 @@
-//! The regularizer and lambda a user gives (`--reg SPEC`, `--lambda X`), parsed and checked with
-//! errors that say how to fix the input; shared by training and the tabular tools.
+//! The regularizer and lambda a user gives (`--reg SPEC`, `--lambda X`) and the counts of the
+//! command line, parsed and checked with errors that say how to fix the input; shared by
+//! training, the tabular tools, sweeps and plot.
 
 use anyhow::{bail, Result};
 use rac_core::regularizer::{parse_spec, RegularizerExt, SharedRegularizer};
@@ -25,4 +26,12 @@ pub fn check_lambda(lambda: f64) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// A count (`--jobs`, `--population`, `--smooth`, ...): a whole number of at least 1.
+pub fn positive_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("{text}: want a whole number of at least 1, e.g. 4")),
+    }
 }

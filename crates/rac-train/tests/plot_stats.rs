@@ -395,3 +395,17 @@ fn a_run_that_diverged_before_min_steps_is_counted_not_left_out() {
     let summary = read_json(&root.join("summary.json"));
     assert_eq!(group(&summary, "tsallis", "0.1")["n"], 5);
 }
+
+#[test]
+fn a_smoothing_window_of_zero_evaluations_is_refused() {
+    let root = fresh_dir("plot_smooth_zero");
+    write_runs(&root);
+    let dir = root.to_str().unwrap();
+    assert_one_line_error(
+        &["plot", dir, "--smooth", "0"],
+        "want a whole number of at least 1",
+    );
+    assert!(!root.join("summary.json").exists(), "nothing written");
+    plot(&[dir, "--smooth", "1"]);
+    assert!(root.join("summary.json").is_file());
+}

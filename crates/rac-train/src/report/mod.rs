@@ -43,8 +43,8 @@ pub struct PlotArgs {
     /// Where curves.png, curves.svg, summary.md and summary.json go (default: RUNS_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Trailing moving average over this many evaluations before averaging seeds.
-    #[arg(long, default_value_t = 1)]
+    /// Trailing moving average over this many evaluations before averaging seeds (1: none).
+    #[arg(long, default_value_t = 1, value_parser = crate::spec::positive_count)]
     pub smooth: usize,
     /// Leave out runs whose last evaluation is before this step (unfinished runs).
     #[arg(long, default_value_t = 0)]
