@@ -216,3 +216,26 @@ fn names_are_specs_that_round_trip() {
         }
     }
 }
+
+#[test]
+fn names_write_extreme_parameters_in_exponent_form_and_read_them_back_exactly() {
+    let cases = [
+        ("tsallis(k=1e-320, q=2)", "tsallis(k=1e-320, q=2)"),
+        ("tsallis(k=2e20, q=3)", "tsallis(k=2e20, q=3)"),
+        ("tsallis(k=0.00001)", "tsallis(k=1e-5, q=2)"),
+        (
+            "0.00002*shannon + tsallis",
+            "2e-5*shannon + 1*tsallis(k=0.5, q=2)",
+        ),
+        // Ordinary values keep their plain form.
+        ("tsallis(k=0.25, q=1.5)", "tsallis(k=0.25, q=1.5)"),
+        ("cos(theta=0.0001)", "cos(theta=0.0001)"),
+    ];
+    let err = parse_spec("cos(theta=1e30)").unwrap_err().to_string();
+    assert!(err.contains("found theta = 1e30\n"), "{err}");
+    for (spec, name) in cases {
+        let reg = parse_spec(spec).unwrap_or_else(|e| panic!("{spec}: {e}"));
+        assert_eq!(reg.name(), name, "{spec}");
+        assert_eq!(parse_spec(name).unwrap().name(), name, "{spec}");
+    }
+}

@@ -3,7 +3,7 @@
 
 use burn::tensor::Tensor;
 
-use super::{ClosedForm, ParamError, Regularizer, SharedRegularizer};
+use super::{number, ClosedForm, ParamError, Regularizer, SharedRegularizer};
 
 /// `phi = sum_i w_i phi_i` with `w_i >= 0` and at least one `w_i > 0` (Proposition 1).
 ///
@@ -59,7 +59,7 @@ impl Regularizer for WeightedSum {
         let parts: Vec<String> = self
             .terms
             .iter()
-            .map(|(w, r)| format!("{w}*{}", r.name()))
+            .map(|(w, r)| format!("{}*{}", number(*w), r.name()))
             .collect();
         parts.join(" + ")
     }

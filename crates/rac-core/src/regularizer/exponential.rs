@@ -2,7 +2,7 @@
 
 use burn::tensor::Tensor;
 
-use super::{check_param, Regularizer, EXP_MAX, P_MIN};
+use super::{check_param, number, Regularizer, EXP_MAX, P_MIN};
 
 /// `phi(x) = q - x^k q^x` with `k >= 0`, `q >= 1`, not both `k = 0` and `q = 1` (then phi = 0)
 /// (Section 3.1; the paper's `exp` preset is `k = 0, q = e`: `phi(x) = e - e^x`).
@@ -59,7 +59,7 @@ impl Default for Exponential {
 
 impl Regularizer for Exponential {
     fn name(&self) -> String {
-        format!("exp(k={}, q={})", self.k, self.q)
+        format!("exp(k={}, q={})", number(self.k), number(self.q))
     }
     fn phi(&self, x: f64) -> f64 {
         self.q - self.xk_qx(x)

@@ -227,7 +227,7 @@ impl<T: Regularizer + ?Sized> RegularizerExt for T {}
 
 /// Error for a regularizer built with parameters outside its family's range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid parameter for {family}: {param} = {value} but {requirement}")]
+#[error("invalid parameter for {family}: {param} = {} but {requirement}", number(*.value))]
 pub struct ParamError {
     /// Regularizer family (e.g. `tsallis`).
     pub family: &'static str,
@@ -237,6 +237,17 @@ pub struct ParamError {
     pub value: f64,
     /// What the parameter must satisfy.
     pub requirement: String,
+}
+
+/// A parameter as a spec writes it: the shortest decimal that reads back as `x`, in exponent
+/// form where the plain one is long (`1e-320`, not 320 zeros; `2e20`), so that every name is a
+/// short spec that parses to the same regularizer.
+pub(crate) fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 pub(crate) fn check_param(

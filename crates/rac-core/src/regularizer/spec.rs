@@ -350,7 +350,7 @@ impl<'a> Parser<'a> {
             self.src,
             at,
             format!("valid parameters ({})", e.requirement),
-            format!("{} = {}", e.param, e.value),
+            format!("{} = {}", e.param, super::number(e.value)),
         )
     }
 }

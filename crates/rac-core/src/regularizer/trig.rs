@@ -2,7 +2,7 @@
 
 use burn::tensor::Tensor;
 
-use super::{check_param, ParamError, Regularizer};
+use super::{check_param, number, ParamError, Regularizer};
 
 /// `phi(x) = cos(theta x) - cos(theta)`, `theta` in `(0, pi/2]` (Section 3.1; the paper's `cos`
 /// preset is `theta = pi/2`: `phi(x) = cos(pi x / 2)`).
@@ -90,7 +90,7 @@ impl Default for Sine {
 
 impl Regularizer for Cosine {
     fn name(&self) -> String {
-        format!("cos(theta={})", self.theta)
+        format!("cos(theta={})", number(self.theta))
     }
     fn phi(&self, x: f64) -> f64 {
         (self.theta * x).cos() - self.theta.cos()
@@ -116,7 +116,7 @@ impl Regularizer for Cosine {
 
 impl Regularizer for Sine {
     fn name(&self) -> String {
-        format!("sin(theta={})", self.theta)
+        format!("sin(theta={})", number(self.theta))
     }
     fn phi(&self, x: f64) -> f64 {
         self.theta.sin() - (self.theta * x).sin()

@@ -3,7 +3,7 @@
 use burn::tensor::Tensor;
 
 use super::density::{log_tail, tangent_from_log_prob, LOG_X_MAX};
-use super::{check_param, ClosedForm, ParamError, Regularizer, EXP_MAX, P_MIN};
+use super::{check_param, number, ClosedForm, ParamError, Regularizer, EXP_MAX, P_MIN};
 
 /// The (general) Tsallis entropy `phi(x) = k/(q-1) (1 - x^(q-1))`, `k > 0`, `q > 0`, `q != 1`
 /// (Section 3.1; the paper's `tsallis` preset is `k = 1/2, q = 2`, i.e. `phi(x) = (1 - x)/2`).
@@ -52,7 +52,7 @@ impl Default for Tsallis {
 
 impl Regularizer for Tsallis {
     fn name(&self) -> String {
-        format!("tsallis(k={}, q={})", self.k, self.q)
+        format!("tsallis(k={}, q={})", number(self.k), number(self.q))
     }
     fn phi(&self, x: f64) -> f64 {
         self.c() * (1.0 - x.powf(self.q - 1.0))
