@@ -349,6 +349,11 @@ fn bad_sweep_files_are_refused_before_anything_runs() {
             "jobz",
         ),
         (
+            "dupkey.toml",
+            "[run]\nenv = \"Pendulum\"\nenv = \"Hopper\"\n",
+            "line 4 at `env`: duplicate key",
+        ),
+        (
             "twice.toml",
             "[grid]\nenv = [\"Pendulum\"]\nlambda = [0.1, 0.3, 0.10]\n",
             "would both write",

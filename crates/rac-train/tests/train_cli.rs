@@ -199,9 +199,26 @@ fn configs_parse_and_flags_override_them() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        err.contains("unknown field `lamda`") && !err.contains("panicked"),
+        err.contains("line 2 at `lamda`: unknown field `lamda`") && !err.contains("panicked"),
         "{err}"
     );
+    // Errors toml reports without a line get the line and the text there.
+    for (text, want) in [
+        (
+            "env = \"Pendulum\"\n\nenv = \"Hopper\"\n",
+            "line 3 at `env`: duplicate key",
+        ),
+        (
+            "env = \"Pendulum\"\ntotal_steps = -5\n",
+            "line 2 at `-5`: invalid value",
+        ),
+    ] {
+        std::fs::write(&bad, text).unwrap();
+        let out = rac(&["--config", bad.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(want), "{text:?}: want {want:?} in {err}");
+    }
 }
 
 #[test]

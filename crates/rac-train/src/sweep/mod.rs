@@ -31,6 +31,7 @@ pub use exec::{run_local, run_one};
 pub use population::{population_of, run_population};
 pub use slurm::emit_slurm;
 
+use crate::train::settings::config::toml_message;
 use crate::train::settings::parse_override;
 use crate::train::{read_finished, Reason, RunConfig};
 use anyhow::{bail, Context, Result};
@@ -185,7 +186,7 @@ impl Sweep {
             anyhow::anyhow!(
                 "sweep file {}: {} (the keys are out, base, [run] and [grid])",
                 path.display(),
-                e.message()
+                toml_message(&text, &e)
             )
         })?;
         if file.out.as_os_str().is_empty() {
@@ -205,8 +206,9 @@ impl Sweep {
                         b.display()
                     )
                 })?;
-                toml::from_str::<toml::Table>(&t)
-                    .map_err(|e| anyhow::anyhow!("base config {}: {}", b.display(), e.message()))?
+                toml::from_str::<toml::Table>(&t).map_err(|e| {
+                    anyhow::anyhow!("base config {}: {}", b.display(), toml_message(&t, &e))
+                })?
             }
             None => toml::Table::new(),
         };

@@ -42,13 +42,37 @@ pub fn absent_value(format: u64, key: &str) -> Option<serde_json::Value> {
     }
 }
 
+/// A TOML error of `text` as one line: where in the file (`line N`, and the text there when
+/// it is short, where the error has a place) and what, e.g. ``line 2 at `env`: duplicate key``
+/// (toml's own message names neither).
+pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else {
+        return e.message().to_string();
+    };
+    let line = text
+        .get(..span.start)
+        .map_or(1, |head| head.matches('\n').count() + 1);
+    match text.get(span).map(str::trim) {
+        Some(at) if !at.is_empty() && at.len() <= 40 && !at.contains('\n') => {
+            format!("line {line} at `{at}`: {}", e.message())
+        }
+        _ => format!("line {line}: {}", e.message()),
+    }
+}
+
 impl RunConfig {
     /// Reads a TOML file; a misspelled key is an error that lists the valid ones.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read the config file {}", path.display()))?;
         toml::from_str(&text)
-            .map_err(|e| anyhow::anyhow!("config file {}: {}", path.display(), e.message()))
+            .map_err(|e| {
+                anyhow::anyhow!(
+                    "config file {}: {}",
+                    path.display(),
+                    toml_message(&text, &e)
+                )
+            })
             .with_context(|| {
                 "fix the key or value named above (every key is listed in configs/README.md)"
                     .to_string()
