@@ -26,6 +26,8 @@ fn bad_files_give_the_documented_errors() {
         format!(r#"{{"gamma": {g}, "transitions": {p}, "rewards": {r}}}"#)
     };
     assert!(TabularMdp::from_json(&file("0.9", ok_p, ok_r)).is_ok());
+    // Large rewards that stay within the limit are an MDP like any other.
+    assert!(TabularMdp::from_json(&file("0.9", ok_p, "[[0.0, 1e298], [1.0, 0.0]]")).is_ok());
     /// (JSON, which error it must give, a word the message must contain)
     type Case<'a> = (String, fn(&MdpError) -> bool, &'a str);
     let cases: Vec<Case> = vec![
@@ -110,6 +112,16 @@ fn bad_files_give_the_documented_errors() {
             format!(r#"{{"gamma": 0.9, "transitions": {ok_p}, "rewards": {ok_r}, "extra": 1}}"#),
             |e| matches!(e, MdpError::Json(_)),
             "unknown field",
+        ),
+        (
+            file("0.9", ok_p, "[[0.0, 1e300], [1.0, 0.0]]"),
+            |e| matches!(e, MdpError::ValueOverflow { .. }),
+            "scale the rewards down",
+        ),
+        (
+            file("0.999999", ok_p, "[[0.0, -1e295], [1.0, 0.0]]"),
+            |e| matches!(e, MdpError::ValueOverflow { .. }),
+            "values up to 1.000e301",
         ),
     ];
     for (text, is_kind, needle) in cases {

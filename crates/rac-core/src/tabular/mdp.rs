@@ -71,7 +71,22 @@ pub enum MdpError {
         /// The value `r(s, a)`.
         value: f64,
     },
+    /// Rewards so large for this `gamma` that values (up to `max |r| / (1 - gamma)`) leave
+    /// the floating-point range.
+    #[error("rewards up to |r| = {r_max:e} with gamma = {gamma} give values up to {bound:.3e} (max |r| / (1 - gamma)), beyond the {VALUE_LIMIT:e} that the solvers compute with: scale the rewards down")]
+    ValueOverflow {
+        /// `max |r(s, a)|`.
+        r_max: f64,
+        /// The discount.
+        gamma: f64,
+        /// `max |r| / (1 - gamma)`.
+        bound: f64,
+    },
 }
+
+/// The largest `max |r| / (1 - gamma)` an MDP may have: far below `f64::MAX`, so that the
+/// regularizer's term, sums over states and the linear solves of policy evaluation stay finite.
+pub const VALUE_LIMIT: f64 = 1e300;
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -83,7 +98,8 @@ struct MdpJson {
 
 impl TabularMdp {
     /// Builds and checks an MDP: non-empty, `gamma` in `[0, 1)`, consistent shapes, finite
-    /// non-negative probabilities whose rows sum to 1 within 1e-9, finite rewards.
+    /// non-negative probabilities whose rows sum to 1 within 1e-9, finite rewards with
+    /// `max |r| / (1 - gamma)` at most [`VALUE_LIMIT`].
     pub fn new(
         gamma: f64,
         transitions: Vec<Vec<Vec<f64>>>,
@@ -139,6 +155,15 @@ impl TabularMdp {
                 }
                 flat_r.push(rew[a]);
             }
+        }
+        let r_max = flat_r.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        let bound = r_max / (1.0 - gamma);
+        if !(bound <= VALUE_LIMIT) {
+            return Err(MdpError::ValueOverflow {
+                r_max,
+                gamma,
+                bound,
+            });
         }
         Ok(Self {
             n_states,
