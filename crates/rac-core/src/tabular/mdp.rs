@@ -158,7 +158,7 @@ impl TabularMdp {
         }
         let r_max = flat_r.iter().fold(0.0f64, |m, r| m.max(r.abs()));
         let bound = r_max / (1.0 - gamma);
-        if !(bound <= VALUE_LIMIT) {
+        if bound > VALUE_LIMIT {
             return Err(MdpError::ValueOverflow {
                 r_max,
                 gamma,
