@@ -228,7 +228,12 @@ fn run_command(cli: Cli) -> Result<()> {
             let sweep = crate::sweep::Sweep::load(&config, &set)?;
             if list {
                 for (i, p) in sweep.points.iter().enumerate() {
-                    crate::say!("{i}\t{:?}\t{}", p.status(), p.dir.display())?;
+                    let status = match p.status() {
+                        crate::sweep::Status::Done => "Done".to_string(),
+                        _ if crate::train::held_elsewhere(&p.dir).is_some() => "Training".into(),
+                        other => format!("{other:?}"),
+                    };
+                    crate::say!("{i}\t{status}\t{}", p.dir.display())?;
                 }
                 Ok(())
             } else if let Some(Emit::Slurm) = emit {

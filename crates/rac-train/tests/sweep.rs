@@ -527,3 +527,56 @@ fn emit_slurm_with_a_population_packs_k_runs_per_task_and_a_task_trains_its_grou
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("make 2 groups"));
 }
+
+#[test]
+fn a_run_another_process_trains_is_left_to_it_not_failed_by_sweeps_and_populations() {
+    let root = fresh_dir("sweep_busy");
+    let file = sweep_file(&root, 200);
+    let file = file.to_str().unwrap();
+    // Run 1 (tsallis, seed 0) held by a live process: this test's own pid, in the bare-pid lock
+    // format (judged by the pid alone on this machine).
+    let held = root.join("runs/Pendulum/tsallis-l0.2-s0");
+    std::fs::create_dir_all(&held).unwrap();
+    std::fs::write(held.join("rac.lock"), format!("{}\n", std::process::id())).unwrap();
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", file, "--list"]).stdout).to_string();
+    assert!(
+        list.lines().nth(1).unwrap().contains("\tTraining\t"),
+        "{list}"
+    );
+    for extra in [&[][..], &["--population", "2"][..]] {
+        let mut args = vec!["sweep", "--config", file];
+        args.extend_from_slice(extra);
+        let err = stderr_of(&args);
+        assert!(
+            err.contains("1 runs left to the rac-train training them")
+                && err.contains("tsallis-l0.2-s0")
+                && !err.contains("FAILED"),
+            "{extra:?}: {err}"
+        );
+        // The held run is untouched (nothing written into it, its lock kept); the others ran.
+        let mut names: Vec<String> = std::fs::read_dir(&held)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert!(
+            names.iter().all(|n| n == "rac.lock" || n == "run.toml"),
+            "{names:?}"
+        );
+        let list = String::from_utf8_lossy(&rac(&["sweep", "--config", file, "--list"]).stdout)
+            .to_string();
+        assert_eq!(
+            list.lines().filter(|l| l.contains("\tDone\t")).count(),
+            3,
+            "{list}"
+        );
+    }
+    // Released: the next sweep trains it.
+    std::fs::remove_file(held.join("rac.lock")).unwrap();
+    let err = stderr_of(&["sweep", "--config", file]);
+    assert!(!err.contains("left to"), "{err}");
+    let list =
+        String::from_utf8_lossy(&rac(&["sweep", "--config", file, "--list"]).stdout).to_string();
+    assert!(list.lines().all(|l| l.contains("\tDone\t")), "{list}");
+}

@@ -82,7 +82,10 @@ fn spawn_and_wait(point: &Point) -> Result<()> {
 
 /// Runs every point not done yet, `jobs` at a time; prints a line per run and a summary.
 /// Fails (after all runs) if any run failed; a run that diverged (`finished.json` says
-/// `non_finite`) is a result and is listed, not counted as a failure.
+/// `non_finite`) is a result and is listed, not counted as a failure; a run that another
+/// rac-train is training (its lock held: another sweep of the same file, here or on another
+/// node) is left to it and listed, not started and not counted as a failure, so that several
+/// sweeps of one file share its runs.
 pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     sweep.write_run_files()?;
     let todo: Vec<&Point> = sweep
@@ -104,6 +107,7 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     let next = AtomicUsize::new(0);
     let failed = Mutex::new(Vec::new());
     let diverged = Mutex::new(Vec::new());
+    let busy = Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(todo.len().max(1)) {
             s.spawn(|| loop {
@@ -116,6 +120,11 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                     Status::Resume => "resuming",
                     _ => "starting",
                 };
+                if let Some(why) = crate::train::held_elsewhere(&point.dir) {
+                    crate::note!("[{}/{}] left to its trainer: {why}", i + 1, todo.len());
+                    busy.lock().unwrap().push(point.label());
+                    continue;
+                }
                 crate::note!("[{}/{}] {how} {}", i + 1, todo.len(), point.label());
                 match spawn_and_wait(point) {
                     Ok(()) if stop_requested() => {
@@ -127,6 +136,11 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
                         Some(step) => {
                             report_diverged(point, step, "see its train.log");
                             diverged.lock().unwrap().push(point.label());
+                        }
+                        // Taken by another process between the check above and the start.
+                        None if crate::train::held_elsewhere(&point.dir).is_some() => {
+                            crate::note!("left to its trainer: {}", point.label());
+                            busy.lock().unwrap().push(point.label());
                         }
                         None => {
                             crate::note!("FAILED {}: {e:#}", point.label());
@@ -154,11 +168,24 @@ pub fn run_local(sweep: &Sweep, jobs: usize) -> Result<()> {
     if !diverged.is_empty() {
         crate::note!("{} runs diverged: {}", diverged.len(), diverged.join(", "));
     }
+    report_busy(&busy.into_inner().unwrap());
     crate::note!(
         "sweep done; plot it with `rac-train plot {}`",
         sweep.out.display()
     );
     Ok(())
+}
+
+/// The closing line of a sweep or population that left runs to another rac-train training
+/// them (nothing when it left none).
+pub(super) fn report_busy(busy: &[String]) {
+    if !busy.is_empty() {
+        crate::note!(
+            "{} runs left to the rac-train training them: {} (the same command run again once they end skips them, or says what is left of them)",
+            busy.len(),
+            busy.join(", ")
+        );
+    }
 }
 
 /// Runs point `index` (0-based, the order of `--list`) in this process: skipped if done,

@@ -102,7 +102,7 @@ fn train_separately(sweep: &Sweep, jobs: usize) -> Result<Vec<(usize, Result<(),
 /// member failed, [`Interrupted`] where one was interrupted.
 fn report(sweep: &Sweep, mut outcomes: Vec<(usize, Result<(), crate::Error>)>) -> Result<()> {
     outcomes.sort_by_key(|(i, _)| *i);
-    let (mut failed, mut interrupted) = (Vec::new(), None);
+    let (mut failed, mut busy, mut interrupted) = (Vec::new(), Vec::new(), None);
     for (i, result) in outcomes {
         let point = &sweep.points[i];
         match result {
@@ -111,12 +111,17 @@ fn report(sweep: &Sweep, mut outcomes: Vec<(usize, Result<(), crate::Error>)>) -
                 crate::note!("member {}: {stopped}", point.label());
                 interrupted.get_or_insert(stopped);
             }
+            Err(crate::Error::Failed(e)) if e.downcast_ref::<crate::train::Busy>().is_some() => {
+                crate::note!("member {}: left to its trainer: {e:#}", point.label());
+                busy.push(point.label());
+            }
             Err(e) => {
                 crate::note!("member {} FAILED: {e:#}", point.label());
                 failed.push(point.label());
             }
         }
     }
+    super::exec::report_busy(&busy);
     if !failed.is_empty() {
         bail!("{} members failed: {}", failed.len(), failed.join(", "));
     }

@@ -29,6 +29,7 @@ pub mod logs;
 pub mod session;
 pub mod settings;
 
+pub use checkpoint::lock::{held_elsewhere, Busy};
 pub use checkpoint::run_dir::{self, Start};
 pub use checkpoint::{numerics, CHECKPOINT_FORMAT};
 pub use eval::eval_checkpoint;

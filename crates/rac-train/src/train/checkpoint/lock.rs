@@ -73,6 +73,25 @@ enum Verdict {
     Stale(String),
     /// Alive, or not known to be dead: refuse, with the message.
     Held(String),
+    /// Not a lock rac-train wrote: refuse, with the message.
+    Foreign(String),
+}
+
+/// The error of a run directory that another rac-train holds (alive, or not known to be dead):
+/// the run is being trained elsewhere. A sweep or population that meets it leaves the run to
+/// that process instead of counting it as failed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct Busy(pub String);
+
+/// Why `dir` is held by another rac-train ([`Busy`]'s message), or `None` where nobody holds it
+/// (no lock, or a stale one that a run would take over). Only reads.
+pub fn held_elsewhere(dir: &Path) -> Option<String> {
+    let text = crate::train::checkpoint::read_bounded(&dir.join("rac.lock"), 4096).ok()?;
+    match judge(&text, dir, &Holder::me()) {
+        Verdict::Held(why) => Some(why),
+        Verdict::Stale(_) | Verdict::Foreign(_) => None,
+    }
 }
 
 fn judge(text: &str, dir: &Path, me: &Holder) -> Verdict {
@@ -126,7 +145,7 @@ fn judge(text: &str, dir: &Path, me: &Holder) -> Verdict {
             ))
         }
         Ok(pid) => Verdict::Stale(format!("pid {pid}, which is gone")),
-        Err(_) => Verdict::Held(format!(
+        Err(_) => Verdict::Foreign(format!(
             "{} is not a lock rac-train wrote (it holds {:?}): {clear}",
             path.display(),
             text.chars().take(60).collect::<String>()
@@ -185,7 +204,8 @@ impl RunLock {
                     }
                     let text = crate::train::checkpoint::read_bounded(&path, 4096)?;
                     match judge(&text, dir, &me) {
-                        Verdict::Held(why) => bail!("{why}"),
+                        Verdict::Held(why) => return Err(Busy(why).into()),
+                        Verdict::Foreign(why) => bail!("{why}"),
                         Verdict::Stale(why) => {
                             crate::note!(
                                 "note: {} was left by {why}; taking it over",
@@ -289,7 +309,7 @@ mod tests {
         };
         let text = serde_json::to_string(&init).unwrap();
         assert!(matches!(judge(&text, dir, &me), Verdict::Held(_)));
-        // Not a lock at all: held, with the way out.
-        assert!(matches!(judge("hello", dir, &me), Verdict::Held(m) if m.contains("remove")));
+        // Not a lock at all: refused, with the way out.
+        assert!(matches!(judge("hello", dir, &me), Verdict::Foreign(m) if m.contains("remove")));
     }
 }
