@@ -409,3 +409,61 @@ fn a_smoothing_window_of_zero_evaluations_is_refused() {
     plot(&[dir, "--smooth", "1"]);
     assert!(root.join("summary.json").is_file());
 }
+
+#[test]
+fn runs_that_end_before_the_others_of_their_env_are_named_with_the_fix() {
+    let root = fresh_dir("plot_behind");
+    write_runs(&root);
+    let dir = root.to_str().unwrap();
+    // Every run at step 3000: nothing to say.
+    let err = plot(&[dir]);
+    assert!(!err.contains("end before step"), "{err}");
+    // One run cut at step 2000, still unfinished (no finished.json); one diverged after step
+    // 2000 (an outcome, not named); one finished at a smaller total_steps.
+    let cut = root.join("tsallis-l0.1-z");
+    std::fs::write(
+        cut.join("eval.csv"),
+        "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
+    )
+    .unwrap();
+    let diverged = root.join("tsallis-l0.1-y");
+    std::fs::write(
+        diverged.join("eval.csv"),
+        "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
+    )
+    .unwrap();
+    std::fs::write(
+        diverged.join("finished.json"),
+        r#"{"step": 2000, "reason": "non_finite"}"#,
+    )
+    .unwrap();
+    let short = root.join("shannon-l0.1-z");
+    std::fs::write(
+        short.join("eval.csv"),
+        "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
+    )
+    .unwrap();
+    std::fs::write(
+        short.join("finished.json"),
+        r#"{"step": 2000, "reason": "total_steps"}"#,
+    )
+    .unwrap();
+    let err = plot(&[dir]);
+    let note = err
+        .lines()
+        .find(|l| l.contains("end before step 3000"))
+        .unwrap_or_else(|| panic!("{err}"));
+    assert!(
+        note.contains("2 Hopper runs")
+            && note.contains("tsallis lambda=0.1 seed 0 at step 2000 (unfinished)")
+            && note.contains("shannon lambda=0.1 seed 0 at step 2000 (finished)")
+            && !note.contains("seed 1")
+            && note.contains("--min-steps 3000"),
+        "{note}"
+    );
+    let md = std::fs::read_to_string(root.join("summary.md")).unwrap();
+    assert!(md.contains("end before step 3000"), "{md}");
+    // Left out as the note says: nothing to say again.
+    let err = plot(&[dir, "--min-steps", "3000"]);
+    assert!(!err.contains("end before step"), "{err}");
+}
