@@ -467,3 +467,71 @@ fn runs_that_end_before_the_others_of_their_env_are_named_with_the_fix() {
     let err = plot(&[dir, "--min-steps", "3000"]);
     assert!(!err.contains("end before step"), "{err}");
 }
+
+#[test]
+fn runs_of_different_settings_in_one_group_or_comparison_are_named_with_the_split_to_use() {
+    let root = fresh_dir("plot_settings_mix");
+    write_runs(&root);
+    let dir = root.to_str().unwrap();
+    let set = |name: &str, extra: &str| {
+        let path = root.join(name).join("config.json");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let text = text.replacen('{', &format!("{{{extra}, "), 1);
+        std::fs::write(&path, text).unwrap();
+    };
+    // Settings every run records alike, and an auto-lambda key that a fixed lambda does not
+    // use: nothing to say.
+    for (reg, seeds) in [
+        ("shannon", "zyxwvu"),
+        ("tsallis", "zyxwvu"),
+        ("exp", "zyxwvu"),
+    ] {
+        for s in seeds.chars() {
+            let name = format!("{reg}-l0.1-{s}");
+            if root.join(&name).is_dir() {
+                set(&name, r#""lr": 0.0003, "target_kappa": 0.5"#);
+            }
+        }
+    }
+    let path = root.join("exp-l0.1-z/config.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(
+        &path,
+        text.replace(r#""target_kappa": 0.5"#, r#""target_kappa": 0.9"#),
+    )
+    .unwrap();
+    let err = plot(&[dir]);
+    assert!(
+        !err.contains("different settings") && !err.contains("differs from"),
+        "{err}"
+    );
+    // One shannon seed with another lr: the group is named; tsallis's runs all with another
+    // hidden than shannon's: the comparison is named.
+    let path = root.join("shannon-l0.1-y/config.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text.replace(r#""lr": 0.0003"#, r#""lr": 0.001"#)).unwrap();
+    for s in "zyxwvu".chars() {
+        let name = format!("tsallis-l0.1-{s}");
+        if root.join(&name).is_dir() {
+            set(&name, r#""hidden": [64, 64]"#);
+        }
+    }
+    for s in "zyxwvu".chars() {
+        let name = format!("shannon-l0.1-{s}");
+        if root.join(&name).is_dir() {
+            set(&name, r#""hidden": [256, 256]"#);
+        }
+    }
+    let err = plot(&[dir]);
+    assert!(
+        err.contains("Hopper shannon lambda=0.1 averages runs of different settings: lr (0.0003: 5 runs, 0.001: 1 runs); pass --split lr"),
+        "{err}"
+    );
+    assert!(
+        err.contains("Hopper lambda=0.1: tsallis differs from shannon in more than the regularizer: hidden ([64,64] against [256,256])"),
+        "{err}"
+    );
+    assert!(!err.contains("exp differs from"), "{err}");
+    let md = std::fs::read_to_string(root.join("summary.md")).unwrap();
+    assert!(md.contains("averages runs of different settings"), "{md}");
+}

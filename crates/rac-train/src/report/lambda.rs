@@ -164,6 +164,7 @@ mod tests {
             sps: None,
             finished: None,
             numerics: None,
+            settings: Default::default(),
             dir: std::path::PathBuf::new(),
         }
     }

@@ -20,6 +20,7 @@ mod group;
 mod lambda;
 mod numerics;
 mod runs;
+mod settings_mix;
 mod summary;
 mod tables;
 
@@ -157,7 +158,12 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
         tables::comparisons_table(&summary),
         lambda::best_table(&groups)
     );
-    for note in behind(&runs) {
+    let notes = behind(&runs).into_iter().chain(settings_mix::notes(
+        &groups,
+        baseline,
+        args.split.as_deref(),
+    ));
+    for note in notes {
         crate::note!("note: {note}");
         text.push_str(&format!("\nNote: {note}\n"));
     }

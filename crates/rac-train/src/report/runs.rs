@@ -108,6 +108,10 @@ pub struct Run {
     pub finished: Option<Finished>,
     /// The `numerics` of its `numerics.json` (`crate::train::checkpoint::numerics`), if it has one.
     pub numerics: Option<String>,
+    /// The settings that define the run (`fixed_on_resume` in the settings table) other than
+    /// env, reg, lambda and seed, as its `config.json` records them (a key it lacks is not
+    /// here): what two runs of one comparison must share ([`super::settings_mix`]).
+    pub settings: std::collections::BTreeMap<String, String>,
     /// Its directory.
     pub dir: PathBuf,
 }
@@ -175,11 +179,7 @@ pub fn find_runs(root: &Path, curve: Curve, split: Option<&str>) -> Result<Vec<R
 /// The value of setting `key` in `DIR/config.json` (rac's default where the file lacks it; an
 /// error for a key that is neither there nor a rac setting), as the label shows it.
 fn setting_of(dir: &Path, key: &str) -> Result<String> {
-    let path = dir.join("config.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let saved: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
+    let (path, saved) = saved_config(dir)?;
     let format = match saved.as_object() {
         Some(map) => {
             crate::train::saved_config_format(map).with_context(|| format!("{}", path.display()))?
@@ -201,10 +201,40 @@ fn setting_of(dir: &Path, key: &str) -> Result<String> {
                 })?,
         },
     };
-    Ok(match value {
+    Ok(label(value))
+}
+
+/// A setting's value as a label shows it: a string bare, anything else as JSON.
+fn label(value: serde_json::Value) -> String {
+    match value {
         serde_json::Value::String(s) => s,
         other => other.to_string(),
-    })
+    }
+}
+
+/// `DIR/config.json`'s path and its JSON.
+fn saved_config(dir: &Path) -> Result<(PathBuf, serde_json::Value)> {
+    let path = dir.join("config.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let saved =
+        serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
+    Ok((path, saved))
+}
+
+/// The settings of the automatic lambda, which a run of a fixed lambda records but does not use.
+const AUTO_LAMBDA_ONLY: [&str; 3] = ["lambda_init", "lambda_target", "target_kappa"];
+
+/// [`Run::settings`] of the run in `dir` (the automatic lambda's only where lambda is `auto`).
+fn defining_settings(dir: &Path) -> Result<std::collections::BTreeMap<String, String>> {
+    let (_, saved) = saved_config(dir)?;
+    let auto = saved.get("lambda").and_then(|l| l.as_str()) == Some("auto");
+    Ok(crate::train::SETTINGS
+        .iter()
+        .filter(|s| s.fixed_on_resume && !["env", "reg", "lambda", "seed"].contains(&s.key))
+        .filter(|s| auto || !AUTO_LAMBDA_ONLY.contains(&s.key))
+        .filter_map(|s| Some((s.key.to_string(), label(saved.get(s.key)?.clone()))))
+        .collect())
 }
 
 /// The run directories under `dir`, depth first in name order. Symlinks are followed (committed
@@ -263,6 +293,7 @@ fn read_run(dir: &Path, curve: Curve) -> Result<Run> {
         sps,
         finished: read_finished(dir),
         numerics: crate::train::checkpoint::numerics::read(dir)?.map(|p| p.numerics),
+        settings: defining_settings(dir)?,
         dir: dir.to_path_buf(),
     })
 }
