@@ -126,6 +126,23 @@ impl Group<'_> {
     }
 }
 
+/// Every group whose reg is not `baseline`, with the `baseline` group of its env and lambda
+/// (a group whose setting has no baseline runs left out), in the order of `groups`.
+pub fn against_baseline<'g, 'a>(
+    groups: &'g [Group<'a>],
+    baseline: &'g str,
+) -> impl Iterator<Item = (&'g Group<'a>, &'g Group<'a>)> {
+    groups
+        .iter()
+        .filter(move |g| g.reg != baseline)
+        .filter_map(move |g| {
+            let base = groups
+                .iter()
+                .find(|b| b.reg == baseline && b.env == g.env && b.lambda == g.lambda)?;
+            Some((g, base))
+        })
+}
+
 /// Trailing moving average over `k` points (`k <= 1`: the points themselves).
 pub fn moving_average(points: &[(usize, f64)], k: usize) -> Vec<(usize, f64)> {
     let k = k.max(1);

@@ -10,7 +10,7 @@
 //! Not mixed: two programs (`rac-1/...` against another program's `sb3-...` runs, or against
 //! `unrecorded` runs): a comparison between programs, which the row's numerics name.
 
-use super::group::{Group, UNRECORDED};
+use super::group::{against_baseline, Group, UNRECORDED};
 use anyhow::{bail, Result};
 
 /// The program of a numerics value: its text before the first `-` (`rac` of `rac-1/flex-...`).
@@ -44,13 +44,7 @@ pub fn mixed(groups: &[Group], baseline: &str) -> Vec<String> {
             ));
         }
     }
-    for g in groups.iter().filter(|g| g.reg != baseline) {
-        let Some(base) = groups
-            .iter()
-            .find(|b| b.reg == baseline && b.env == g.env && b.lambda == g.lambda)
-        else {
-            continue;
-        };
+    for (g, base) in against_baseline(groups, baseline) {
         let (a, b) = (g.numerics(), base.numerics());
         if a != b
             && !a.starts_with("mixed: ")

@@ -7,7 +7,7 @@
 //! these notes keep from passing unseen. A key a run's `config.json` lacks is not compared for
 //! it; the `--split` key is the difference the plot asks for and is not named.
 
-use super::group::Group;
+use super::group::{against_baseline, Group};
 use std::collections::BTreeMap;
 
 /// Each key's values over `runs` with their run counts, for the keys with two or more values.
@@ -56,13 +56,7 @@ pub fn notes(groups: &[Group], baseline: &str, split: Option<&str>) -> Vec<Strin
             ));
         }
     }
-    for g in groups.iter().filter(|g| g.reg != baseline) {
-        let Some(base) = groups
-            .iter()
-            .find(|b| b.reg == baseline && b.env == g.env && b.lambda == g.lambda)
-        else {
-            continue;
-        };
+    for (g, base) in against_baseline(groups, baseline) {
         let keys: Vec<String> = g
             .runs
             .iter()
