@@ -420,34 +420,21 @@ fn runs_that_end_before_the_others_of_their_env_are_named_with_the_fix() {
     assert!(!err.contains("end before step"), "{err}");
     // One run cut at step 2000, still unfinished (no finished.json); one diverged after step
     // 2000 (an outcome, not named); one finished at a smaller total_steps.
-    let cut = root.join("tsallis-l0.1-z");
-    std::fs::write(
-        cut.join("eval.csv"),
-        "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
-    )
-    .unwrap();
-    let diverged = root.join("tsallis-l0.1-y");
-    std::fs::write(
-        diverged.join("eval.csv"),
-        "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
-    )
-    .unwrap();
-    std::fs::write(
-        diverged.join("finished.json"),
-        r#"{"step": 2000, "reason": "non_finite"}"#,
-    )
-    .unwrap();
-    let short = root.join("shannon-l0.1-z");
-    std::fs::write(
-        short.join("eval.csv"),
-        "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
-    )
-    .unwrap();
-    std::fs::write(
-        short.join("finished.json"),
-        r#"{"step": 2000, "reason": "total_steps"}"#,
-    )
-    .unwrap();
+    let end_at_2000 = |name: &str, reason: Option<&str>| {
+        let run = root.join(name);
+        std::fs::write(
+            run.join("eval.csv"),
+            "step,mean_return,std_return\n1000,0,1\n2000,5,1\n",
+        )
+        .unwrap();
+        if let Some(reason) = reason {
+            let finished = format!(r#"{{"step": 2000, "reason": "{reason}"}}"#);
+            std::fs::write(run.join("finished.json"), finished).unwrap();
+        }
+    };
+    end_at_2000("tsallis-l0.1-z", None);
+    end_at_2000("tsallis-l0.1-y", Some("non_finite"));
+    end_at_2000("shannon-l0.1-z", Some("total_steps"));
     let err = plot(&[dir]);
     let note = err
         .lines()

@@ -12,6 +12,7 @@
 //! [`crate::stats`].
 
 mod band;
+mod budgets;
 mod claims;
 mod curves;
 #[cfg(test)]
@@ -25,7 +26,6 @@ mod summary;
 mod tables;
 
 use crate::chart::draw;
-use crate::train::Reason;
 use anyhow::{bail, Context, Result};
 pub use band::Band;
 pub use claims::ClaimSet;
@@ -158,11 +158,13 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
         tables::comparisons_table(&summary),
         lambda::best_table(&groups)
     );
-    let notes = behind(&runs).into_iter().chain(settings_mix::notes(
-        &groups,
-        baseline,
-        args.split.as_deref(),
-    ));
+    let notes = budgets::behind(&runs)
+        .into_iter()
+        .chain(settings_mix::notes(
+            &groups,
+            baseline,
+            args.split.as_deref(),
+        ));
     for note in notes {
         crate::note!("note: {note}");
         text.push_str(&format!("\nNote: {note}\n"));
@@ -206,49 +208,6 @@ pub fn plot(args: &PlotArgs) -> Result<()> {
 /// diverges in 2 of 5 seeds would be summarized by the 3 that did not).
 fn counted(r: &runs::Run, min_steps: usize) -> bool {
     !r.eval.is_empty() && (r.reached() >= min_steps || r.diverged_after().is_some())
-}
-
-/// Per env, the runs that end before the last step another run of the env reached, as one
-/// note per env: unfinished ones (no `finished.json`: still training, or cut; a plot made while
-/// a sweep runs) and ones finished at a smaller `total_steps`. Their final return and AUC are
-/// read at a smaller budget than the others', so the note names them and the `--min-steps`
-/// that leaves them out. A run that diverged or reached `stop_return` ended early as an
-/// outcome of its setting and is not named.
-fn behind(runs: &[runs::Run]) -> Vec<String> {
-    let mut envs: std::collections::BTreeMap<&str, Vec<&runs::Run>> = Default::default();
-    for r in runs {
-        envs.entry(r.config.env.as_str()).or_default().push(r);
-    }
-    envs.into_iter()
-        .filter_map(|(env, runs)| {
-            let last = runs.iter().map(|r| r.reached()).max()?;
-            let short: Vec<String> = runs
-                .iter()
-                .filter(|r| r.reached() < last)
-                .filter_map(|r| {
-                    let how = match r.finished.map(|f| f.reason) {
-                        None => "unfinished",
-                        Some(Reason::TotalSteps) => "finished",
-                        Some(Reason::StopReturn | Reason::NonFinite) => return None,
-                    };
-                    Some(format!(
-                        "{} lambda={} seed {} at step {} ({how})",
-                        r.config.reg,
-                        r.lambda_label(),
-                        r.config.seed,
-                        r.reached()
-                    ))
-                })
-                .collect();
-            (!short.is_empty()).then(|| {
-                format!(
-                    "{} {env} runs end before step {last}, which other {env} runs reached: {}; their final return and AUC are read at their own last step, a smaller budget: pass --min-steps {last} to leave them out, or let them train to {last}",
-                    short.len(),
-                    short.join(", ")
-                )
-            })
-        })
-        .collect()
 }
 
 /// Refuses a group with two runs of one seed (copies of a run, or a run trained twice into two
